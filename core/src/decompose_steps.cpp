@@ -371,33 +371,59 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
   return best;
 }
 
-CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice, const RunBoth& runBoth) {
+namespace {
+
+/// Tet adjacency inside a sub-mesh (CSR over local indices), with centroid distances for
+/// Dijkstra and the mean area of the triangles its tets share (eq. 4's normalizer).
+struct TetAdjacency {
+  std::vector<Index> start, next;
+  std::vector<double> length;
+  double meanSharedArea = 1;
+};
+
+TetAdjacency tetAdjacency(const DecompositionProblem& p, const SubMesh& sub) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
-  sub.claim(p);
-  auto local = [&](Index t) { return p.tetLocal[t]; };
-
-  // Tet adjacency inside the sub-mesh (CSR), with centroid distances for Dijkstra.
   std::vector<Vec3> centroid(n);
   for (Index u = 0; u < n; ++u) centroid[u] = T.centroid(sub.tets[u]);
-  std::vector<Index> adjStart(std::size_t{n} + 1, 0), adj;
-  std::vector<double> adjLength;
-  adj.reserve(4 * std::size_t{n});
-  adjLength.reserve(4 * std::size_t{n});
+  TetAdjacency adj;
+  adj.start.assign(std::size_t{n} + 1, 0);
+  adj.next.reserve(4 * std::size_t{n});
+  adj.length.reserve(4 * std::size_t{n});
   double sharedArea = 0;
   Index sharedFaces = 0;
   for (Index u = 0; u < n; ++u) {
     for (int k = 0; k < 4; ++k) {
       const Index t = T.neighbour(sub.tets[u], k);
       if (t == kInvalid || !sub.contains(p, t)) continue;
-      const Index v = local(t);
-      adj.push_back(v);
-      adjLength.push_back(norm(centroid[v] - centroid[u]));
+      const Index v = p.tetLocal[t];
+      adj.next.push_back(v);
+      adj.length.push_back(norm(centroid[v] - centroid[u]));
       if (v > u) sharedArea += T.faceArea(sub.tets[u], k), ++sharedFaces;
     }
-    adjStart[u + 1] = static_cast<Index>(adj.size());
+    adj.start[u + 1] = static_cast<Index>(adj.next.size());
   }
-  const double meanShared = sharedFaces ? sharedArea / sharedFaces : 1.0;
+  if (sharedFaces) adj.meanSharedArea = sharedArea / sharedFaces;
+  return adj;
+}
+
+/// The free rule's price of cutting the surface across edge e.
+double surfaceEdgeCapacity(const DecompositionProblem& p, Index e) {
+  const double pi = std::numbers::pi, c0 = p.cut.surfaceEdgeSpread;
+  const double shape = std::clamp((p.edgeAngle[e] - pi * (1 - c0)) / (pi * c0), p.cut.surfaceEdgeFloor, 1.0);
+  return p.cut.surfaceEdgeWeight * (p.cut.lambda / 2) * (p.edgeLength[e] / p.meanEdgeLength) * shape;
+}
+
+}  // namespace
+
+CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
+                       const RunBoth& runBoth) {
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  sub.claim(p);
+  auto local = [&](Index t) { return p.tetLocal[t]; };
+  CutGraph graph;
+  graph.nodes = n;
 
   // Seeds: the tets holding the faces of the two seed pieces.
   std::vector<std::uint8_t> seed(n, 0);  // 1 = N0 (source), 2 = N1 (sink)
@@ -410,17 +436,20 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
     (piece == choice.pieceA ? sources : sinks).push_back(u);
   }
   std::vector<double> d0, d1;
-  runBoth([&] { d0 = distanceField(adjStart, adj, adjLength, sources); },
-          [&] { d1 = distanceField(adjStart, adj, adjLength, sinks); });
+  double meanShared = 1;
+  {
+    const TetAdjacency adj = tetAdjacency(p, sub);
+    meanShared = adj.meanSharedArea;
+    runBoth([&] { d0 = distanceField(adj.start, adj.next, adj.length, sources); },
+            [&] { d1 = distanceField(adj.start, adj.next, adj.length, sinks); });
+  }
 
   // Arcs between tets: E1 (shared triangles), E3 (surface tets tied within a region) and,
   // for the free rule, priced surface edges. ∞ is a capacity above the sum of all
   // finite ones, patched in once that sum is known.
-  MaxFlow flow(n);
-  struct InfiniteArc {
-    Index u, v;
-  };
-  std::vector<InfiniteArc> infinite;
+  std::vector<FlowEdge>& arcs = graph.arcs;
+  arcs.reserve(2 * std::size_t{n} + sub.faces.size());
+  std::vector<std::array<Index, 2>> infinite;
   double finiteSum = 0;
   const double lambda = p.cut.lambda;
   for (Index u = 0; u < n; ++u) {
@@ -429,12 +458,11 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
       if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
       const double a = T.faceArea(sub.tets[u], k);
       const double c = lambda * a / (a + meanShared);
-      flow.addEdge(u, local(t), c, c);
+      arcs.push_back({u, local(t), c, c});
       finiteSum += 2 * c;
     }
   }
   const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
-  const double pi = std::numbers::pi;
   for (Index s = 0; s < sub.faces.size(); ++s) {
     const Index f = sub.faces[s];
     for (int k = 0; k < 3; ++k) {
@@ -450,33 +478,46 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
       if (tie) {
         infinite.push_back({u, v});
       } else if (free && p.cut.surfaceEdgeWeight > 0) {
-        const Index e = p.edges.faceEdges[3 * std::size_t{f} + k];
-        const double c0 = p.cut.surfaceEdgeSpread;
-        const double shape = std::clamp((p.edgeAngle[e] - pi * (1 - c0)) / (pi * c0), p.cut.surfaceEdgeFloor, 1.0);
-        const double w = p.cut.surfaceEdgeWeight * (lambda / 2) * (p.edgeLength[e] / p.meanEdgeLength) * shape;
-        flow.addEdge(u, v, w, w);
+        const double w = surfaceEdgeCapacity(p, p.edges.faceEdges[3 * std::size_t{f} + k]);
+        arcs.push_back({u, v, w, w});
         finiteSum += 2 * w;
       }
     }
   }
-  std::vector<std::array<double, 2>> tlink(n);
+  graph.terminals.resize(n);
   for (Index u = 0; u < n; ++u) {
     if (seed[u]) continue;
     const double a = d0[u], b = d1[u];
-    if (std::isinf(a) && std::isinf(b)) tlink[u] = {0.5, 0.5};
-    else if (std::isinf(a)) tlink[u] = {0, 1};
-    else if (std::isinf(b)) tlink[u] = {1, 0};
-    else tlink[u] = {b / (a + b), a / (a + b)};
+    if (std::isinf(a) && std::isinf(b)) graph.terminals[u] = {0.5, 0.5};
+    else if (std::isinf(a)) graph.terminals[u] = {0, 1};
+    else if (std::isinf(b)) graph.terminals[u] = {1, 0};
+    else graph.terminals[u] = {b / (a + b), a / (a + b)};
     finiteSum += 1;
   }
   const double inf = 2 * finiteSum + 1;
-  for (const InfiniteArc& arc : infinite) flow.addEdge(arc.u, arc.v, inf, inf);
+  for (const auto& [u, v] : infinite) arcs.push_back({u, v, inf, inf});
   for (Index u = 0; u < n; ++u) {
-    if (seed[u] == 1) flow.addTerminal(u, inf, 0);
-    else if (seed[u] == 2) flow.addTerminal(u, 0, inf);
-    else flow.addTerminal(u, tlink[u][0], tlink[u][1]);
+    if (seed[u] == 1) graph.terminals[u] = {inf, 0};
+    else if (seed[u] == 2) graph.terminals[u] = {0, inf};
   }
-  flow.setHints(std::move(d1), std::move(d0));
+  graph.towardSink = std::move(d1);
+  graph.towardSource = std::move(d0);
+  return graph;
+}
+
+MaxFlow toMaxFlow(CutGraph graph) {
+  MaxFlow flow(graph.nodes);
+  flow.addEdges(std::move(graph.arcs));
+  for (Index u = 0; u < graph.nodes; ++u) flow.addTerminal(u, graph.terminals[u][0], graph.terminals[u][1]);
+  flow.setHints(std::move(graph.towardSink), std::move(graph.towardSource));
+  return flow;
+}
+
+CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice, const RunBoth& runBoth) {
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  MaxFlow flow = toMaxFlow(buildCutGraph(p, sub, choice, runBoth));  // claims sub: local() below
+  auto local = [&](Index t) { return p.tetLocal[t]; };
   const double cost = flow.solve();
 
   CutResult result;

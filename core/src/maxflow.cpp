@@ -15,6 +15,13 @@ void MaxFlow::addEdge(Index u, Index v, double forward, double backward) {
   pending_.push_back({u, v, forward, backward});
 }
 
+void MaxFlow::addEdges(std::vector<FlowEdge> edges) {
+  // Self-loops carry no flow; addEdge drops them too.
+  std::erase_if(edges, [](const FlowEdge& e) { return e.u == e.v; });
+  if (pending_.empty()) pending_ = std::move(edges);
+  else pending_.insert(pending_.end(), edges.begin(), edges.end());
+}
+
 void MaxFlow::addTerminal(Index u, double fromSource, double toSink) {
   // Flow through source→u→sink saturates the smaller of the two at once.
   const double both = std::min(fromSource, toSink);
@@ -25,14 +32,14 @@ void MaxFlow::addTerminal(Index u, double fromSource, double toSink) {
 void MaxFlow::buildArcs() {
   const Index n = numNodes();
   first_.assign(std::size_t{n} + 1, 0);
-  for (const PendingEdge& e : pending_) ++first_[e.u + 1], ++first_[e.v + 1];
+  for (const FlowEdge& e : pending_) ++first_[e.u + 1], ++first_[e.v + 1];
   for (Index i = 0; i < n; ++i) first_[i + 1] += first_[i];
   const std::size_t arcs = first_[n];
   head_.resize(arcs);
   sister_.resize(arcs);
   residual_.resize(arcs);
   std::vector<Index> cursor(first_.begin(), first_.end() - 1);
-  for (const PendingEdge& e : pending_) {
+  for (const FlowEdge& e : pending_) {
     const Index a = cursor[e.u]++, b = cursor[e.v]++;
     head_[a] = e.v, residual_[a] = e.forward, sister_[a] = b;
     head_[b] = e.u, residual_[b] = e.backward, sister_[b] = a;

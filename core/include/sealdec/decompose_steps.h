@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "sealdec/decompose.h"
+#include "sealdec/maxflow.h"
 #include "sealdec/topology.h"
 
 namespace sealdec {
@@ -83,12 +84,35 @@ SubMesh rootSubMesh(const DecompositionProblem& problem);
 /// The concave boundary with the smallest α whose two pieces may seed a cut, if any.
 std::optional<CutChoice> chooseCut(const DecompositionProblem& problem, const SubMesh& sub);
 
+/// The flow graph of one cut (eq. 2–4) as plain data: node u is the tet sub.tets[u] of
+/// the sub-mesh cut. It is exactly what cutSubMesh solves, so it can be measured or
+/// solved by other means on its own.
+struct CutGraph {
+  Index nodes = 0;
+  /// E1 arcs (shared triangles), then the free rule's priced surface edges, then the ∞
+  /// ties (E3, or the seed pieces' surface edges). The search for augmenting paths
+  /// depends on this order, so it is the order MaxFlow gets them in.
+  std::vector<FlowEdge> arcs;
+  /// Per node, the capacities source→u and u→sink: ∞ for seed tets, eq. 3 otherwise.
+  std::vector<std::array<double, 2>> terminals;
+  /// MaxFlow::setHints: the distance fields of the sink seeds (d1) and of the source
+  /// seeds (d0).
+  std::vector<double> towardSink, towardSource;
+};
+/// The graph of the min cut of a sub-mesh between the two seeds of `choice`. Claims the
+/// sub-mesh (SubMesh::claim). The two distance fields run through `runBoth`.
+CutGraph buildCutGraph(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
+                       const RunBoth& runBoth);
+/// A solver for a cut graph, hints included when the graph has them; takes the graph's
+/// arrays over.
+MaxFlow toMaxFlow(CutGraph graph);
+
 struct CutResult {
   SubMesh source, sink;
   CutRecord record;
 };
-/// One min cut of a sub-mesh between the two seeds of `choice`. The two distance fields
-/// run through `runBoth`.
+/// One min cut of a sub-mesh between the two seeds of `choice`: buildCutGraph solved by
+/// MaxFlow. The two distance fields run through `runBoth`.
 CutResult cutSubMesh(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
                      const RunBoth& runBoth);
 

@@ -11,12 +11,21 @@
 
 namespace sealdec {
 
+/// An arc u→v of capacity `forward` and its reverse v→u of capacity `backward`.
+struct FlowEdge {
+  Index u, v;
+  double forward, backward;
+};
+
 class MaxFlow {
  public:
   explicit MaxFlow(Index nodes);
 
   /// An arc u→v of capacity `forward` and v→u of capacity `backward` (both ≥ 0).
   void addEdge(Index u, Index v, double forward, double backward);
+  /// Many edges at once, as addEdge in their order. The first call takes the vector's
+  /// storage over, so a graph built as plain data reaches the solver without a copy.
+  void addEdges(std::vector<FlowEdge> edges);
   /// Capacities source→u and u→sink (both ≥ 0; only their difference matters to the cut,
   /// but both count in the flow value).
   void addTerminal(Index u, double fromSource, double toSink);
@@ -56,11 +65,7 @@ class MaxFlow {
   void adopt(Index i);
   Index tail(Index arc) const { return head_[sister_[arc]]; }
 
-  struct PendingEdge {
-    Index u, v;
-    double forward, backward;
-  };
-  std::vector<PendingEdge> pending_;
+  std::vector<FlowEdge> pending_;
   std::vector<double> terminal_;  ///< residual: > 0 from the source, < 0 to the sink
   std::vector<double> towardSink_, towardSource_;
   double flow_ = 0;
