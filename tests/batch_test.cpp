@@ -1,6 +1,6 @@
 // decomposeBatch: results in input order and equal to lone decompositions, a failing mesh
-// reported while the others go on, stages run per mesh, cancellation; and the CLI's
-// `sealdec batch` (folders, batch.json, exit statuses).
+// reported while the others go on, stages run per mesh, cancellation, the memory limit
+// per mesh; and the CLI's `sealdec batch` (folders, batch.json, exit statuses).
 
 #include <doctest/doctest.h>
 #include <sys/wait.h>
@@ -18,6 +18,7 @@
 #include "sealdec/batch.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/parallel_decompose.h"
+#include "sealdec/resources.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
@@ -168,6 +169,27 @@ TEST_CASE("batch: a cancelled batch starts no further mesh") {
   for (const BatchResult& r : results) {
     CHECK_FALSE(r.ok);
     CHECK(name(r.error) == name(ErrorCode::Cancelled));
+  }
+}
+
+TEST_CASE("batch: a mesh whose estimated memory is above the limit fails alone, the others go on") {
+  const std::vector<BatchItem> items = threeShapes();  // lbracket, dumbbell, table
+  BatchOptions options;
+  options.threads = 2;
+  // The limit applies to each mesh: the dumbbell, the smallest, fits under its own estimate.
+  options.decompose.maxMemoryBytes = estimatePeakMemory(items[1].mesh, options.decompose);
+  REQUIRE(estimatePeakMemory(items[0].mesh, options.decompose) > options.decompose.maxMemoryBytes);
+  REQUIRE(estimatePeakMemory(items[2].mesh, options.decompose) > options.decompose.maxMemoryBytes);
+  const std::vector<BatchResult> results = decomposeBatch(items, options);
+  REQUIRE(results.size() == 3);
+  CHECK(results[1].ok);
+  CHECK(results[1].parts == 3);
+  for (std::size_t i : {0, 2}) {
+    CAPTURE(i);
+    CHECK_FALSE(results[i].ok);
+    CHECK(name(results[i].error) == name(ErrorCode::ResourceLimit));
+    CHECK(results[i].message.find("memory limit") != std::string::npos);
+    CHECK(results[i].parts == 0);
   }
 }
 

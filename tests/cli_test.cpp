@@ -2,17 +2,21 @@
 #ifdef SEALDEC_CLI
 
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
@@ -27,10 +31,12 @@ struct Run {
   std::string out, err;
 };
 
-/// Runs the CLI with `args` (shell words), capturing stdout and stderr.
-Run sealdecCli(const std::string& args, const fs::path& scratch) {
+/// Runs the CLI with `args` (shell words), capturing stdout and stderr. `shellPrefix`
+/// runs first in the same shell (e.g. a ulimit), which then execs the CLI.
+Run sealdecCli(const std::string& args, const fs::path& scratch, const std::string& shellPrefix = "") {
   const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = std::string(SEALDEC_CLI) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const std::string command = shellPrefix + "exec " + std::string(SEALDEC_CLI) + " " + args + " > '" + out.string() +
+                              "' 2> '" + err.string() + "'";
   const int raw = std::system(command.c_str());
   Run run;
   run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -52,8 +58,48 @@ struct Scratch {
     fs::create_directories(dir);
   }
   ~Scratch() { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return "'" + (dir / name).string() + "'"; }
+  std::string path(const std::string& name) const { return std::string(1, '\'').append((dir / name).string()).append(1, '\''); }
 };
+
+/// Runs the CLI with `args` as a child of this process, its output discarded, and returns
+/// its exit status and peak resident memory in bytes (from wait4's rusage: the child's
+/// own, not this process's).
+std::pair<int, std::uint64_t> sealdecCliMeasured(std::vector<std::string> args) {
+  args.insert(args.begin(), SEALDEC_CLI);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Only async-signal-safe calls between fork and exec.
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDOUT_FILENO);
+    ::dup2(null, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return {-1, 0};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, static_cast<std::uint64_t>(usage.ru_maxrss) * 1024};
+}
+
+/// Names in `dir` that start with '.' and `stem`: staging or set-aside folders of an output.
+std::vector<std::string> hiddenSiblings(const fs::path& dir, const std::string& stem) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("." + stem, 0) == 0) names.push_back(name);
+  }
+  return names;
+}
+
+std::string slurpFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 }  // namespace
 
@@ -177,6 +223,128 @@ TEST_CASE("cli: by default an open or self-intersecting mesh is rebuilt, decompo
   const auto overlap = nlohmann::json::parse(std::ifstream(s.dir / "overlap-parts" / "report.json"));
   CHECK(overlap["parts_volume"].get<double>() == doctest::Approx(1.875).epsilon(0.01));
   CHECK(readSeg(s.dir / "overlap-parts" / "faces.seg").size() == 24);
+}
+
+TEST_CASE("cli: --max-memory refuses a mesh whose estimated peak is above it, before any output") {
+  Scratch s;
+  Run r = sealdecCli("shape dumbbell -o " + s.path("d.off"), s.dir);
+  REQUIRE(r.status == 0);
+  const std::uint64_t need = estimatePeakMemory(readMesh(s.dir / "d.off"), DecomposeOptions{});
+  REQUIRE(need > (std::uint64_t{2} << 20));
+
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory 1M", s.dir);
+  CHECK(r.status == 22);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.find("5596 faces") != std::string::npos);
+  CHECK(r.err.find(formatBytes(need)) != std::string::npos);
+  CHECK(r.err.find("memory limit of 1.00 MiB") != std::string::npos);
+  CHECK(r.err.find("--max-memory") != std::string::npos);
+  CHECK_FALSE(fs::exists(s.dir / "parts"));
+  CHECK(hiddenSiblings(s.dir, "parts").empty());
+
+  // The limit is compared byte for byte, and K, M, G are binary.
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory " + std::to_string(need - 1),
+                 s.dir);
+  CHECK(r.status == 22);
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " -q --max-memory " + std::to_string(need),
+                 s.dir);
+  CHECK(r.status == 0);
+  CHECK(fs::exists(s.dir / "parts" / "report.json"));
+  fs::remove_all(s.dir / "parts");
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory " +
+                     std::to_string(need >> 10) + "K",
+                 s.dir);
+  CHECK(r.status == (need % 1024 ? 22 : 0));
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " -q --max-memory " +
+                     std::to_string((need >> 20) + 1) + "MiB",
+                 s.dir);
+  CHECK(r.status == 0);
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " -q --max-memory none", s.dir);
+  CHECK(r.status == 0);
+  for (const char* bad : {"8x", "-1", "M", "1.5", "2..5G"}) {
+    CAPTURE(bad);
+    r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("bad") + " --max-memory " + bad, s.dir);
+    CHECK(r.status == 2);
+  }
+
+  // Without --max-memory the limit is the machine's memory: a TetGen volume bound that
+  // would ask for some 10^13 tets is refused at once rather than tried.
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("huge") + " --max-tet-volume 1e-12", s.dir);
+  CHECK(r.status == 22);
+  CHECK_FALSE(fs::exists(s.dir / "huge"));
+
+  // batch: the mesh fails with its own status in batch.json, the batch exits 1.
+  fs::create_directories(s.dir / "in");
+  fs::copy_file(s.dir / "d.off", s.dir / "in" / "d.off");
+  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("batch") + " -q --max-memory 1M", s.dir);
+  CHECK(r.status == 1);
+  const auto j = nlohmann::json::parse(slurpFile(s.dir / "batch" / "batch.json"));
+  REQUIRE(j["results"].size() == 1);
+  CHECK(j["results"][0]["error"] == "resource_limit");
+  CHECK(j["results"][0]["exit_status"] == 22);
+  CHECK_FALSE(fs::exists(s.dir / "batch" / "d"));
+}
+
+TEST_CASE("cli: the memory estimate lies above a real run's peak, and not far above it") {
+  Scratch s;
+  Run r = sealdecCli("shape table --resolution 96 -o " + s.path("t.off"), s.dir);
+  REQUIRE(r.status == 0);
+  const TriMesh mesh = readMesh(s.dir / "t.off");
+  const auto [status, peak] = sealdecCliMeasured(
+      {"decompose", (s.dir / "t.off").string(), "-o", (s.dir / "parts").string(), "-q", "--max-memory", "none"});
+  REQUIRE(status == 0);
+  REQUIRE(peak > 0);
+  const std::uint64_t estimate = estimatePeakMemory(mesh, DecomposeOptions{});
+  INFO(mesh.numFaces() << " faces: peak " << formatBytes(peak) << ", estimate " << formatBytes(estimate));
+  CHECK(estimate >= peak * 1.15);
+  CHECK(estimate <= peak * 2.5);
+}
+
+TEST_CASE("cli: a full disk ends in one line and exit status 5, with no output, no staging folder, the old output whole") {
+  Scratch s;
+  Run r = sealdecCli("shape dumbbell -o " + s.path("d.off") + " --regions " + s.path("d.seg"), s.dir);
+  REQUIRE(r.status == 0);
+  // A file-size limit of 512 bytes with SIGXFSZ ignored: every write past it fails with
+  // EFBIG, as on a full disk (the error line itself fits under it).
+  const std::string fullDisk = "trap '' XFSZ; ulimit -f 1; ";
+  const std::string decompose = "decompose " + s.path("d.off") + " --seg " + s.path("d.seg") + " -o " + s.path("parts") + " -q";
+  r = sealdecCli(decompose, s.dir, fullDisk);
+  CHECK(r.status == 5);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.find("cannot write " + (s.dir / "parts").string() + "/part-000.obj") != std::string::npos);
+  CHECK(r.err.find("File too large") != std::string::npos);
+  CHECK_FALSE(fs::exists(s.dir / "parts"));
+  CHECK(hiddenSiblings(s.dir, "parts").empty());
+
+  // Over an earlier output: that output stays as it was, file for file.
+  r = sealdecCli(decompose, s.dir);
+  REQUIRE(r.status == 0);
+  std::map<std::string, std::string> before;
+  for (const auto& entry : fs::directory_iterator(s.dir / "parts"))
+    before[entry.path().filename().string()] = slurpFile(entry.path());
+  r = sealdecCli(decompose, s.dir, fullDisk);
+  CHECK(r.status == 5);
+  std::map<std::string, std::string> after;
+  for (const auto& entry : fs::directory_iterator(s.dir / "parts"))
+    after[entry.path().filename().string()] = slurpFile(entry.path());
+  CHECK(after == before);
+  CHECK(hiddenSiblings(s.dir, "parts").empty());
+
+  // The CLI ignores SIGXFSZ itself: a file-size limit alone does not kill it halfway.
+  r = sealdecCli(decompose, s.dir, "ulimit -f 1; ");
+  CHECK(r.status == 5);
+  CHECK(hiddenSiblings(s.dir, "parts").empty());
+
+  // batch: every mesh fails to write and so does batch.json; nothing is left behind.
+  fs::create_directories(s.dir / "in");
+  fs::copy_file(s.dir / "d.off", s.dir / "in" / "d.off");
+  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("batch") + " -q", s.dir, fullDisk);
+  CHECK(r.status == 5);
+  CHECK(r.err.find("batch.json") != std::string::npos);
+  CHECK_FALSE(fs::exists(s.dir / "batch" / "d"));
+  CHECK_FALSE(fs::exists(s.dir / "batch" / "batch.json"));
+  CHECK_FALSE(fs::exists(s.dir / "batch" / "batch.json.tmp"));
+  CHECK(hiddenSiblings(s.dir / "batch", "d").empty());
 }
 
 #endif  // SEALDEC_CLI

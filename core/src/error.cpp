@@ -16,6 +16,7 @@ const char* toString(ErrorCode code) {
     case ErrorCode::TetgenFailed: return "tetgen_failed";
     case ErrorCode::BoundaryMismatch: return "boundary_mismatch";
     case ErrorCode::Cancelled: return "cancelled";
+    case ErrorCode::ResourceLimit: return "resource_limit";
     case ErrorCode::Internal: return "internal";
   }
   return "unknown";

@@ -144,6 +144,13 @@ void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunIn
   } catch (const fs::filesystem_error& e) {
     fs::remove_all(staging, ec);
     throw Error(ErrorCode::WriteFailed, std::string("cannot write the output folder: ") + e.what());
+  } catch (const Error& e) {
+    fs::remove_all(staging, ec);
+    // The staging folder is gone: name the file as it would have been in the output.
+    std::string message = e.what();
+    if (const auto at = message.find(staging.string()); at != std::string::npos)
+      message.replace(at, staging.string().size(), target.string());
+    throw Error(e.code(), message);
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;

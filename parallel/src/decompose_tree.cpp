@@ -1,13 +1,16 @@
 // The recursion of §3.1 as a task tree: both halves of every cut recurse as tasks of one
 // task_group, the two distance fields of a cut run with parallel_invoke, and the parts
 // are extracted with parallel_for. Results go to slots fixed by the tree's shape, never
-// by the order in which tasks finish, so outputs do not depend on scheduling.
+// by the order in which tasks finish, so outputs do not depend on scheduling. An input of
+// several separate solids is decomposed solid by solid (concurrently), as if each were
+// alone (see sealdec/solid_components.h).
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -15,6 +18,8 @@
 #include "sealdec/decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/parallel_decompose.h"
+#include "sealdec/resources.h"
+#include "sealdec/solid_components.h"
 
 namespace sealdec {
 namespace {
@@ -87,12 +92,85 @@ Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, co
   return result;
 }
 
+/// Several separate solids: each decomposed alone (concurrently), the results put
+/// together as one decomposition of the whole input.
+Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions,
+                      const std::vector<std::vector<Index>>& solids, const DecomposeOptions& options) {
+  const std::size_t n = solids.size();
+  std::vector<Decomposition> results(n);
+  // Progress counts the cuts of all solids; every solid is a part before its first cut.
+  std::atomic<Index> cuts{0};
+  DecomposeOptions each = options;
+  if (options.progress)
+    each.progress = [&](const Progress&) {
+      const Index made = ++cuts;
+      options.progress(Progress{made, made + static_cast<Index>(n)});
+    };
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
+    const TriMesh solid = extractFaces(mesh, solids[s]);
+    std::vector<std::int32_t> labels(solids[s].size());
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = regions[solids[s][i]];
+    results[s] = run(solid, labels, each);
+  });
+
+  // Solid faces are in input order, so each part's inputFaces stay ascending once mapped.
+  Decomposition whole;
+  whole.facePart.assign(mesh.numFaces(), kInvalid);
+  std::vector<std::pair<Index, Part>> parts;  // (smallest input face, part)
+  DecomposeStats& st = whole.stats;
+  for (std::size_t s = 0; s < n; ++s) {
+    Decomposition& d = results[s];
+    for (Part& part : d.parts) {
+      for (Index& f : part.inputFaces) f = solids[s][f];
+      const Index first = part.inputFaces.front();
+      parts.emplace_back(first, std::move(part));
+    }
+    whole.cuts.insert(whole.cuts.end(), d.cuts.begin(), d.cuts.end());
+    const DecomposeStats& t = d.stats;
+    st.tetgenTets += t.tetgenTets;
+    st.splitTets += t.splitTets;
+    st.tets += t.tets;
+    st.regions += t.regions;
+    st.mergedRegions += t.mergedRegions;
+    st.repairMoves += t.repairMoves;
+    st.repairRounds = std::max(st.repairRounds, t.repairRounds);
+    st.repairMerges += t.repairMerges;
+    st.smoothIterations = std::max(st.smoothIterations, t.smoothIterations);
+    st.invertedTets += t.invertedTets;
+    // Seconds add up: the time each stage took over all solids.
+    st.seconds.check += t.seconds.check;
+    st.seconds.tetrahedralize += t.seconds.tetrahedralize;
+    st.seconds.decompose += t.seconds.decompose;
+    st.seconds.repair += t.seconds.repair;
+    st.seconds.extract += t.seconds.extract;
+    st.seconds.smooth += t.seconds.smooth;
+  }
+  st.inputFaces = mesh.numFaces();
+  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [first, part] : parts) {
+    for (Index f : part.inputFaces) whole.facePart[f] = static_cast<Index>(whole.parts.size());
+    whole.parts.push_back(std::move(part));
+  }
+  return whole;
+}
+
+Decomposition runSolids(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
+  // A label count that does not match is refused by run(), with its message.
+  if (regions.size() == mesh.faces.size()) {
+    const std::vector<std::vector<Index>> solids = separateSolids(mesh);
+    if (solids.size() > 1) return runEach(mesh, regions, solids, options);
+  }
+  return run(mesh, regions, options);
+}
+
 }  // namespace
 
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
-  if (options.threads == 0) return run(mesh, regions, options);
+  // Before TetGen, which is where a too-large run would start to grow.
+  checkMemoryLimit(mesh, options);
+  if (options.threads == 0) return runSolids(mesh, regions, options);
   tbb::task_arena arena(static_cast<int>(options.threads));
-  return arena.execute([&] { return run(mesh, regions, options); });
+  return arena.execute([&] { return runSolids(mesh, regions, options); });
 }
 
 }  // namespace sealdec

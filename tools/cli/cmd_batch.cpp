@@ -16,12 +16,10 @@
 #include <system_error>
 
 #include "commands.h"
+#include "run_mesh.h"
 #include "sealdec/batch.h"
 #include "sealdec/decomposition_io.h"
-#include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/segment.h"
-#include "sealdec/surface_repair.h"
 
 namespace sealdec::cli {
 namespace {
@@ -89,29 +87,25 @@ void checkDistinctStems(const std::vector<fs::path>& meshes) {
   }
 }
 
-int parseProxies(const std::string& text) {
-  if (text == "auto") return 0;
-  try {
-    std::size_t used = 0;
-    const int k = std::stoi(text, &used);
-    if (used != text.size() || k < 1) throw std::invalid_argument("");
-    return k;
-  } catch (const std::exception&) {
-    throw Error(ErrorCode::InvalidArgument, "--proxies must be a positive count or 'auto'");
-  }
-}
-
 void writeTextAtomically(const fs::path& path, const std::string& text) {
   const fs::path temporary = path.string() + ".tmp";
+  std::error_code ec;
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << text;
-    out.flush();
-    if (!out) throw Error(ErrorCode::WriteFailed, temporary.string() + ": cannot be written");
+    // A full disk often shows only when the buffer is flushed or the file closed.
+    out.close();
+    if (out.fail()) {
+      fs::remove(temporary, ec);
+      throw Error(ErrorCode::WriteFailed, path.string() + ": cannot be written");
+    }
   }
-  std::error_code ec;
   fs::rename(temporary, path, ec);
-  if (ec) throw Error(ErrorCode::WriteFailed, path.string() + ": cannot be written: " + ec.message());
+  if (ec) {
+    std::error_code removeError;
+    fs::remove(temporary, removeError);
+    throw Error(ErrorCode::WriteFailed, path.string() + ": cannot be written: " + ec.message());
+  }
 }
 
 }  // namespace
@@ -120,13 +114,12 @@ void addBatchCommand(CLI::App& app, int& status) {
   auto* cmd = app.add_subcommand("batch", "Decompose many meshes concurrently: one output folder per mesh, a summary "
                                           "table and OUTDIR/batch.json; exits 1 if any mesh failed");
   struct Args {
-    std::string source, out, surfaceBoundary = "free", proxies = "auto", metric = "l21", repair = "auto";
+    std::string source, out;
+    MeshRunArgs run;
     unsigned jobs = 0, threads = 0;
-    DecomposeOptions options;
-    bool noSmooth = false, quiet = false;
+    bool quiet = false;
   };
   auto args = std::make_shared<Args>();
-  DecomposeOptions& o = args->options;
   cmd->add_option("list_or_dir", args->source,
                   "A folder of meshes (.off .obj .ply .stl) or a text file of mesh paths, one a line")
       ->required();
@@ -135,39 +128,10 @@ void addBatchCommand(CLI::App& app, int& status) {
   cmd->add_option("--jobs", args->jobs, "Meshes decomposed at once (0 = all cores)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads shared by all meshes (0 = as many as --jobs, or all cores)")
       ->capture_default_str();
-  cmd->add_option("--proxies", args->proxies, "VSA proxies per mesh: a count or 'auto'")->capture_default_str();
-  cmd->add_option("--repair", args->repair, "As for decompose: never, auto (only when needed) or always")
-      ->check(CLI::IsMember({"never", "auto", "always"}))
-      ->capture_default_str();
-  cmd->add_option("--metric", args->metric, "VSA metric: l21 (normals) or l2 (distances)")
-      ->check(CLI::IsMember({"l21", "l2"}))
-      ->capture_default_str();
-  cmd->add_option("--surface-boundary", args->surfaceBoundary, "Where a cut may meet the surface: free or regions")
-      ->check(CLI::IsMember({"free", "regions"}))
-      ->capture_default_str();
-  cmd->add_option("--lambda", o.cut.lambda, "Weight of the cut-area term (eq. 4)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--concavity", o.cut.concavity, "Concave when alpha is below this, in units of pi, in (0, 2)")
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
-  cmd->add_option("--tet-quality", o.tet.quality, "TetGen radius-edge bound (-q); 0 = none")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--max-tet-volume", o.tet.maxVolume, "TetGen maximum tet volume (-a); 0 = none")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_flag("--no-smooth", args->noSmooth, "Leave the cut surfaces as the tets make them");
+  addMeshRunOptions(*cmd, args->run);
   cmd->add_flag("-q,--quiet", args->quiet, "No summary table on stdout");
   cmd->callback([&status, args] {
-    DecomposeOptions options = args->options;
-    options.smooth.enabled = !args->noSmooth;
-    options.cut.surfaceBoundary = args->surfaceBoundary == "regions" ? SurfaceBoundary::Regions : SurfaceBoundary::Free;
-    if (!(options.cut.concavity > 0 && options.cut.concavity < 2))
-      throw Error(ErrorCode::InvalidArgument, "--concavity must lie strictly between 0 and 2");
-    VsaOptions vsa;
-    vsa.proxies = parseProxies(args->proxies);
-    vsa.metric = args->metric == "l2" ? VsaMetric::L2 : VsaMetric::L21;
+    const MeshRunSettings settings = resolveMeshRun(args->run);
 
     const std::vector<fs::path> meshes = batchInputs(args->source);
     checkDistinctStems(meshes);
@@ -179,11 +143,10 @@ void addBatchCommand(CLI::App& app, int& status) {
                                               (ec ? ": " + ec.message() : std::string()));
     auto outputOf = [&](std::size_t i) { return outDir / meshes[i].stem(); };
 
-    // Per mesh, written only by that mesh's task.
-    std::vector<RunInfo> infos(meshes.size());
-    // Per mesh, written only by its own task: the face map and the surface, when rebuilt.
-    std::vector<std::vector<Index>> inputToRebuilt(meshes.size());
-    std::vector<TriMesh> rebuiltSurfaces(meshes.size());
+    // Per mesh, written only by that mesh's task: the report's account of its input and,
+    // when its surface was rebuilt, the face map. The surface itself moves into the
+    // BatchItem, which store() receives.
+    std::vector<PreparedMesh> prepared(meshes.size());
     BatchStages stages;
     stages.cost = [&](std::size_t i) {
       std::error_code sizeError;
@@ -191,61 +154,23 @@ void addBatchCommand(CLI::App& app, int& status) {
       return sizeError ? 0.0 : static_cast<double>(bytes);
     };
     stages.load = [&](std::size_t i) {
-      RunInfo& info = infos[i];
-      info.input = meshes[i].string();
-      info.options = options;
-      auto start = std::chrono::steady_clock::now();
-      ReadResult read = readMeshWithWarnings(meshes[i]);
-      info.warnings = std::move(read.warnings);
-      info.inputVertices = read.mesh.numVertices();
-      info.inputVolume = signedVolume(read.mesh);
-      info.inputArea = surfaceArea(read.mesh);
-      info.readSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      // As in decompose: a surface TetGen cannot take is rebuilt, and faces.seg still
-      // labels the input's faces (each with the part of its nearest rebuilt face).
-      RepairOptions repairOptions;
-      repairOptions.mode = args->repair == "never"    ? RepairMode::Never
-                           : args->repair == "always" ? RepairMode::Always
-                                                      : RepairMode::Auto;
-      RepairedSurface repaired = repairSurface(read.mesh, repairOptions);
-      info.repair = repaired.method;
-      info.repairFacesTouched = repaired.facesTouched;
-      info.repairVolumeChange = repaired.volumeChange;
-      if (repaired.method == "voxel") {
-        inputToRebuilt[i] = mapFacesToNearest(read.mesh, repaired.mesh);
-        info.warnings.push_back("the surface was rebuilt (" + repaired.inputProblems + ")");
-      } else if (repaired.method == "flipped") {
-        info.warnings.push_back("the mesh was inside out (negative volume): its faces were flipped");
-      }
-      if (repaired.rebuilt) read.mesh = std::move(repaired.mesh);
-      if (!inputToRebuilt[i].empty()) {
-        rebuiltSurfaces[i] = read.mesh;
-        info.decomposedSurface = &rebuiltSurfaces[i];
-      }
-      start = std::chrono::steady_clock::now();
-      VsaResult segmentation = segmentSurface(read.mesh, vsa);
-      info.segmentationSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      info.segmentation = "vsa";
-      info.segmentationSource = "vsa " + args->metric + ", proxies " + args->proxies;
-      info.proxies = segmentation.proxies;
-      return BatchItem{std::move(read.mesh), std::move(segmentation.labels)};
+      prepareMesh(meshes[i], "", settings, prepared[i]);
+      return BatchItem{std::move(prepared[i].surface), std::move(prepared[i].regions)};
     };
-    stages.store = [&](std::size_t i, const BatchItem&, const Decomposition& d) {
-      if (inputToRebuilt[i].empty()) {
-        writeDecomposition(outputOf(i), d, infos[i]);
+    stages.store = [&](std::size_t i, const BatchItem& item, const Decomposition& d) {
+      if (prepared[i].inputToSurface.empty()) {
+        writeMeshOutput(outputOf(i), d, prepared[i], item.mesh);
         return;
       }
       Decomposition labelled = d;
-      labelled.facePart.resize(inputToRebuilt[i].size());
-      for (std::size_t f = 0; f < inputToRebuilt[i].size(); ++f) labelled.facePart[f] = d.facePart[inputToRebuilt[i][f]];
-      labelled.stats.inputFaces = static_cast<Index>(inputToRebuilt[i].size());
-      writeDecomposition(outputOf(i), labelled, infos[i]);
+      labelInputFaces(labelled, prepared[i]);
+      writeMeshOutput(outputOf(i), labelled, prepared[i], item.mesh);
     };
 
     BatchOptions batch;
     batch.jobs = args->jobs;
     batch.threads = args->threads ? args->threads : args->jobs;
-    batch.decompose = options;
+    batch.decompose = settings.decompose;
     std::mutex printing;
     std::size_t done = 0;
     const bool showProgress = !args->quiet && isatty(STDERR_FILENO);
@@ -285,7 +210,7 @@ void addBatchCommand(CLI::App& app, int& status) {
         entry["exit_status"] = r.outOfMemory ? int(kExitOutOfMemory) : exitStatusFor(r.error);
         entry["message"] = r.message;
       }
-      entry["warnings"] = infos[i].warnings;
+      entry["warnings"] = prepared[i].info.warnings;
       list.push_back(std::move(entry));
     }
     const nlohmann::json summary = {{"source", args->source},
@@ -300,7 +225,7 @@ void addBatchCommand(CLI::App& app, int& status) {
     writeTextAtomically(outDir / "batch.json", summary.dump(2) + "\n");
 
     for (std::size_t i = 0; i < results.size(); ++i) {
-      for (const std::string& w : infos[i].warnings) std::cerr << "sealdec: warning: " << w << '\n';
+      for (const std::string& w : prepared[i].info.warnings) std::cerr << "sealdec: warning: " << w << '\n';
       if (!results[i].ok) std::cerr << "sealdec: error: " << meshes[i].string() << ": " << results[i].message << '\n';
     }
     if (!args->quiet) {

@@ -27,6 +27,7 @@ enum ExitStatus : int {
   kExitBoundaryMismatch = 16,
   kExitCancelled = 20,
   kExitOutOfMemory = 21,
+  kExitResourceLimit = 22,   ///< refused up front: the estimated memory is above --max-memory
   kExitInternal = 70,
 };
 int exitStatusFor(ErrorCode code);

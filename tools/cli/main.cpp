@@ -1,6 +1,7 @@
 // The sealdec command-line tool: a thin layer over the library. Every error ends in one
 // line on stderr and a distinct exit status (see commands.h and the README).
 
+#include <csignal>
 #include <iostream>
 #include <new>
 
@@ -22,6 +23,7 @@ int exitStatusFor(ErrorCode code) {
     case ErrorCode::TetgenFailed: return kExitTetgenFailed;
     case ErrorCode::BoundaryMismatch: return kExitBoundaryMismatch;
     case ErrorCode::Cancelled: return kExitCancelled;
+    case ErrorCode::ResourceLimit: return kExitResourceLimit;
     case ErrorCode::Internal: return kExitInternal;
   }
   return kExitInternal;
@@ -31,6 +33,10 @@ int exitStatusFor(ErrorCode code) {
 
 int main(int argc, char** argv) {
   using namespace sealdec::cli;
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which the writers
+  // report and clean up after like a full disk, instead of SIGXFSZ killing the process
+  // with a half-written staging folder left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"sealdec: split a closed triangle mesh into closed parts along its concave features"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "sealdec 0.1.0");
@@ -56,7 +62,10 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   } catch (const sealdec::Error& e) {
-    std::cerr << "sealdec: error: " << e.what() << '\n';
+    std::cerr << "sealdec: error: " << e.what();
+    // The library does not know the option that set its limit.
+    if (e.code() == sealdec::ErrorCode::ResourceLimit) std::cerr << " (see --max-memory)";
+    std::cerr << '\n';
     return exitStatusFor(e.code());
   } catch (const std::bad_alloc&) {
     std::cerr << "sealdec: error: out of memory\n";

@@ -74,6 +74,10 @@ struct DecomposeOptions {
   std::function<void(const Progress&)> progress;
   /// Optional; when it becomes true the call ends with ErrorCode::Cancelled at the next cut.
   const std::atomic<bool>* cancel = nullptr;
+  /// Refuse the input, before any tetrahedralization, with ErrorCode::ResourceLimit when
+  /// the run's estimated peak memory (estimatePeakMemory in sealdec/resources.h) is above
+  /// this many bytes. 0 = no limit. The CLI's default is the machine's memory.
+  std::uint64_t maxMemoryBytes = 0;
 };
 
 /// One closed part of the decomposition.
@@ -107,7 +111,7 @@ struct DecomposeStats {
   Index regions = 0;         ///< connected input regions, after merging small ones
   Index mergedRegions = 0;   ///< regions below CutOptions::minSeedAreaFraction merged into a neighbour
   Index repairMoves = 0;     ///< tets moved to make every part a solid
-  Index repairRounds = 0;    ///< passes of the repair over all parts (1 when nothing was wrong)
+  Index repairRounds = 0;    ///< passes of the repair (1 when nothing was wrong); after the first, each looks only around the tets moved since
   Index repairMerges = 0;    ///< parts merged whole because moves did not make them solids
   Index smoothIterations = 0;
   Index invertedTets = 0;    ///< after smoothing: always 0

@@ -21,6 +21,7 @@ enum class ErrorCode {
   TetgenFailed,       ///< TetGen produced no usable tet mesh
   BoundaryMismatch,   ///< the tet mesh's boundary is not the input surface
   Cancelled,          ///< the caller asked the call to stop
+  ResourceLimit,      ///< the run would need more memory than the caller allows (refused before it starts)
   Internal,           ///< a broken invariant: a bug in sealdec
 };
 

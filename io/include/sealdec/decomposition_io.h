@@ -42,7 +42,8 @@ std::string decompositionReport(const Decomposition& decomposition, const RunInf
 /// the surface decomposed was rebuilt from the input). The files go into a
 /// temporary folder beside DIR first, which replaces DIR only once everything is written,
 /// so a failed run leaves DIR as it was (and no half-written output).
-/// @throw Error WriteFailed naming the path that could not be written.
+/// @throw Error WriteFailed naming the path that could not be written, as it would have
+///        been inside DIR (the temporary folder is gone by then).
 void writeDecomposition(const std::filesystem::path& dir, const Decomposition& decomposition, const RunInfo& info);
 
 }  // namespace sealdec

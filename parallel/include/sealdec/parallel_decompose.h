@@ -17,8 +17,10 @@ namespace sealdec {
 ///         options give the same result whatever the thread count.
 /// Runs in the caller's task arena (honouring tbb::global_control), or in an arena of
 /// `options.threads` threads when that is non-zero. Thread-safe; prints nothing.
-/// @throw Error with a code saying what is wrong with the input or options, or
-///        ErrorCode::Cancelled when `options.cancel` was set.
+/// @throw Error with a code saying what is wrong with the input or options,
+///        ErrorCode::ResourceLimit (before any work) when the estimated peak memory is
+///        above `options.maxMemoryBytes`, or ErrorCode::Cancelled when `options.cancel`
+///        was set.
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions,
                         const DecomposeOptions& options = {});
 

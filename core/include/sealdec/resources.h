@@ -1,0 +1,38 @@
+#pragma once
+/// @file resources.h
+/// @brief The memory a decomposition will need, estimated from the input's size and the
+/// options before anything is tetrahedralized, so that a run too large for the machine is
+/// refused up front instead of being killed halfway.
+///
+/// The model is fitted to measured peak resident memory of whole `sealdec decompose` runs
+/// (read, VSA, decomposition, writing; 4k to 850k faces, see resources.cpp) and scaled to
+/// lie at least 30% above every measurement (31% to 79% above them), so that it is a safe
+/// bound for one run rather than a prediction.
+
+#include <cstdint>
+#include <string>
+
+#include "sealdec/decompose.h"
+
+namespace sealdec {
+
+/// Tets TetGen is expected to make, at most, for a closed surface of `faceCount` faces
+/// enclosing `volume` (|signed volume|, in the input's units cubed; used only with
+/// TetOptions::maxVolume), after tets holding several input faces are split.
+std::uint64_t estimateTetCount(Index faceCount, double volume, const TetOptions& options);
+
+/// An upper bound on the peak resident memory, in bytes, of decomposing a surface of
+/// `faceCount` faces enclosing `volume`, including the program's own fixed footprint.
+/// The thread count is not a parameter: concurrent cuts work on disjoint halves, and runs
+/// with 1 to 4 threads were measured within 6% of each other.
+std::uint64_t estimatePeakMemory(Index faceCount, double volume, const DecomposeOptions& options);
+std::uint64_t estimatePeakMemory(const TriMesh& mesh, const DecomposeOptions& options);
+
+/// Throws Error(ResourceLimit) when options.maxMemoryBytes is non-zero and
+/// estimatePeakMemory(mesh, options) is above it; the message names both.
+void checkMemoryLimit(const TriMesh& mesh, const DecomposeOptions& options);
+
+/// A byte count for people, in binary units: "812 B", "1.5 KiB", "96.3 MiB", "12.0 GiB".
+std::string formatBytes(std::uint64_t bytes);
+
+}  // namespace sealdec
