@@ -34,10 +34,6 @@ void SubMesh::claim(const DecompositionProblem& problem) const {
   for (Index i = 0; i < tets.size(); ++i) std::atomic_ref<Index>(problem.tetLocal[tets[i]]).store(i, std::memory_order_relaxed);
 }
 
-bool SubMesh::contains(const DecompositionProblem& problem, Index t) const {
-  const Index i = std::atomic_ref<Index>(problem.tetLocal[t]).load(std::memory_order_relaxed);
-  return i < tets.size() && tets[i] == t;
-}
 
 namespace {
 
@@ -136,14 +132,26 @@ void buildPieces(const DecompositionProblem& p, SubMesh& sub) {
   }
 }
 
+/// A distance field and the nodes in the order Dijkstra settled them (ascending
+/// distance; unreached nodes are left out).
+struct DistanceField {
+  std::vector<double> distance;
+  std::vector<Index> order;
+};
+
 /// Multi-source Dijkstra over the tets of a sub-mesh, edges weighted by the distance
 /// between tet centroids (the paper's d(u, N)).
-std::vector<double> distanceField(const std::vector<Index>& adjacencyStart, const std::vector<Index>& adjacency,
-                                  const std::vector<double>& adjacencyLength, const std::vector<Index>& sources) {
+DistanceField distanceField(const std::vector<Index>& adjacencyStart, const std::vector<Index>& adjacency,
+                            const std::vector<double>& adjacencyLength, const std::vector<Index>& sources) {
   const std::size_t n = adjacencyStart.size() - 1;
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  DistanceField field;
+  std::vector<double>& dist = field.distance;
+  dist.assign(n, std::numeric_limits<double>::infinity());
+  field.order.reserve(n);
   using Item = std::pair<double, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  std::vector<Item> storage;
+  storage.reserve(n);
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue(std::greater<Item>{}, std::move(storage));
   for (Index s : sources) {
     dist[s] = 0;
     queue.push({0.0, s});
@@ -152,6 +160,7 @@ std::vector<double> distanceField(const std::vector<Index>& adjacencyStart, cons
     const auto [d, u] = queue.top();
     queue.pop();
     if (d > dist[u]) continue;
+    field.order.push_back(u);
     for (Index a = adjacencyStart[u]; a < adjacencyStart[u + 1]; ++a) {
       const Index v = adjacency[a];
       const double nd = d + adjacencyLength[a];
@@ -161,7 +170,7 @@ std::vector<double> distanceField(const std::vector<Index>& adjacencyStart, cons
       }
     }
   }
-  return dist;
+  return field;
 }
 
 /// Merges every region smaller than `minArea` into the neighbour it shares the longest
@@ -242,6 +251,14 @@ std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std
     msg << "the segmentation has " << labels.size() << " labels but the mesh has " << surface.faces.size() << " faces";
     throw Error(ErrorCode::InvalidArgument, msg.str());
   }
+  std::unique_ptr<DecompositionProblem> problem = prepareSolid(surface, options, stats);
+  setRegions(*problem, labels, stats);
+  return problem;
+}
+
+std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
+                                                   DecomposeStats& stats) {
+  checkOptions(options);
   auto start = std::chrono::steady_clock::now();
   checkSurface(surface);
   stats.seconds.check = secondsSince(start);
@@ -282,7 +299,13 @@ std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std
     lengthSum += p.edgeLength[e];
   }
   p.meanEdgeLength = ne ? lengthSum / ne : 0;
+  return problem;
+}
 
+void setRegions(DecompositionProblem& p, std::span<const std::int32_t> labels, DecomposeStats& stats) {
+  const TriMesh& surface = *p.surface;
+  if (labels.size() != surface.faces.size())
+    throw Error(ErrorCode::InvalidArgument, "the segmentation's label count differs from the mesh's face count");
   // Regions: connected sets of faces with one label, numbered by their smallest face.
   const Index nf = surface.numFaces();
   p.faceRegion.assign(nf, kInvalid);
@@ -311,7 +334,6 @@ std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std
   stats.regions = static_cast<Index>(p.regionLabel.size());
   p.regionFaceCount.assign(p.regionLabel.size(), 0);
   for (Index r : p.faceRegion) ++p.regionFaceCount[r];
-  return problem;
 }
 
 SubMesh rootSubMesh(const DecompositionProblem& p) {
@@ -435,13 +457,13 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
     seed[u] = piece == choice.pieceA ? 1 : 2;
     (piece == choice.pieceA ? sources : sinks).push_back(u);
   }
-  std::vector<double> d0, d1;
+  DistanceField field0, field1;
   double meanShared = 1;
   {
     const TetAdjacency adj = tetAdjacency(p, sub);
     meanShared = adj.meanSharedArea;
-    runBoth([&] { d0 = distanceField(adj.start, adj.next, adj.length, sources); },
-            [&] { d1 = distanceField(adj.start, adj.next, adj.length, sinks); });
+    runBoth([&] { field0 = distanceField(adj.start, adj.next, adj.length, sources); },
+            [&] { field1 = distanceField(adj.start, adj.next, adj.length, sinks); });
   }
 
   // Arcs between tets: E1 (shared triangles), E3 (surface tets tied within a region) and,
@@ -487,7 +509,7 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
   graph.terminals.resize(n);
   for (Index u = 0; u < n; ++u) {
     if (seed[u]) continue;
-    const double a = d0[u], b = d1[u];
+    const double a = field0.distance[u], b = field1.distance[u];
     if (std::isinf(a) && std::isinf(b)) graph.terminals[u] = {0.5, 0.5};
     else if (std::isinf(a)) graph.terminals[u] = {0, 1};
     else if (std::isinf(b)) graph.terminals[u] = {1, 0};
@@ -500,8 +522,10 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
     if (seed[u] == 1) graph.terminals[u] = {inf, 0};
     else if (seed[u] == 2) graph.terminals[u] = {0, inf};
   }
-  graph.towardSink = std::move(d1);
-  graph.towardSource = std::move(d0);
+  graph.towardSink = std::move(field1.distance);
+  graph.towardSource = std::move(field0.distance);
+  graph.sinkOrder = std::move(field1.order);
+  graph.sourceOrder = std::move(field0.order);
   return graph;
 }
 
@@ -509,7 +533,8 @@ MaxFlow toMaxFlow(CutGraph graph) {
   MaxFlow flow(graph.nodes);
   flow.addEdges(std::move(graph.arcs));
   for (Index u = 0; u < graph.nodes; ++u) flow.addTerminal(u, graph.terminals[u][0], graph.terminals[u][1]);
-  flow.setHints(std::move(graph.towardSink), std::move(graph.towardSource));
+  flow.setHints(std::move(graph.towardSink), std::move(graph.towardSource), std::move(graph.sinkOrder),
+                std::move(graph.sourceOrder));
   return flow;
 }
 

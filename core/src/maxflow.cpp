@@ -48,15 +48,28 @@ void MaxFlow::buildArcs() {
   pending_.shrink_to_fit();
 }
 
+namespace {
+
+/// The nodes by descending `distance`, from `ascending` (by ascending distance) when it is
+/// given, else by sorting.
+std::vector<Index> farthestFirst(const std::vector<double>& distance, std::vector<Index> ascending) {
+  if (ascending.empty()) {
+    ascending.resize(distance.size());
+    for (Index i = 0; i < ascending.size(); ++i) ascending[i] = i;
+    std::stable_sort(ascending.begin(), ascending.end(), [&](Index a, Index b) { return distance[a] < distance[b]; });
+  }
+  std::reverse(ascending.begin(), ascending.end());
+  return ascending;
+}
+
+}  // namespace
+
 void MaxFlow::prePush() {
-  const Index n = numNodes();
-  std::vector<Index> order(n);
   // Surplus from the source runs down towardSink: nodes are visited from the farthest,
   // so all that reaches a node has arrived when it passes its surplus on. Where surplus
-  // meets a deficit to the sink the two cancel into real flow.
-  for (Index i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return towardSink_[a] > towardSink_[b]; });
-  for (Index u : order) {
+  // meets a deficit to the sink the two cancel into real flow. Any order gives a valid
+  // preflow; this one moves the most.
+  for (Index u : farthestFirst(towardSink_, std::move(sinkOrder_))) {
     if (!std::isfinite(towardSink_[u])) continue;
     for (Index a = first_[u]; a < first_[u + 1] && terminal_[u] > 0; ++a) {
       const Index v = head_[a];
@@ -69,9 +82,7 @@ void MaxFlow::prePush() {
     }
   }
   // Deficits run down towardSource the same way, pulling flow from nodes nearer the source.
-  for (Index i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return towardSource_[a] > towardSource_[b]; });
-  for (Index u : order) {
+  for (Index u : farthestFirst(towardSource_, std::move(sourceOrder_))) {
     if (!std::isfinite(towardSource_[u])) continue;
     for (Index a = first_[u]; a < first_[u + 1] && terminal_[u] < 0; ++a) {
       const Index v = head_[a], back = sister_[a];  // back: v → u
@@ -108,6 +119,7 @@ double MaxFlow::solve() {
   buildArcs();
   if (towardSink_.size() == numNodes() && towardSource_.size() == numNodes()) prePush();
   towardSink_.clear(), towardSource_.clear();
+  sinkOrder_.clear(), sourceOrder_.clear();
   const Index n = numNodes();
   parent_.assign(n, kNone);
   next_.assign(n, kNone);

@@ -4,6 +4,7 @@
 /// (parallel/). They know nothing of threads: where work may run concurrently they take
 /// a RunBoth or ForEach from the caller.
 
+#include <atomic>
 #include <memory>
 #include <optional>
 
@@ -62,8 +63,12 @@ struct SubMesh {
 
   /// Makes tetLocal point into this sub-mesh; call before contains() is used.
   void claim(const DecompositionProblem& problem) const;
-  /// Whether tet t belongs to this sub-mesh (valid after claim()).
-  bool contains(const DecompositionProblem& problem, Index t) const;
+  /// Whether tet t belongs to this sub-mesh (valid after claim()). Inline: it is asked
+  /// for every tet face of every cut.
+  bool contains(const DecompositionProblem& problem, Index t) const {
+    const Index i = std::atomic_ref<Index>(problem.tetLocal[t]).load(std::memory_order_relaxed);
+    return i < tets.size() && tets[i] == t;
+  }
 };
 
 /// The concave boundary a sub-mesh is cut along next.
@@ -77,6 +82,14 @@ struct CutChoice {
 /// @throw Error on an input that is not a closed solid or that TetGen cannot take.
 std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
                                                      const DecomposeOptions& options, DecomposeStats& stats);
+
+/// prepareProblem in two steps, so that the labels may be computed while TetGen runs:
+/// prepareSolid checks the options and the input, tetrahedralizes and measures the
+/// surface (fills the check and tet figures of `stats`); setRegions then builds the
+/// regions of `labels` (one per face) and merges the small ones.
+std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
+                                                   DecomposeStats& stats);
+void setRegions(DecompositionProblem& problem, std::span<const std::int32_t> labels, DecomposeStats& stats);
 
 /// The whole tet mesh as the root sub-mesh.
 SubMesh rootSubMesh(const DecompositionProblem& problem);
@@ -98,6 +111,9 @@ struct CutGraph {
   /// MaxFlow::setHints: the distance fields of the sink seeds (d1) and of the source
   /// seeds (d0).
   std::vector<double> towardSink, towardSource;
+  /// The nodes by ascending towardSink and towardSource (the order the fields' Dijkstra
+  /// settled them; unreached nodes left out), which spares MaxFlow the sorting.
+  std::vector<Index> sinkOrder, sourceOrder;
 };
 /// The graph of the min cut of a sub-mesh between the two seeds of `choice`. Claims the
 /// sub-mesh (SubMesh::claim). The two distance fields run through `runBoth`.

@@ -41,6 +41,15 @@ class MaxFlow {
     towardSink_ = std::move(towardSink);
     towardSource_ = std::move(towardSource);
   }
+  /// The same, with the nodes already in ascending order of each field (e.g. as the
+  /// fields' Dijkstra settled them; nodes at infinite distance may be left out), which
+  /// spares solve() sorting them.
+  void setHints(std::vector<double> towardSink, std::vector<double> towardSource, std::vector<Index> sinkOrder,
+                std::vector<Index> sourceOrder) {
+    setHints(std::move(towardSink), std::move(towardSource));
+    sinkOrder_ = std::move(sinkOrder);
+    sourceOrder_ = std::move(sourceOrder);
+  }
 
   /// Computes the maximum flow; returns its value. Call once.
   double solve();
@@ -68,6 +77,7 @@ class MaxFlow {
   std::vector<FlowEdge> pending_;
   std::vector<double> terminal_;  ///< residual: > 0 from the source, < 0 to the sink
   std::vector<double> towardSink_, towardSource_;
+  std::vector<Index> sinkOrder_, sourceOrder_;  ///< ascending distance; empty = sort in prePush
   double flow_ = 0;
 
   // Arcs in CSR order: node i's arcs are [first_[i], first_[i + 1]).
