@@ -89,6 +89,37 @@ TEST_CASE("decompose: from the bare mesh, VSA and the free rule give one part pe
   }
 }
 
+TEST_CASE("decompose: VSA beside TetGen gives what segmenting first gives") {
+  DecomposeOptions options;
+  options.cut.surfaceBoundary = SurfaceBoundary::Free;
+  for (const char* name : {"ant", "tpipe"}) {
+    const Shape shape = makeShape(name);
+    CAPTURE(name);
+    const VsaResult first = segmentSurface(shape.mesh, {.proxies = 0});
+    const Decomposition expected = decompose(shape.mesh, first.labels, options);
+    for (unsigned threads : {1u, 2u}) {
+      options.threads = threads;
+      VsaResult segmentation;
+      const Decomposition d = decompose(shape.mesh, VsaOptions{.proxies = 0}, options, &segmentation);
+      CHECK((segmentation.labels == first.labels));
+      CHECK(d.stats.seconds.segment > 0);
+      CHECK((d.facePart == expected.facePart));
+      REQUIRE(d.parts.size() == expected.parts.size());
+      for (std::size_t p = 0; p < d.parts.size(); ++p) CHECK((d.parts[p].mesh.points == expected.parts[p].mesh.points));
+      checkSealed(shape.mesh, d);
+    }
+  }
+  // The check's refusal is the error reported, not whatever VSA makes of a broken mesh.
+  TriMesh open = makeShape("box").mesh;
+  open.faces.pop_back();
+  try {
+    decompose(open, VsaOptions{}, options);
+    FAIL("an open mesh was decomposed");
+  } catch (const Error& e) {
+    CHECK((e.code() == ErrorCode::OpenMesh));
+  }
+}
+
 TEST_CASE("decompose: the free rule never splits the two seed regions of a cut") {
   const Shape shape = makeShape("ant");
   const VsaResult regions = segmentSurface(shape.mesh, {.proxies = 0});

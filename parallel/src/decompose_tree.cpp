@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <memory>
 
 #include "sealdec/decompose_steps.h"
@@ -70,10 +71,9 @@ void flatten(TreeNode& node, std::vector<SubMesh>& leaves, std::vector<CutRecord
   flatten(*node.children[1], leaves, cuts);
 }
 
-Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
-  DecomposeStats stats;
-  std::unique_ptr<DecompositionProblem> problem = prepareProblem(mesh, regions, options, stats);
-
+/// The cut tree and the assembly of its leaves, on a prepared problem.
+Decomposition cutAndAssemble(std::unique_ptr<DecompositionProblem> problem, const DecomposeOptions& options,
+                             DecomposeStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   TreeContext context{*problem, options};
   TreeNode root;
@@ -90,6 +90,35 @@ Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, co
   result.cuts = std::move(cuts);
   result.stats = stats;
   return result;
+}
+
+Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
+  DecomposeStats stats;
+  return cutAndAssemble(prepareProblem(mesh, regions, options, stats), options, stats);
+}
+
+/// VSA beside the check and TetGen: the segmentation needs only the surface, TetGen only
+/// the solid, and TetGen runs on one thread. An error of the check is the one reported
+/// (VSA may fail on input the check refuses, with a less telling message).
+Decomposition runWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
+                         VsaResult& segmentation) {
+  DecomposeStats stats;
+  std::unique_ptr<DecompositionProblem> problem;
+  std::exception_ptr vsaError;
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          const auto start = std::chrono::steady_clock::now();
+          segmentation = segmentSurface(mesh, vsa);
+          stats.seconds.segment = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        } catch (...) {
+          vsaError = std::current_exception();
+        }
+      },
+      [&] { problem = prepareSolid(mesh, options, stats); });
+  if (vsaError) std::rethrow_exception(vsaError);
+  setRegions(*problem, segmentation.labels, stats);
+  return cutAndAssemble(std::move(problem), options, stats);
 }
 
 /// Several separate solids: each decomposed alone (concurrently), the results put
@@ -164,6 +193,29 @@ Decomposition runSolids(const TriMesh& mesh, std::span<const std::int32_t> regio
 }
 
 }  // namespace
+
+Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
+                        VsaResult* segmentation) {
+  checkMemoryLimit(mesh, options);
+  VsaResult own;
+  VsaResult& result = segmentation ? *segmentation : own;
+  auto body = [&] {
+    // Several solids are decomposed one by one (runSolids), each with its share of the
+    // labels: segment the whole surface first.
+    if (separateSolids(mesh).size() > 1) {
+      const auto start = std::chrono::steady_clock::now();
+      result = segmentSurface(mesh, vsa);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      Decomposition d = runSolids(mesh, result.labels, options);
+      d.stats.seconds.segment = seconds;
+      return d;
+    }
+    return runWithVsa(mesh, vsa, options, result);
+  };
+  if (options.threads == 0) return body();
+  tbb::task_arena arena(static_cast<int>(options.threads));
+  return arena.execute(body);
+}
 
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
   // Before TetGen, which is where a too-large run would start to grow.

@@ -34,7 +34,7 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     DecomposeOptions options = settings.decompose;
     options.threads = args->threads;
     PreparedMesh prepared;
-    prepareMesh(args->mesh, args->seg, settings, prepared);
+    prepareMesh(args->mesh, args->seg, settings, prepared, /*deferSegmentation=*/true);
     printWarnings(prepared.info.warnings);
 
     // A progress line when a person is watching.
@@ -46,7 +46,7 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
         std::fflush(stderr);
       };
     prepared.info.options = options;
-    Decomposition d = decompose(prepared.surface, prepared.regions, options);
+    Decomposition d = decomposePrepared(prepared, settings, options);
     if (options.progress) std::fprintf(stderr, "\n");
     labelInputFaces(d, prepared);  // faces.seg speaks of the input's faces
     writeMeshOutput(args->out, d, prepared, prepared.surface);

@@ -9,6 +9,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/parallel_decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
 
@@ -98,7 +99,7 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
 }
 
 void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPath, const MeshRunSettings& settings,
-                 PreparedMesh& prepared) {
+                 PreparedMesh& prepared, bool deferSegmentation) {
   RunInfo& info = prepared.info;
   info.options = settings.decompose;
   info.input = meshPath.string();
@@ -149,6 +150,11 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
   info.readSeconds = secondsSince(start);
   prepared.surface = repaired.rebuilt ? std::move(repaired.mesh) : std::move(read.mesh);
 
+  if (segPath.empty() && deferSegmentation) {
+    info.segmentation = "vsa";
+    info.segmentationSource = settings.segmentationSource;
+    return;
+  }
   if (segPath.empty()) {
     start = std::chrono::steady_clock::now();
     VsaResult segmentation = segmentSurface(prepared.surface, settings.vsa);
@@ -163,6 +169,16 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
     std::sort(sorted.begin(), sorted.end());
     info.proxies = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
   }
+}
+
+Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings, const DecomposeOptions& options) {
+  if (!prepared.regions.empty() || prepared.surface.faces.empty()) return decompose(prepared.surface, prepared.regions, options);
+  VsaResult segmentation;
+  Decomposition d = decompose(prepared.surface, settings.vsa, options, &segmentation);
+  prepared.info.segmentationSeconds = d.stats.seconds.segment;
+  prepared.info.proxies = segmentation.proxies;
+  prepared.regions = std::move(segmentation.labels);
+  return d;
 }
 
 void printWarnings(const std::vector<std::string>& warnings) {

@@ -60,8 +60,15 @@ struct PreparedMesh {
 /// from `segPath` (carried over to a rebuilt surface) or, when that is empty, from VSA.
 /// Fills `prepared` (a new one) as it goes, so that after an exception its info still holds what was
 /// learnt before (the reader's warnings).
+/// With `deferSegmentation`, no VSA is run here: `regions` stays empty and
+/// decomposePrepared() segments the surface while TetGen runs.
 void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPath, const MeshRunSettings& settings,
-                 PreparedMesh& prepared);
+                 PreparedMesh& prepared, bool deferSegmentation = false);
+
+/// decompose() on a prepared mesh: along its regions, or, where prepareMesh deferred the
+/// segmentation, from the bare surface with VSA beside TetGen (the report's segmentation
+/// figures are filled in then).
+Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings, const DecomposeOptions& options);
 
 /// Prints each warning as a `sealdec: warning: ...` line on stderr.
 void printWarnings(const std::vector<std::string>& warnings);

@@ -101,6 +101,10 @@ struct CutRecord {
 
 struct StageSeconds {
   double check = 0, tetrahedralize = 0, decompose = 0, repair = 0, extract = 0, smooth = 0;
+  /// VSA, when decompose() segmented the surface itself (the VsaOptions form); it runs
+  /// beside check and tetrahedralize, so it adds to the wall-clock time only where it
+  /// outlasts them or there is a single thread.
+  double segment = 0;
 };
 
 struct DecomposeStats {

@@ -5,6 +5,7 @@
 #include <span>
 
 #include "sealdec/decompose.h"
+#include "sealdec/segment.h"
 
 namespace sealdec {
 
@@ -23,5 +24,13 @@ namespace sealdec {
 ///        was set.
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions,
                         const DecomposeOptions& options = {});
+
+/// The same from the bare mesh: segments the surface with VSA (segmentSurface in
+/// sealdec/segment.h) while the input is checked and tetrahedralized, then cuts along the
+/// VSA regions. The result equals decompose(mesh, segmentSurface(mesh, vsa).labels,
+/// options). `segmentation`, when given, receives the VSA result; the VSA seconds are in
+/// stats.seconds.segment.
+Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options = {},
+                        VsaResult* segmentation = nullptr);
 
 }  // namespace sealdec
