@@ -554,8 +554,7 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
   }
   for (Index u = 0; u < n; ++u) (flow.sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
   for (Index f : sub.faces) (flow.sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
-  buildPieces(p, result.source);
-  buildPieces(p, result.sink);
+  runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
   result.record.regionA = p.regionLabel[sub.pieces[choice.pieceA].region];
   result.record.regionB = p.regionLabel[sub.pieces[choice.pieceB].region];
   result.record.alpha = choice.alpha;
