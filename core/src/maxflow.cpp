@@ -186,8 +186,8 @@ double MaxFlow::solve() {
     current = i;
     augment(found);
     while (!orphans_.empty()) {
-      const Index o = orphans_.back();
-      orphans_.pop_back();
+      const Index o = orphans_.front();
+      orphans_.pop_front();
       adopt(o);
     }
   }
@@ -221,24 +221,24 @@ void MaxFlow::augment(Index middle) {
     const Index a = parent_[i];
     if (a == kTerminal) {
       terminal_[i] -= bottleneck;
-      if (terminal_[i] <= 0) parent_[i] = kOrphan, orphans_.push_back(i);
+      if (terminal_[i] <= 0) parent_[i] = kOrphan, orphans_.push_front(i);
       break;
     }
     residual_[a] += bottleneck;
     residual_[sister_[a]] -= bottleneck;
-    if (residual_[sister_[a]] <= 0) parent_[i] = kOrphan, orphans_.push_back(i);
+    if (residual_[sister_[a]] <= 0) parent_[i] = kOrphan, orphans_.push_front(i);
     i = head_[a];
   }
   for (Index i = head_[middle];;) {
     const Index a = parent_[i];
     if (a == kTerminal) {
       terminal_[i] += bottleneck;
-      if (terminal_[i] >= 0) parent_[i] = kOrphan, orphans_.push_back(i);
+      if (terminal_[i] >= 0) parent_[i] = kOrphan, orphans_.push_front(i);
       break;
     }
     residual_[sister_[a]] += bottleneck;
     residual_[a] -= bottleneck;
-    if (residual_[a] <= 0) parent_[i] = kOrphan, orphans_.push_back(i);
+    if (residual_[a] <= 0) parent_[i] = kOrphan, orphans_.push_front(i);
     i = head_[a];
   }
   flow_ += bottleneck;

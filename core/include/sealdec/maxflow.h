@@ -5,6 +5,7 @@
 /// arrays: 32-bit node and arc indices, arcs in CSR order, no per-node heap objects.
 
 #include <cstddef>
+#include <deque>
 #include <vector>
 
 #include "sealdec/mesh.h"
@@ -89,7 +90,7 @@ class MaxFlow {
   std::vector<Index> timestamp_, distance_;
   std::vector<bool> sinkTree_;
   Index queueFirst_ = kNone, queueLast_ = kNone;
-  std::vector<Index> orphans_;
+  std::deque<Index> orphans_;  ///< augment adds at the front, adoption at the back
   Index time_ = 0;
 };
 
