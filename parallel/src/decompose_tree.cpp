@@ -200,13 +200,14 @@ Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const Decomp
   VsaResult own;
   VsaResult& result = segmentation ? *segmentation : own;
   auto body = [&] {
-    // Several solids are decomposed one by one (runSolids), each with its share of the
+    // Several solids are decomposed one by one (runEach), each with its share of the
     // labels: segment the whole surface first.
-    if (separateSolids(mesh).size() > 1) {
+    const std::vector<std::vector<Index>> solids = separateSolids(mesh);
+    if (solids.size() > 1) {
       const auto start = std::chrono::steady_clock::now();
       result = segmentSurface(mesh, vsa);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      Decomposition d = runSolids(mesh, result.labels, options);
+      Decomposition d = runEach(mesh, result.labels, solids, options);
       d.stats.seconds.segment = seconds;
       return d;
     }
