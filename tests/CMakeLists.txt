@@ -13,6 +13,10 @@ if(TARGET sealdec)
   target_compile_definitions(sealdec_tests PRIVATE SEALDEC_CLI="$<TARGET_FILE:sealdec>")
 endif()
 sealdec_warnings(sealdec_tests)
+# Tests that measure the release build's memory (sanitizers multiply it) skip on this.
+if(SEALDEC_SANITIZE)
+  target_compile_definitions(sealdec_tests PRIVATE SEALDEC_SANITIZED=1)
+endif()
 doctest_discover_tests(sealdec_tests)
 
 # The installed CMake package: install this build into a temporary prefix, then configure,

@@ -285,7 +285,15 @@ TEST_CASE("cli: --max-memory refuses a mesh whose estimated peak is above it, be
   CHECK_FALSE(fs::exists(s.dir / "batch" / "d"));
 }
 
-TEST_CASE("cli: the memory estimate lies above a real run's peak, and not far above it") {
+#ifdef SEALDEC_SANITIZED
+// ASan's shadow memory and quarantine make a run's peak 2-3x the release build's, which is
+// what the estimate models.
+constexpr bool kSanitizedBuild = true;
+#else
+constexpr bool kSanitizedBuild = false;
+#endif
+
+TEST_CASE("cli: the memory estimate lies above a real run's peak, and not far above it" * doctest::skip(kSanitizedBuild)) {
   Scratch s;
   Run r = sealdecCli("shape table --resolution 96 -o " + s.path("t.off"), s.dir);
   REQUIRE(r.status == 0);
