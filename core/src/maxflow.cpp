@@ -8,7 +8,7 @@
 
 namespace sealdec {
 
-MaxFlow::MaxFlow(Index nodes) : terminal_(nodes, 0.0) {}
+MaxFlow::MaxFlow(Index nodes) : nodes_(std::size_t{nodes} + 1) {}
 
 void MaxFlow::addEdge(Index u, Index v, double forward, double backward) {
   if (u == v) return;
@@ -26,23 +26,21 @@ void MaxFlow::addTerminal(Index u, double fromSource, double toSink) {
   // Flow through source→u→sink saturates the smaller of the two at once.
   const double both = std::min(fromSource, toSink);
   flow_ += both;
-  terminal_[u] += fromSource - toSink;
+  nodes_[u].terminal += fromSource - toSink;
 }
 
 void MaxFlow::buildArcs() {
   const Index n = numNodes();
-  first_.assign(std::size_t{n} + 1, 0);
-  for (const FlowEdge& e : pending_) ++first_[e.u + 1], ++first_[e.v + 1];
-  for (Index i = 0; i < n; ++i) first_[i + 1] += first_[i];
-  const std::size_t arcs = first_[n];
-  head_.resize(arcs);
-  sister_.resize(arcs);
-  residual_.resize(arcs);
-  std::vector<Index> cursor(first_.begin(), first_.end() - 1);
+  // Counts first (in firstArc of the node after), then prefix sums: CSR offsets.
+  for (const FlowEdge& e : pending_) ++nodes_[e.u + 1].firstArc, ++nodes_[e.v + 1].firstArc;
+  for (Index i = 0; i < n; ++i) nodes_[i + 1].firstArc += nodes_[i].firstArc;
+  arcs_.resize(nodes_[n].firstArc);
+  std::vector<Index> cursor(n);
+  for (Index i = 0; i < n; ++i) cursor[i] = nodes_[i].firstArc;
   for (const FlowEdge& e : pending_) {
     const Index a = cursor[e.u]++, b = cursor[e.v]++;
-    head_[a] = e.v, residual_[a] = e.forward, sister_[a] = b;
-    head_[b] = e.u, residual_[b] = e.backward, sister_[b] = a;
+    arcs_[a] = {e.v, b, e.forward};
+    arcs_[b] = {e.u, a, e.backward};
   }
   pending_.clear();
   pending_.shrink_to_fit();
@@ -71,47 +69,53 @@ void MaxFlow::prePush() {
   // preflow; this one moves the most.
   for (Index u : farthestFirst(towardSink_, std::move(sinkOrder_))) {
     if (!std::isfinite(towardSink_[u])) continue;
-    for (Index a = first_[u]; a < first_[u + 1] && terminal_[u] > 0; ++a) {
-      const Index v = head_[a];
-      if (!(towardSink_[v] < towardSink_[u]) || residual_[a] <= 0) continue;
-      const double x = std::min(terminal_[u], residual_[a]);
-      residual_[a] -= x, residual_[sister_[a]] += x;
-      terminal_[u] -= x;
-      flow_ += std::min(x, std::max(0.0, -terminal_[v]));
-      terminal_[v] += x;
+    double& excess = nodes_[u].terminal;
+    for (Index a = arcsBegin(u); a < arcsEnd(u) && excess > 0; ++a) {
+      Arc& arc = arcs_[a];
+      const Index v = arc.head;
+      if (!(towardSink_[v] < towardSink_[u]) || arc.residual <= 0) continue;
+      const double x = std::min(excess, arc.residual);
+      arc.residual -= x, arcs_[arc.sister].residual += x;
+      excess -= x;
+      flow_ += std::min(x, std::max(0.0, -nodes_[v].terminal));
+      nodes_[v].terminal += x;
     }
   }
   // Deficits run down towardSource the same way, pulling flow from nodes nearer the source.
   for (Index u : farthestFirst(towardSource_, std::move(sourceOrder_))) {
     if (!std::isfinite(towardSource_[u])) continue;
-    for (Index a = first_[u]; a < first_[u + 1] && terminal_[u] < 0; ++a) {
-      const Index v = head_[a], back = sister_[a];  // back: v → u
-      if (!(towardSource_[v] < towardSource_[u]) || residual_[back] <= 0) continue;
-      const double x = std::min(-terminal_[u], residual_[back]);
-      residual_[back] -= x, residual_[a] += x;
-      terminal_[u] += x;
-      flow_ += std::min(x, std::max(0.0, terminal_[v]));
-      terminal_[v] -= x;
+    double& excess = nodes_[u].terminal;
+    for (Index a = arcsBegin(u); a < arcsEnd(u) && excess < 0; ++a) {
+      Arc& arc = arcs_[a];
+      Arc& back = arcs_[arc.sister];  // v → u
+      const Index v = arc.head;
+      if (!(towardSource_[v] < towardSource_[u]) || back.residual <= 0) continue;
+      const double x = std::min(-excess, back.residual);
+      back.residual -= x, arc.residual += x;
+      excess += x;
+      flow_ += std::min(x, std::max(0.0, nodes_[v].terminal));
+      nodes_[v].terminal -= x;
     }
   }
 }
 
 void MaxFlow::setActive(Index i) {
-  if (next_[i] != kNone) return;
-  if (queueLast_ != kNone) next_[queueLast_] = i;
+  if (nodes_[i].next != kNone) return;
+  if (queueLast_ != kNone) nodes_[queueLast_].next = i;
   else queueFirst_ = i;
   queueLast_ = i;
-  next_[i] = i;
+  nodes_[i].next = i;
 }
 
 Index MaxFlow::nextActive() {
   for (;;) {
     const Index i = queueFirst_;
     if (i == kNone) return kNone;
-    if (next_[i] == i) queueFirst_ = queueLast_ = kNone;
-    else queueFirst_ = next_[i];
-    next_[i] = kNone;
-    if (parent_[i] != kNone) return i;
+    Node& node = nodes_[i];
+    if (node.next == i) queueFirst_ = queueLast_ = kNone;
+    else queueFirst_ = node.next;
+    node.next = kNone;
+    if (node.parent != kNone) return i;
   }
 }
 
@@ -121,16 +125,12 @@ double MaxFlow::solve() {
   towardSink_.clear(), towardSource_.clear();
   sinkOrder_.clear(), sourceOrder_.clear();
   const Index n = numNodes();
-  parent_.assign(n, kNone);
-  next_.assign(n, kNone);
-  timestamp_.assign(n, 0);
-  distance_.assign(n, 0);
-  sinkTree_.assign(n, false);
   for (Index i = 0; i < n; ++i) {
-    if (terminal_[i] == 0) continue;
-    sinkTree_[i] = terminal_[i] < 0;
-    parent_[i] = kTerminal;
-    distance_[i] = 1;
+    Node& node = nodes_[i];
+    if (node.terminal == 0) continue;
+    node.sink = node.terminal < 0;
+    node.parent = kTerminal;
+    node.distance = 1;
     setActive(i);
   }
 
@@ -138,42 +138,30 @@ double MaxFlow::solve() {
   for (;;) {
     Index i = current;
     if (i != kNone) {
-      next_[i] = kNone;
-      if (parent_[i] == kNone) i = kNone;
+      nodes_[i].next = kNone;
+      if (nodes_[i].parent == kNone) i = kNone;
     }
     if (i == kNone && (i = nextActive()) == kNone) break;
 
     // Grow the tree of i by one layer; stop at the first arc into the other tree.
     Index found = kNone;
-    if (!sinkTree_[i]) {
-      for (Index a = first_[i]; a < first_[i + 1]; ++a) {
-        if (residual_[a] <= 0) continue;
-        const Index j = head_[a];
-        if (parent_[j] == kNone) {
-          sinkTree_[j] = false, parent_[j] = sister_[a];
-          timestamp_[j] = timestamp_[i], distance_[j] = distance_[i] + 1;
-          setActive(j);
-        } else if (sinkTree_[j]) {
-          found = a;
-          break;
-        } else if (timestamp_[j] <= timestamp_[i] && distance_[j] > distance_[i]) {
-          parent_[j] = sister_[a], timestamp_[j] = timestamp_[i], distance_[j] = distance_[i] + 1;
-        }
-      }
-    } else {
-      for (Index a = first_[i]; a < first_[i + 1]; ++a) {
-        if (residual_[sister_[a]] <= 0) continue;
-        const Index j = head_[a];
-        if (parent_[j] == kNone) {
-          sinkTree_[j] = true, parent_[j] = sister_[a];
-          timestamp_[j] = timestamp_[i], distance_[j] = distance_[i] + 1;
-          setActive(j);
-        } else if (!sinkTree_[j]) {
-          found = sister_[a];
-          break;
-        } else if (timestamp_[j] <= timestamp_[i] && distance_[j] > distance_[i]) {
-          parent_[j] = sister_[a], timestamp_[j] = timestamp_[i], distance_[j] = distance_[i] + 1;
-        }
+    const Node& from = nodes_[i];
+    const bool sinkTree = from.sink;
+    for (Index a = arcsBegin(i); a < arcsEnd(i); ++a) {
+      const Arc& arc = arcs_[a];
+      // Source tree: flow goes i → j; sink tree: j → i, on the sister arc.
+      if ((sinkTree ? arcs_[arc.sister].residual : arc.residual) <= 0) continue;
+      const Index j = arc.head;
+      Node& to = nodes_[j];
+      if (to.parent == kNone) {
+        to.sink = sinkTree, to.parent = arc.sister;
+        to.timestamp = from.timestamp, to.distance = from.distance + 1;
+        setActive(j);
+      } else if (to.sink != sinkTree) {
+        found = sinkTree ? arc.sister : a;
+        break;
+      } else if (to.timestamp <= from.timestamp && to.distance > from.distance) {
+        to.parent = arc.sister, to.timestamp = from.timestamp, to.distance = from.distance + 1;
       }
     }
 
@@ -182,7 +170,7 @@ double MaxFlow::solve() {
       current = kNone;
       continue;
     }
-    next_[i] = i;  // keep i active: it may have more arcs into the other tree
+    nodes_[i].next = i;  // keep i active: it may have more arcs into the other tree
     current = i;
     augment(found);
     while (!orphans_.empty()) {
@@ -195,51 +183,56 @@ double MaxFlow::solve() {
 }
 
 void MaxFlow::augment(Index middle) {
-  double bottleneck = residual_[middle];
+  double bottleneck = arcs_[middle].residual;
   for (Index i = tail(middle);;) {
-    const Index a = parent_[i];
+    const Index a = nodes_[i].parent;
     if (a == kTerminal) {
-      bottleneck = std::min(bottleneck, terminal_[i]);
+      bottleneck = std::min(bottleneck, nodes_[i].terminal);
       break;
     }
-    bottleneck = std::min(bottleneck, residual_[sister_[a]]);
-    i = head_[a];
+    bottleneck = std::min(bottleneck, arcs_[arcs_[a].sister].residual);
+    i = arcs_[a].head;
   }
-  for (Index i = head_[middle];;) {
-    const Index a = parent_[i];
+  for (Index i = arcs_[middle].head;;) {
+    const Index a = nodes_[i].parent;
     if (a == kTerminal) {
-      bottleneck = std::min(bottleneck, -terminal_[i]);
+      bottleneck = std::min(bottleneck, -nodes_[i].terminal);
       break;
     }
-    bottleneck = std::min(bottleneck, residual_[a]);
-    i = head_[a];
+    bottleneck = std::min(bottleneck, arcs_[a].residual);
+    i = arcs_[a].head;
   }
 
-  residual_[sister_[middle]] += bottleneck;
-  residual_[middle] -= bottleneck;
+  arcs_[arcs_[middle].sister].residual += bottleneck;
+  arcs_[middle].residual -= bottleneck;
   for (Index i = tail(middle);;) {
-    const Index a = parent_[i];
+    Node& node = nodes_[i];
+    const Index a = node.parent;
     if (a == kTerminal) {
-      terminal_[i] -= bottleneck;
-      if (terminal_[i] <= 0) parent_[i] = kOrphan, orphans_.push_front(i);
+      node.terminal -= bottleneck;
+      if (node.terminal <= 0) node.parent = kOrphan, orphans_.push_front(i);
       break;
     }
-    residual_[a] += bottleneck;
-    residual_[sister_[a]] -= bottleneck;
-    if (residual_[sister_[a]] <= 0) parent_[i] = kOrphan, orphans_.push_front(i);
-    i = head_[a];
+    Arc& up = arcs_[a];  // i → parent; flow runs parent → i on its sister
+    Arc& down = arcs_[up.sister];
+    up.residual += bottleneck;
+    down.residual -= bottleneck;
+    if (down.residual <= 0) node.parent = kOrphan, orphans_.push_front(i);
+    i = up.head;
   }
-  for (Index i = head_[middle];;) {
-    const Index a = parent_[i];
+  for (Index i = arcs_[middle].head;;) {
+    Node& node = nodes_[i];
+    const Index a = node.parent;
     if (a == kTerminal) {
-      terminal_[i] += bottleneck;
-      if (terminal_[i] >= 0) parent_[i] = kOrphan, orphans_.push_front(i);
+      node.terminal += bottleneck;
+      if (node.terminal >= 0) node.parent = kOrphan, orphans_.push_front(i);
       break;
     }
-    residual_[sister_[a]] += bottleneck;
-    residual_[a] -= bottleneck;
-    if (residual_[a] <= 0) parent_[i] = kOrphan, orphans_.push_front(i);
-    i = head_[a];
+    Arc& up = arcs_[a];  // i → parent, the way flow runs in the sink tree
+    arcs_[up.sister].residual += bottleneck;
+    up.residual -= bottleneck;
+    if (up.residual <= 0) node.parent = kOrphan, orphans_.push_front(i);
+    i = up.head;
   }
   flow_ += bottleneck;
 }
@@ -250,49 +243,52 @@ void MaxFlow::augment(Index middle) {
 // the arc parent → orphan must have residual capacity; in the sink tree, orphan → parent.
 void MaxFlow::adopt(Index i) {
   constexpr Index kInfinite = std::numeric_limits<Index>::max();
-  const bool sink = sinkTree_[i];
-  auto open = [&](Index a) { return (sink ? residual_[a] : residual_[sister_[a]]) > 0; };
-  auto inTree = [&](Index j) { return sinkTree_[j] == sink && parent_[j] != kNone; };
+  const bool sink = nodes_[i].sink;
+  auto open = [&](Index a) { return (sink ? arcs_[a].residual : arcs_[arcs_[a].sister].residual) > 0; };
+  auto inTree = [&](const Node& j) { return j.sink == sink && j.parent != kNone; };
   Index best = kNone, bestDistance = kInfinite;
-  for (Index a = first_[i]; a < first_[i + 1]; ++a) {
+  for (Index a = arcsBegin(i); a < arcsEnd(i); ++a) {
     if (!open(a)) continue;
-    Index j = head_[a];
-    if (!inTree(j)) continue;
+    Index j = arcs_[a].head;
+    if (!inTree(nodes_[j])) continue;
     Index d = 0;
     for (;;) {
-      if (timestamp_[j] == time_) {
-        d += distance_[j];
+      Node& node = nodes_[j];
+      if (node.timestamp == time_) {
+        d += node.distance;
         break;
       }
-      const Index up = parent_[j];
+      const Index up = node.parent;
       ++d;
       if (up == kTerminal) {
-        timestamp_[j] = time_, distance_[j] = 1;
+        node.timestamp = time_, node.distance = 1;
         break;
       }
       if (up == kOrphan) {
         d = kInfinite;
         break;
       }
-      j = head_[up];
+      j = arcs_[up].head;
     }
     if (d == kInfinite) continue;
     if (d < bestDistance) best = a, bestDistance = d;
-    for (j = head_[a]; timestamp_[j] != time_; j = head_[parent_[j]])
-      timestamp_[j] = time_, distance_[j] = d--;
+    for (j = arcs_[a].head; nodes_[j].timestamp != time_; j = arcs_[nodes_[j].parent].head)
+      nodes_[j].timestamp = time_, nodes_[j].distance = d--;
   }
+  Node& orphan = nodes_[i];
   if (best != kNone) {
-    parent_[i] = best, timestamp_[i] = time_, distance_[i] = bestDistance + 1;
+    orphan.parent = best, orphan.timestamp = time_, orphan.distance = bestDistance + 1;
     return;
   }
-  for (Index a = first_[i]; a < first_[i + 1]; ++a) {
-    const Index j = head_[a];
-    if (!inTree(j)) continue;
+  for (Index a = arcsBegin(i); a < arcsEnd(i); ++a) {
+    const Index j = arcs_[a].head;
+    Node& child = nodes_[j];
+    if (!inTree(child)) continue;
     if (open(a)) setActive(j);
-    const Index up = parent_[j];
-    if (up != kTerminal && up != kOrphan && head_[up] == i) parent_[j] = kOrphan, orphans_.push_back(j);
+    const Index up = child.parent;
+    if (up != kTerminal && up != kOrphan && arcs_[up].head == i) child.parent = kOrphan, orphans_.push_back(j);
   }
-  parent_[i] = kNone;
+  orphan.parent = kNone;
 }
 
 }  // namespace sealdec

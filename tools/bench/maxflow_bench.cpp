@@ -8,7 +8,10 @@
 // is the median of --runs; building a solver's graph is not timed (ours builds its CSR
 // arrays inside solve(), so that part counts against ours). Markdown on stdout.
 //
-//   sealdec_maxflow_bench [MESH [REGIONS.seg]]... [--psb DIR] [--runs N] [--per-cut]
+//   sealdec_maxflow_bench [MESH [REGIONS.seg]]... [--psb DIR] [--runs N] [--per-cut] [--ours-only]
+//
+// --ours-only times only ours with the hints (to compare two builds of it on large inputs,
+// where Boost's solve and its graph's construction take long); the other columns are 0.
 
 #include <CLI/CLI.hpp>
 #include <boost/graph/adjacency_list.hpp>
@@ -122,9 +125,9 @@ bool agree(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({std:
 /// the machine's load hits all three alike), and adds the medians to `totals`.
 /// `pipelineCost` is the flow value cutSubMesh reported for the same cut.
 void measure(const std::string& name, std::size_t cut, const CutGraph& graph, double pipelineCost, int runs,
-             Totals& totals) {
+             bool oursOnly, Totals& totals) {
   auto start = Clock::now();
-  BoostGraph boostGraph = toBoost(graph);
+  BoostGraph boostGraph = oursOnly ? BoostGraph() : toBoost(graph);
   totals.boostBuild += secondsSince(start);
   std::vector<double> hints, noHints, boostTimes;
   double valueHints = 0, valueNoHints = 0, valueBoost = 0;
@@ -132,6 +135,11 @@ void measure(const std::string& name, std::size_t cut, const CutGraph& graph, do
     double s = 0;
     valueHints = solveOurs(graph, true, s);
     hints.push_back(s);
+    if (oursOnly) {
+      valueNoHints = valueBoost = valueHints;
+      noHints.push_back(0), boostTimes.push_back(0);
+      continue;
+    }
     valueNoHints = solveOurs(graph, false, s);
     noHints.push_back(s);
     start = Clock::now();
@@ -177,7 +185,8 @@ std::vector<std::int32_t> regionsOf(const TriMesh& mesh, const std::string& seg)
 }
 
 /// Replays the decomposition of one mesh, one cut at a time, measuring every cut.
-Totals benchMesh(const std::string& name, const TriMesh& mesh, const std::vector<std::int32_t>& regions, int runs) {
+Totals benchMesh(const std::string& name, const TriMesh& mesh, const std::vector<std::int32_t>& regions, int runs,
+                 bool oursOnly) {
   DecomposeOptions options;
   options.cut.surfaceBoundary = SurfaceBoundary::Free;
   DecomposeStats stats;
@@ -194,7 +203,7 @@ Totals benchMesh(const std::string& name, const TriMesh& mesh, const std::vector
     if (!choice) continue;
     const CutGraph graph = buildCutGraph(*problem, sub, *choice, runBothInOrder);
     CutResult result = cutSubMesh(*problem, sub, *choice, runBothInOrder);
-    measure(name, totals.cuts, graph, result.record.cost, runs, totals);
+    measure(name, totals.cuts, graph, result.record.cost, runs, oursOnly, totals);
     pending.push_back(std::move(result.sink));
     pending.push_back(std::move(result.source));
   }
@@ -210,7 +219,7 @@ int main(int argc, char** argv) {
   std::string psb = (fs::path(__FILE__).parent_path() / "../../../shared/psb").lexically_normal().string();
   std::vector<std::string> inputs;
   int runs = 5;
-  bool perCut = false;
+  bool perCut = false, oursOnly = false;
   app.add_option("inputs", inputs,
                  "Meshes, each optionally followed by its regions (.seg); default: the paper's eight from --psb");
   app.add_option("--psb", psb, "Folder with off/ (for the default inputs)")->capture_default_str();
@@ -218,6 +227,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--per-cut", perCut, "Also a table of every cut, after the summary");
+  app.add_flag("--ours-only", oursOnly, "Time only ours with the hints (no Boost, no run without hints)");
   CLI11_PARSE(app, argc, argv);
 
   struct Input {
@@ -241,7 +251,7 @@ int main(int argc, char** argv) {
     const std::string name = fs::path(in.mesh).stem().string();
     try {
       const TriMesh mesh = readMesh(in.mesh);
-      const Totals t = benchMesh(name, mesh, regionsOf(mesh, in.seg), runs);
+      const Totals t = benchMesh(name, mesh, regionsOf(mesh, in.seg), runs, oursOnly);
       std::printf("| %s | %zu | %zu, %zu | %zu | %.4f | %.4f | %.4f | %.2f | %.2f | %.3f |\n", name.c_str(), t.cuts,
                   t.nodes, t.maxNodes, t.arcs, t.hints, t.noHints, t.boost, t.boost / t.hints, t.boost / t.noHints,
                   t.boostBuild);

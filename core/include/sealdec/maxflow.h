@@ -57,15 +57,32 @@ class MaxFlow {
   /// After solve(): whether u lies on the source side of a minimum cut. Nodes reachable
   /// from the source in the residual graph are on the source side, all others on the sink
   /// side.
-  bool sourceSide(Index u) const { return parent_[u] != kNone && !sinkTree_[u]; }
+  bool sourceSide(Index u) const { return nodes_[u].parent != kNone && !nodes_[u].sink; }
 
-  Index numNodes() const { return static_cast<Index>(terminal_.size()); }
-  std::size_t numArcs() const { return head_.size(); }
+  Index numNodes() const { return static_cast<Index>(nodes_.size() - 1); }
+  std::size_t numArcs() const { return arcs_.size(); }
 
  private:
   static constexpr Index kNone = kInvalid;           // not in a tree
   static constexpr Index kTerminal = kInvalid - 1;   // parent is the terminal
   static constexpr Index kOrphan = kInvalid - 2;     // lost its parent, being adopted
+
+  // Arrays of structs, not of fields: the search touches a node's or an arc's fields
+  // together, and on graphs of millions of nodes each separate array costs its own cache
+  // miss per visit.
+  struct Arc {
+    Index head;       ///< the node the arc points to
+    Index sister;     ///< the reverse arc
+    double residual;  ///< residual capacity
+  };
+  struct Node {
+    double terminal = 0;    ///< residual t-link: > 0 from the source, < 0 to the sink
+    Index firstArc = 0;     ///< the node's arcs are [firstArc, next node's firstArc)
+    Index parent = kNone;   ///< arc to the parent, or kNone / kTerminal / kOrphan
+    Index next = kNone;     ///< active queue link (self at the tail), kNone if inactive
+    Index timestamp = 0, distance = 0;
+    bool sink = false;      ///< in the sink's tree (when parent != kNone)
+  };
 
   void buildArcs();
   void prePush();
@@ -73,22 +90,17 @@ class MaxFlow {
   Index nextActive();
   void augment(Index middleArc);
   void adopt(Index i);
-  Index tail(Index arc) const { return head_[sister_[arc]]; }
+  Index tail(Index arc) const { return arcs_[arcs_[arc].sister].head; }
+  Index arcsBegin(Index i) const { return nodes_[i].firstArc; }
+  Index arcsEnd(Index i) const { return nodes_[i + 1].firstArc; }
 
   std::vector<FlowEdge> pending_;
-  std::vector<double> terminal_;  ///< residual: > 0 from the source, < 0 to the sink
   std::vector<double> towardSink_, towardSource_;
   std::vector<Index> sinkOrder_, sourceOrder_;  ///< ascending distance; empty = sort in prePush
   double flow_ = 0;
 
-  // Arcs in CSR order: node i's arcs are [first_[i], first_[i + 1]).
-  std::vector<Index> first_, head_, sister_;
-  std::vector<double> residual_;
-
-  std::vector<Index> parent_;     ///< arc to the parent, or kNone / kTerminal / kOrphan
-  std::vector<Index> next_;       ///< active queue link (self at the tail), kNone if inactive
-  std::vector<Index> timestamp_, distance_;
-  std::vector<bool> sinkTree_;
+  std::vector<Node> nodes_;  ///< one more than the graph's nodes: its firstArc ends the last
+  std::vector<Arc> arcs_;    ///< in CSR order
   Index queueFirst_ = kNone, queueLast_ = kNone;
   std::deque<Index> orphans_;  ///< augment adds at the front, adoption at the back
   Index time_ = 0;
