@@ -210,10 +210,11 @@ TEST_CASE("cli: by default an open or self-intersecting mesh is rebuilt, decompo
   Run r = sealdecCli("decompose " + s.path("open.off") + " -o " + s.path("open-parts"), s.dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
-  CHECK(r.err.find("rebuilt") != std::string::npos);
+  // One hole and nothing else wrong: closed locally, the eleven faces kept.
+  CHECK(r.err.find("repaired locally") != std::string::npos);
   CHECK(readSeg(s.dir / "open-parts" / "faces.seg").size() == 11);
   const auto report = nlohmann::json::parse(std::ifstream(s.dir / "open-parts" / "report.json"));
-  CHECK(report["repair"]["method"] == "voxel");
+  CHECK(report["repair"]["method"] == "local");
 
   // Two overlapping cubes: the parts fill their union (1.875) to within 1%.
   writeOff(s.dir / "overlap.off", test::join(test::box(), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5})));

@@ -1,6 +1,7 @@
-// Tests of the surface repair (sealdec/surface_repair.h): rebuilt meshes are closed solids
-// without self-intersections that decompose() accepts, their volume is the input's within 1%,
-// and every input face gets a rebuilt face.
+// Tests of the surface repair (sealdec/surface_repair.h, sealdec/local_repair.h): repaired
+// meshes are closed solids without self-intersections that decompose() accepts, their volume is
+// the input's within 1%, and every input face gets an output face. The local repair keeps every
+// face it does not drop exactly, and gives way to the voxel rebuild where it cannot do.
 
 #include <doctest/doctest.h>
 
@@ -17,6 +18,7 @@
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/self_intersect.h"
+#include "sealdec/shapes.h"
 #include "sealdec/surface_repair.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
@@ -44,37 +46,89 @@ double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// The rebuilt mesh passes every check decompose() makes before TetGen.
-void checkRebuilt(const RepairedSurface& r) {
+/// The repaired mesh passes every check decompose() makes before TetGen.
+void checkValid(const RepairedSurface& r) {
   const TopologyReport topology = checkTopology(r.mesh);
   INFO(topology.problems());
   CHECK(topology.isClosedSolid());
   CHECK(signedVolume(r.mesh) > 0);
   CHECK_FALSE(findSelfIntersections(r.mesh).intersects());
   CHECK(r.rebuilt);
+}
+
+void checkRebuilt(const RepairedSurface& r) {
+  checkValid(r);
   CHECK(r.method == "voxel");
 }
 
+/// Both face maps are complete and in range (for "local" and "voxel").
 void checkMapping(const TriMesh& input, const RepairedSurface& r) {
-  const std::vector<Index> map = mapFacesToNearest(input, r.mesh);
-  REQUIRE(map.size() == input.faces.size());
-  for (Index f : map) CHECK(f < r.mesh.numFaces());
+  REQUIRE(r.inputToSurface.size() == input.faces.size());
+  for (Index f : r.inputToSurface) CHECK(f < r.mesh.numFaces());
+  REQUIRE(r.surfaceToInput.size() == r.mesh.faces.size());
+  for (Index f : r.surfaceToInput) CHECK(f < input.numFaces());
 }
 
-/// Repairs, checks and reports one case; `referenceVolume` is the volume the rebuilt solid
+/// A local repair: every input face not dropped is an output face with the same corners at the
+/// same coordinates, in the same order; the maps say which; facesTouched counts the others.
+void checkLocal(const TriMesh& input, const RepairedSurface& r) {
+  checkValid(r);
+  CHECK(r.method == "local");
+  checkMapping(input, r);
+  std::size_t kept = 0;
+  for (Index g = 0; g < r.mesh.numFaces(); ++g) {
+    const Index f = r.surfaceToInput[g];
+    bool same = true;
+    for (int k = 0; k < 3; ++k) same = same && r.mesh.points[r.mesh.faces[g][k]] == input.points[input.faces[f][k]];
+    if (!same) continue;
+    ++kept;
+    CHECK(r.inputToSurface[f] == g);
+  }
+  CHECK(kept + r.facesTouched == input.numFaces());
+  CHECK(r.facesAdded == r.mesh.numFaces() - kept);
+}
+
+/// Repairs, checks and reports one case; `referenceVolume` is the volume the repaired solid
 /// should have.
-RepairedSurface repairCase(const char* name, const TriMesh& input, double referenceVolume) {
+RepairedSurface repairCase(const char* name, const TriMesh& input, double referenceVolume,
+                           const RepairOptions& options = {}) {
   const auto start = std::chrono::steady_clock::now();
-  RepairedSurface r = repairSurface(input);
+  RepairedSurface r = repairSurface(input, options);
   const double t = seconds(start);
   const double change = signedVolume(r.mesh) / referenceVolume - 1;
-  MESSAGE(std::string(name) << ": faces " << input.numFaces() << " -> " << r.mesh.numFaces() << ", volume change "
-               << 100 * change << "% (reported " << 100 * r.volumeChange << "%), voxel " << r.voxelSize << ", "
-               << r.attempts << " attempts, " << t << " s; input: " << r.inputProblems);
-  checkRebuilt(r);
+  MESSAGE(std::string(name) << ": " << r.method << ", faces " << input.numFaces() << " -> " << r.mesh.numFaces()
+               << ", touched " << r.facesTouched << ", volume change " << 100 * change << "% (reported "
+               << 100 * r.volumeChange << "%), voxel " << r.voxelSize << ", " << r.attempts << " attempts, " << t
+               << " s; input: " << r.inputProblems
+               << std::string(r.localFailure.empty() ? "" : "; not locally: ") << r.localFailure);
+  checkValid(r);
   CHECK(std::abs(change) < 0.01);
   checkMapping(input, r);
   return r;
+}
+
+/// The built-in unit sphere, about 2 thousand faces.
+TriMesh sphere() {
+  ShapeOptions o;
+  o.resolution = 24;
+  return makeShape("sphere", o).mesh;
+}
+
+/// Deletes the faces `remove` flags.
+TriMesh withoutFaces(const TriMesh& mesh, const std::vector<char>& remove) {
+  TriMesh out;
+  out.points = mesh.points;
+  for (Index f = 0; f < mesh.numFaces(); ++f)
+    if (!remove[f]) out.faces.push_back(mesh.faces[f]);
+  return out;
+}
+
+/// Flags the faces whose centroid lies within `radius` of `centre`.
+std::vector<char> facesNear(const TriMesh& mesh, Vec3 centre, double radius, std::vector<char> flags = {}) {
+  flags.resize(mesh.numFaces(), 0);
+  for (Index f = 0; f < mesh.numFaces(); ++f)
+    if (norm(faceCentroid(mesh, f) - centre) < radius) flags[f] = 1;
+  return flags;
 }
 
 TriMesh readShared(const std::string& id) {
@@ -129,27 +183,177 @@ TEST_CASE("repair: never mode refuses what decompose refuses, with the same code
   CHECK_THROWS_AS(repairSurface(open, bad), Error);
 }
 
-TEST_CASE("repair: an open mesh (a box with one face deleted)") {
+TEST_CASE("repair: an open mesh (a box with one face deleted) is closed locally, or by voxels when told") {
   TriMesh open = test::box();
   open.faces.erase(open.faces.begin() + 3);
   // Input volume: the box the faces came from, 1.
   const RepairedSurface r = repairCase("open box", open, 1.0);
   CHECK(std::abs(r.inputVolume - 1) < 1e-12);  // the hole closed by a fan
+  checkLocal(open, r);
+  CHECK(r.facesTouched == 0);
+  CHECK(r.holesFilled == 1);
+  CHECK(r.mesh.numFaces() == 12);  // the hole is a quad: two triangles
+  CHECK(signedVolume(r.mesh) == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(r.localFailure.empty());
+
+  RepairOptions voxel;
+  voxel.tryLocal = false;
+  const RepairedSurface v = repairCase("open box, voxel", open, 1.0, voxel);
+  CHECK(v.method == "voxel");
+  CHECK(v.facesTouched == open.numFaces());
+  CHECK(v.mesh.numFaces() > 12);
+}
+
+TEST_CASE("repair: a sphere with holes is filled locally, every other face kept exactly") {
+  const TriMesh full = sphere();
+  REQUIRE(full.numFaces() > 1500);
+  // One face, a patch around a point and a larger patch: three separate holes.
+  std::vector<char> remove(full.numFaces(), 0);
+  remove[0] = 1;
+  remove = facesNear(full, {0, 0, -1}, 0.15, remove);
+  remove = facesNear(full, normalized(Vec3{1, 1, 0}), 0.35, remove);
+  REQUIRE(std::count(remove.begin(), remove.end(), 1) > 20);
+  const TriMesh holed = withoutFaces(full, remove);
+  REQUIRE(checkTopology(holed).boundaryEdges > 30);
+  const RepairedSurface r = repairCase("holed sphere", holed, signedVolume(full));
+  checkLocal(holed, r);
+  CHECK(r.facesTouched == 0);
+  CHECK(r.holesFilled == 3);
+  CHECK(std::abs(r.volumeChange) < 0.01);
+  CHECK(signedVolume(r.mesh) / signedVolume(full) == doctest::Approx(1.0).epsilon(0.01));
+  // The holes are filled from their own vertices: no vertex is new, and the output is the
+  // input's faces first, in input order.
+  for (const Vec3& p : r.mesh.points) CHECK(std::abs(norm(p) - 1) < 0.02);
+  for (Index f = 0; f < holed.numFaces(); ++f) CHECK(r.inputToSurface[f] == f);
+}
+
+TEST_CASE("repair: a hole longer than the dynamic programme's limit is split, then filled") {
+  const TriMesh full = sphere();
+  // A cap of height about 0.08: the flat fill loses its 0.5% of the volume.
+  const TriMesh holed = withoutFaces(full, facesNear(full, {0, 0, 1}, 0.4));
+  const double loopEdges = checkTopology(holed).boundaryEdges;
+  REQUIRE(loopEdges > 24);
+  RepairOptions options;
+  options.local.maxDynamicLoop = 8;
+  const RepairedSurface r = repairCase("sphere with a cap off, split loops", holed, signedVolume(full), options);
+  checkLocal(holed, r);
+  CHECK(r.holesFilled == 1);
+  CHECK(r.facesAdded == loopEdges - 2);  // a triangulated polygon of k sides: k − 2 triangles
+  // The dynamic programme alone gives about the same surface.
+  const RepairedSurface whole = repairSurface(holed);
+  checkLocal(holed, whole);
+  CHECK(whole.facesAdded == loopEdges - 2);
+  MESSAGE("fill area: split " << surfaceArea(r.mesh) - surfaceArea(holed) << ", whole "
+                              << surfaceArea(whole.mesh) - surfaceArea(holed));
+  CHECK(surfaceArea(whole.mesh) <= surfaceArea(r.mesh) * 1.001);
+}
+
+TEST_CASE("repair: degenerate and duplicate faces are dropped locally") {
+  const TriMesh full = sphere();
+  TriMesh bad = full;
+  bad.faces.push_back(full.faces[5]);                                    // a duplicate
+  bad.faces.push_back({full.faces[7][0], full.faces[7][0], full.faces[7][1]});  // a repeated corner
+  const RepairedSurface r = repairCase("sphere with bad faces", bad, signedVolume(full));
+  checkLocal(bad, r);
+  CHECK(r.facesTouched == 2);
+  CHECK(r.facesAdded == 0);
+  CHECK((r.mesh.faces == full.faces));
+  CHECK(r.inputToSurface[full.numFaces()] == 5);  // the duplicate stands for its original
+}
+
+TEST_CASE("repair: a fin on a non-manifold edge of a sphere is cut away locally") {
+  const TriMesh full = sphere();
+  TriMesh fin = full;
+  const Triangle t = full.faces[100];
+  const Vec3 tip = faceCentroid(full, 100) + 0.2 * faceNormal(full, 100);
+  fin.points.push_back(tip);
+  fin.faces.push_back({t[0], t[1], fin.numVertices() - 1});
+  REQUIRE(checkTopology(fin).nonManifoldEdges == 1);
+  const RepairedSurface r = repairCase("sphere with a fin", fin, signedVolume(full));
+  checkLocal(fin, r);
+  // The fin and both faces of the sphere on its edge go; the quad hole's fill may restore them.
+  CHECK(r.facesTouched >= 1);
+  CHECK(r.facesTouched <= 3);
+  CHECK(r.inputToSurface[fin.numFaces() - 1] < r.mesh.numFaces());
+  CHECK(r.holesFilled == 1);
+  CHECK(r.mesh.numFaces() == full.numFaces());
+  for (const Vec3& p : r.mesh.points) CHECK_FALSE(p == tip);
 }
 
 TEST_CASE("repair: a mesh with a non-manifold edge (two boxes sharing an edge)") {
   const TriMesh two = weld(test::join(test::box({0, 0, 0}, {1, 1, 1}), test::box({1, 1, 0}, {2, 2, 1})));
   REQUIRE(checkTopology(two).nonManifoldEdges == 1);
-  // Input volume: the two unit boxes, 2.
-  repairCase("boxes sharing an edge", two, 2.0);
+  // Input volume: the two unit boxes, 2. Locally the edge's faces, then those around its ends
+  // (two fans each), go: most of both boxes, far above the 5% limit, so the voxels rebuild it.
+  const RepairedSurface r = repairCase("boxes sharing an edge", two, 2.0);
+  CHECK(r.method == "voxel");
+  CHECK(r.localFailure.find("dropped") != std::string::npos);
 }
 
 TEST_CASE("repair: two overlapping closed cubes in one mesh") {
   const TriMesh cubes = test::join(test::box({0, 0, 0}, {1, 1, 1}), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}));
   // Input volume: the volume of the union, 1 + 1 − 0.5³ (the signed volume of the input, 2,
-  // counts the overlap twice).
+  // counts the overlap twice). Locally most faces cross: the voxel rebuild makes the union.
   const RepairedSurface r = repairCase("overlapping cubes", cubes, 2 - 0.125);
   CHECK(r.inputIntersectingPairs > 0);
+  CHECK(r.method == "voxel");
+  CHECK_FALSE(r.localFailure.empty());
+}
+
+TEST_CASE("repair: a sphere with a vertex pushed through its far side is repaired locally") {
+  const TriMesh full = sphere();
+  Index top = 0;
+  for (Index v = 1; v < full.numVertices(); ++v)
+    if (full.points[v].z > full.points[top].z) top = v;
+  TriMesh spiked = full;
+  spiked.points[top] = {0, 0, -1.3};  // its faces now run through the bottom of the sphere
+  REQUIRE(findSelfIntersections(spiked).intersects());
+  const RepairedSurface r = repairCase("spiked sphere", spiked, signedVolume(full));
+  checkLocal(spiked, r);
+  CHECK(r.inputIntersectingPairs > 0);
+  CHECK(r.facesTouched > 10);  // the spike's faces, the bottom's, their rings
+  CHECK(r.facesTouched < spiked.numFaces() / 20);
+  CHECK(r.holesFilled >= 2);
+}
+
+TEST_CASE("repair: the local repair gives way to the voxel rebuild where it cannot do") {
+  // A sphere with its cap off and a box straddling the cap's plane: every fill of the hole
+  // crosses the box, and dropping the box changes the volume by its own (about 4%).
+  const TriMesh full = sphere();
+  const TriMesh holed = withoutFaces(full, facesNear(full, {0, 0, 1}, 0.6));
+  double rimZ = -1;  // the highest vertex left: the hole's rim lies below it
+  for (Index f = 0; f < holed.numFaces(); ++f)
+    for (Index v : holed.faces[f]) rimZ = std::max(rimZ, holed.points[v].z);
+  const TriMesh withBox = test::join(holed, test::box({-0.25, -0.25, rimZ - 0.3}, {0.25, 0.25, rimZ + 0.4}));
+  REQUIRE_FALSE(findSelfIntersections(withBox).intersects());
+  const RepairedSurface r = repairSurface(withBox);
+  MESSAGE("sphere cap and box: " << r.method << "; not locally: " << r.localFailure);
+  checkValid(r);
+  CHECK(r.method == "voxel");
+  CHECK_FALSE(r.localFailure.empty());
+  checkMapping(withBox, r);
+
+  // Never and Always do not try it.
+  TriMesh open = test::box();
+  open.faces.pop_back();
+  RepairOptions always;
+  always.mode = RepairMode::Always;
+  CHECK(repairSurface(open, always).method == "voxel");
+}
+
+TEST_CASE("repair: repairLocally on its own reports why it gives up") {
+  const TriMesh cubes = test::join(test::box({0, 0, 0}, {1, 1, 1}), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}));
+  const LocalRepair local = repairLocally(cubes);
+  CHECK_FALSE(local.ok);
+  CHECK_FALSE(local.failure.empty());
+  // A valid closed solid is its own local repair.
+  const LocalRepair same = repairLocally(test::box());
+  CHECK(same.ok);
+  CHECK(same.facesTouched == 0);
+  CHECK((same.mesh.faces == test::box().faces));
+  LocalRepairOptions bad;
+  bad.maxDynamicLoop = 2;
+  CHECK_THROWS_AS(repairLocally(cubes, bad), Error);
 }
 
 TEST_CASE("repair: mapFacesToNearest maps a mesh onto itself identically") {
@@ -169,6 +373,9 @@ TEST_CASE("repair: Princeton 282 (self-intersecting) is rebuilt and decomposes i
   // is negligible).
   const RepairedSurface r = repairCase("psb 282", input, signedVolume(input));
   CHECK(r.inputIntersectingPairs == 4);
+  // Its four crossings are local: the few faces around them are dropped and refilled.
+  CHECK(r.method == "local");
+  if (r.method == "local") checkLocal(input, r);
 
   const auto start = std::chrono::steady_clock::now();
   const VsaResult regions = segmentSurface(r.mesh);
@@ -192,6 +399,7 @@ TEST_CASE("repair: Princeton 302 (self-intersecting) is rebuilt") {
   // Input volume: the input's signed volume.
   const RepairedSurface r = repairCase("psb 302", input, signedVolume(input));
   CHECK(r.inputIntersectingPairs == 1282);
+  if (r.method == "local") checkLocal(input, r);
 }
 
 TEST_CASE("repair: an inside-out closed solid is flipped, not rebuilt") {
@@ -214,4 +422,15 @@ TEST_CASE("repair: the rebuild is deterministic") {
   const RepairedSurface a = repairSurface(cubes), b = repairSurface(cubes);
   CHECK(a.mesh.faces == b.mesh.faces);
   CHECK(a.mesh.points == b.mesh.points);
+}
+
+TEST_CASE("repair: the local repair is deterministic") {
+  const TriMesh full = sphere();
+  const TriMesh holed = withoutFaces(full, facesNear(full, {0, 0, 1}, 0.5));
+  const RepairedSurface a = repairSurface(holed), b = repairSurface(holed);
+  CHECK(a.method == "local");
+  CHECK((a.mesh.faces == b.mesh.faces));
+  CHECK((a.mesh.points == b.mesh.points));
+  CHECK((a.inputToSurface == b.inputToSurface));
+  CHECK((a.surfaceToInput == b.surfaceToInput));
 }

@@ -1,6 +1,7 @@
 #include "sealdec/surface_repair.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -536,6 +537,22 @@ class PointTree {
   std::vector<unsigned char> axis_;
 };
 
+/// Completes the local repair's face maps: a dropped input face gets the output face whose
+/// centroid is nearest, a fill face the input face whose centroid is nearest.
+void fillFaceMaps(const TriMesh& input, const TriMesh& output, std::vector<Index>& inputToSurface,
+                  std::vector<Index>& surfaceToInput) {
+  auto nearest = [](const TriMesh& from, const TriMesh& to, std::vector<Index>& map) {
+    if (std::find(map.begin(), map.end(), kInvalid) == map.end()) return;
+    std::vector<Vec3> centroids(to.numFaces());
+    for (Index f = 0; f < to.numFaces(); ++f) centroids[f] = faceCentroid(to, f);
+    const PointTree tree(std::move(centroids));
+    for (Index f = 0; f < from.numFaces(); ++f)
+      if (map[f] == kInvalid) map[f] = tree.nearest(faceCentroid(from, f));
+  };
+  nearest(input, output, inputToSurface);
+  nearest(output, input, surfaceToInput);
+}
+
 }  // namespace
 
 const char* toString(RepairMode mode) {
@@ -557,6 +574,8 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
   validateIndices(input, "the mesh");
   if (input.faces.empty()) throw Error(ErrorCode::OpenMesh, "the mesh has no faces");
 
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   RepairedSurface result;
   const Diagnosis diagnosis = diagnose(input);
   result.inputProblems = diagnosis.valid ? std::string() : diagnosis.problems;
@@ -573,12 +592,40 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     result.rebuilt = true;
     result.method = "flipped";
     result.facesTouched = input.numFaces();
+    result.seconds = elapsed();
     return result;
   }
 
-  initializeOpenVdb();
   const TriMesh closed = closeHoles(input);
   result.inputVolume = std::abs(signedVolume(closed));
+  if (options.mode == RepairMode::Auto && options.tryLocal) {
+    LocalRepair local = repairLocally(input, options.local);
+    if (local.ok) {
+      const double change =
+          result.inputVolume > 0 ? (signedVolume(local.mesh) - result.inputVolume) / result.inputVolume : 0;
+      if (result.inputVolume > 0 && std::abs(change) <= options.maxVolumeChange) {
+        fillFaceMaps(input, local.mesh, local.inputToSurface, local.surfaceToInput);
+        result.mesh = std::move(local.mesh);
+        result.inputToSurface = std::move(local.inputToSurface);
+        result.surfaceToInput = std::move(local.surfaceToInput);
+        result.rebuilt = true;
+        result.method = "local";
+        result.facesTouched = local.facesTouched;
+        result.facesAdded = local.facesAdded;
+        result.holesFilled = local.holesFilled;
+        result.volumeChange = change;
+        result.seconds = elapsed();
+        return result;
+      }
+      std::ostringstream msg;
+      msg << "the volume would change by " << 100 * change << "%, above the limit of "
+          << 100 * options.maxVolumeChange << "%";
+      local.failure = msg.str();
+    }
+    result.localFailure = std::move(local.failure);
+  }
+
+  initializeOpenVdb();
   const Box bounds = boundingBox(closed);
   const Vec3 size = bounds.size();
   const double extent = std::max({size.x, size.y, size.z});
@@ -626,6 +673,10 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
   result.rebuilt = true;
   result.method = "voxel";
   result.facesTouched = input.numFaces();
+  result.facesAdded = result.mesh.numFaces();
+  result.inputToSurface = mapFacesToNearest(input, result.mesh);
+  result.surfaceToInput = mapFacesToNearest(result.mesh, input);
+  result.seconds = elapsed();
   return result;
 }
 

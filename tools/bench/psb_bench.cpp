@@ -7,9 +7,10 @@
 //   sealdec_bench [--psb DIR] [--models "91 120 ..." | --all] [--seg human|vsa] [options]
 //
 // A mesh TetGen cannot take (282 and 302 self-intersect) goes through the repair of
-// `sealdec decompose --repair auto`: the surface is rebuilt (repairSurface), segmented and
-// decomposed, and every input face takes the part of its nearest rebuilt face
-// (mapFacesToNearest), so it is scored on the input's own faces. Its row says "repaired".
+// `sealdec decompose --repair auto`: the surface is repaired (repairSurface: locally, or
+// rebuilt as a level set), segmented and decomposed, and every input face takes the part of
+// the output face that stands for it (itself where the local repair kept it, else the
+// nearest), so it is scored on the input's own faces. Its row says "repaired".
 //
 // Besides a count and `auto` (the library's autoProxyCount), --proxies takes candidate
 // rules tied to the mesh, measured here before any of them goes into the library:
@@ -293,8 +294,8 @@ int main(int argc, char** argv) {
       const TriMesh& mesh = repaired.rebuilt ? repaired.mesh : input;
       std::vector<Index> inputToMesh;  // per input face, its face of `mesh` (empty: the same)
       row.repairMethod = repaired.method;
-      if (repaired.method == "voxel") {
-        inputToMesh = mapFacesToNearest(input, repaired.mesh);
+      if (!repaired.inputToSurface.empty()) {
+        inputToMesh = repaired.inputToSurface;
         row.repairedFaces = repaired.mesh.numFaces();
         row.repairVolumeChange = repaired.volumeChange;
       }
@@ -304,9 +305,8 @@ int main(int argc, char** argv) {
       if (seg == "human") {
         regions = humans.at(0);
         if (!inputToMesh.empty()) {
-          const std::vector<Index> meshToInput = mapFacesToNearest(mesh, input);
           std::vector<std::int32_t> carried(mesh.numFaces());
-          for (Index g = 0; g < mesh.numFaces(); ++g) carried[g] = regions[meshToInput[g]];
+          for (Index g = 0; g < mesh.numFaces(); ++g) carried[g] = regions[repaired.surfaceToInput[g]];
           regions = std::move(carried);
         }
       } else {

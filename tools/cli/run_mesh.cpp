@@ -61,9 +61,11 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
       ->capture_default_str();
   cmd.add_flag("--no-smooth", args.noSmooth, "Leave the cut surfaces as the tets make them");
   cmd.add_option("--repair", args.repair,
-                 "Rebuild a surface TetGen cannot take (open, non-manifold, self-intersecting) as a voxel "
-                 "level set: never (refuse with the reason), auto (only when needed), always")
-      ->check(CLI::IsMember({"never", "auto", "always"}))
+                 "Repair a surface TetGen cannot take (open, non-manifold, self-intersecting): never (refuse "
+                 "with the reason), auto (only when needed: locally around the offending faces where that "
+                 "suffices, else as a voxel level set), voxel (as auto, but always the voxel rebuild), always "
+                 "(rebuild every mesh as a voxel level set)")
+      ->check(CLI::IsMember({"never", "auto", "voxel", "always"}))
       ->capture_default_str();
   cmd.add_option("--max-memory", args.maxMemory,
                  "Refuse a mesh whose estimated peak memory is above this, before tetrahedralizing: bytes or "
@@ -95,6 +97,7 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   s.repair.mode = args.repair == "never"    ? RepairMode::Never
                   : args.repair == "always" ? RepairMode::Always
                                             : RepairMode::Auto;
+  s.repair.tryLocal = args.repair != "voxel";
   return s;
 }
 
@@ -114,19 +117,31 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
   // again on the surface it is given.
   checkMemoryLimit(input, settings.decompose);
 
-  // The surface decomposed: the input itself, or a rebuilt one where TetGen could not
-  // take the input (input faces then map to the nearest rebuilt face).
+  // The surface decomposed: the input itself, or a repaired one where TetGen could not
+  // take the input (input faces then map to the output face that stands for them: themselves
+  // where the local repair kept them, the nearest output face otherwise).
   RepairedSurface repaired = repairSurface(input, settings.repair);
   info.repair = repaired.method;
   info.repairFacesTouched = repaired.facesTouched;
   info.repairVolumeChange = repaired.volumeChange;
-  if (repaired.method == "voxel") {
-    prepared.inputToSurface = mapFacesToNearest(input, repaired.mesh);
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "the surface was rebuilt (%s): %zu input faces replaced by %u, volume changed by %+.3f%%",
-                  repaired.inputProblems.c_str(), repaired.facesTouched, repaired.mesh.numFaces(),
-                  100 * repaired.volumeChange);
+  std::vector<Index> surfaceToInput;
+  if (repaired.method == "voxel" || repaired.method == "local") {
+    prepared.inputToSurface = std::move(repaired.inputToSurface);
+    surfaceToInput = std::move(repaired.surfaceToInput);
+    char line[768];
+    if (repaired.method == "local")
+      std::snprintf(line, sizeof line,
+                    "the surface was repaired locally (%s): %zu of %u input faces dropped, %zu holes filled with "
+                    "%zu faces, the other input faces kept exactly; volume changed by %+.3f%% (%.2f s)",
+                    repaired.inputProblems.c_str(), repaired.facesTouched, input.numFaces(), repaired.holesFilled,
+                    repaired.facesAdded, 100 * repaired.volumeChange, repaired.seconds);
+    else
+      std::snprintf(line, sizeof line,
+                    "the surface was rebuilt as a voxel level set (%s): all %zu input faces replaced by %u, volume "
+                    "changed by %+.3f%% (%.2f s)%s%s",
+                    repaired.inputProblems.c_str(), repaired.facesTouched, repaired.mesh.numFaces(),
+                    100 * repaired.volumeChange, repaired.seconds,
+                    repaired.localFailure.empty() ? "" : "; not locally: ", repaired.localFailure.c_str());
     info.warnings.push_back(line);
   } else if (repaired.method == "flipped") {
     info.warnings.push_back("the mesh was inside out (negative volume): its faces were flipped");
@@ -136,9 +151,8 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
     std::vector<std::int32_t> regions = readSeg(segPath);
     checkSegMatches(regions, input.numFaces(), segPath);
     if (!prepared.inputToSurface.empty()) {
-      // Carry the labels over to the rebuilt surface: each rebuilt face takes the label
-      // of its nearest input face.
-      const std::vector<Index> surfaceToInput = mapFacesToNearest(repaired.mesh, input);
+      // Carry the labels over to the repaired surface: each output face takes the label of
+      // the input face it came from (a kept face) or of its nearest input face.
       std::vector<std::int32_t> carried(repaired.mesh.numFaces());
       for (Index g = 0; g < repaired.mesh.numFaces(); ++g) carried[g] = regions[surfaceToInput[g]];
       regions = std::move(carried);

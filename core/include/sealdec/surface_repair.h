@@ -4,7 +4,13 @@
 /// faces) into a closed, oriented, manifold, non-self-intersecting surface it can, and carrying
 /// per-face data from the input over to the rebuilt surface.
 ///
-/// The rebuild is volumetric: holes of the input are closed with fans of triangles, the
+/// In RepairMode::Auto the local repair (sealdec/local_repair.h) is tried first: it drops only
+/// the offending faces (with a ring around crossings), fills the holes from their own vertices
+/// and keeps every other input face exactly. It is taken when the result passes the checks
+/// below, touches at most LocalRepairOptions::maxTouchedFraction of the faces and moves the
+/// volume by at most RepairOptions::maxVolumeChange; otherwise the voxel rebuild runs.
+///
+/// The voxel rebuild is volumetric: holes of the input are closed with fans of triangles, the
 /// closed result is converted to an OpenVDB narrow-band level set (meshToLevelSet: exact
 /// unsigned distances to the triangles, the sign from a flood fill of the outside, so that
 /// overlapping and self-intersecting pieces give their union), and the zero level set is
@@ -20,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "sealdec/local_repair.h"
 #include "sealdec/mesh.h"
 
 namespace sealdec {
@@ -34,6 +41,12 @@ const char* toString(RepairMode mode);  ///< "never", "auto", "always"
 struct RepairOptions {
   /// Auto also flips a mesh whose only problem is that it is inside out (method "flipped").
   RepairMode mode = RepairMode::Auto;
+  /// In Auto mode, try the local repair before the voxel rebuild (Always always rebuilds).
+  /// Default true; false gives the voxel rebuild for every repair.
+  bool tryLocal = true;
+  /// The local repair's limits (see local_repair.h for their defaults). Its volume limit is
+  /// maxVolumeChange below, applied whether or not the input intersects itself.
+  LocalRepairOptions local;
   /// Edge of a voxel of the level set, in mesh units. 0 chooses it from the input:
   /// sqrt(3 · area / (facesPerInputFace · faces)), so that the rebuilt surface has about
   /// facesPerInputFace times the input's face count (volumeToMesh gives 2 triangles per
@@ -45,7 +58,8 @@ struct RepairOptions {
   /// When the rebuilt volume differs from the input's by more than this fraction, the voxel
   /// size is divided by 1.5 and the surface rebuilt, at most maxRefinements times. Only
   /// applied when the input does not intersect itself (otherwise the input's signed volume
-  /// counts overlaps twice and is no reference).
+  /// counts overlaps twice and is no reference). A local repair that moves the volume by more
+  /// than this is not taken, whatever the input. Default 0.01.
   double maxVolumeChange = 0.01;
   int maxRefinements = 2;
   /// Move rebuilt vertices onto the nearest point of the input (guarded, see the file
@@ -59,16 +73,30 @@ struct RepairedSurface {
   TriMesh mesh;
   bool rebuilt = false;          ///< false: mesh is the input, unchanged
   /// "none" (the input), "flipped" (the input with every face reversed: same points, same
-  /// face order) or "voxel" (rebuilt from a level set).
+  /// face order), "local" (the input's faces but the offending ones, in input order, then the
+  /// faces filling the holes) or "voxel" (rebuilt from a level set).
   std::string method = "none";
-  /// Input faces not kept exactly in the output: all of them for "voxel" and "flipped", 0 for
-  /// "none".
+  /// Input faces not kept exactly in the output: all of them for "voxel" and "flipped", the
+  /// dropped ones for "local", 0 for "none".
   std::size_t facesTouched = 0;
+  std::size_t facesAdded = 0;  ///< "local": faces filling holes; "voxel": every output face
+  std::size_t holesFilled = 0; ///< "local": boundary loops filled
+  /// For "local" and "voxel", per input face, the output face that stands for it: a kept face's
+  /// own output index, otherwise the output face whose centroid is nearest (mapFacesToNearest).
+  /// Empty for "none" and "flipped", where input face f is output face f.
+  std::vector<Index> inputToSurface;
+  /// For "local" and "voxel", per output face, the input face it came from: a kept face's input
+  /// index, otherwise the input face whose centroid is nearest. Empty as above.
+  std::vector<Index> surfaceToInput;
+  /// Why the local repair was not taken when it was tried (empty when it was, or not tried).
+  std::string localFailure;
   /// (V_out − V_in) / |V_in|, V_in the signed volume of the input with its holes closed by
   /// fans (the integral of its winding number: overlapping solids count twice), so for input
-  /// whose pieces overlap this is negative by about the overlap; 0 unless method is "voxel".
+  /// whose pieces overlap this is negative by about the overlap; 0 unless method is "voxel" or
+  /// "local".
   double volumeChange = 0;
   double inputVolume = 0;        ///< V_in as above (0 for "none")
+  double seconds = 0;            ///< wall time of the repair (0 for "none")
   double voxelSize = 0;          ///< of the final rebuild; 0 if not rebuilt
   int attempts = 0;              ///< level sets built (shifts and refinements)
   /// Why the input was rebuilt: the problems found, one line (empty when it was valid).
@@ -77,7 +105,7 @@ struct RepairedSurface {
 };
 
 /// Checks `input` as decompose() would and, by options.mode, returns it unchanged, refuses it,
-/// or rebuilds it (see the file comment). No printing, no global state besides OpenVDB's
+/// or repairs it, locally or by the voxel rebuild (see the file comment). No printing, no global state besides OpenVDB's
 /// one-time initialisation; may use oneTBB threads (OpenVDB's conversions are parallel).
 /// @throw Error(InvalidArgument) for non-finite coordinates, a face with a missing vertex or
 ///        bad options; Error(OpenMesh) for a mesh without faces or one that encloses no volume;
