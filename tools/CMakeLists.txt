@@ -19,6 +19,12 @@ target_link_libraries(sealdec_tetgen_floor PRIVATE sealdec_io sealdec_core seald
   nlohmann_json::nlohmann_json)
 sealdec_warnings(sealdec_tetgen_floor)
 
+# Two threads over one on this machine, for arithmetic and for memory-bound work.
+find_package(Threads REQUIRED)
+add_executable(sealdec_core_scaling bench/core_scaling.cpp)
+target_link_libraries(sealdec_core_scaling PRIVATE CLI11::CLI11 Threads::Threads)
+sealdec_warnings(sealdec_core_scaling)
+
 # The max-flow benchmark against Boost.Graph's boykov_kolmogorov_max_flow, which is header-only.
 # Optional: without Boost.Graph's headers the target is skipped and all else builds.
 # (On Debian they come with libboost1.74-dev, which libboost-iostreams-dev already pulls
