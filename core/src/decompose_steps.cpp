@@ -243,59 +243,33 @@ Index mergeSmallRegions(DecompositionProblem& p, double minArea) {
 
 }  // namespace
 
-namespace {
-
-void checkLabelCount(const TriMesh& surface, std::span<const std::int32_t> labels) {
-  if (labels.size() == surface.faces.size()) return;
-  std::ostringstream msg;
-  msg << "the segmentation has " << labels.size() << " labels but the mesh has " << surface.faces.size() << " faces";
-  throw Error(ErrorCode::InvalidArgument, msg.str());
-}
-
-}  // namespace
-
 std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
                                                      const DecomposeOptions& options, DecomposeStats& stats) {
   checkOptions(options);
-  checkLabelCount(surface, labels);
+  if (labels.size() != surface.faces.size()) {
+    std::ostringstream msg;
+    msg << "the segmentation has " << labels.size() << " labels but the mesh has " << surface.faces.size() << " faces";
+    throw Error(ErrorCode::InvalidArgument, msg.str());
+  }
   std::unique_ptr<DecompositionProblem> problem = prepareSolid(surface, options, stats);
   setRegions(*problem, labels, stats);
   return problem;
-}
-
-std::unique_ptr<DecompositionProblem> prepareProblem(const CheckedSurface& surface, std::span<const std::int32_t> labels,
-                                                     const DecomposeOptions& options, DecomposeStats& stats) {
-  checkOptions(options);
-  checkLabelCount(surface.mesh(), labels);
-  std::unique_ptr<DecompositionProblem> problem = prepareSolid(surface, options, stats);
-  setRegions(*problem, labels, stats);
-  return problem;
-}
-
-CheckedSurface checkSolidSurface(const TriMesh& surface, DecomposeStats& stats) {
-  const auto start = std::chrono::steady_clock::now();
-  checkSurface(surface);
-  stats.seconds.check = secondsSince(start);
-  return CheckedSurface(surface);
 }
 
 std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
                                                    DecomposeStats& stats) {
   checkOptions(options);
-  return prepareSolid(checkSolidSurface(surface, stats), options, stats);
-}
+  auto start = std::chrono::steady_clock::now();
+  checkSurface(surface);
+  stats.seconds.check = secondsSince(start);
 
-std::unique_ptr<DecompositionProblem> prepareSolid(const CheckedSurface& checked, const DecomposeOptions& options,
-                                                   DecomposeStats& stats) {
-  checkOptions(options);
-  const TriMesh& surface = checked.mesh();
   auto problem = std::make_unique<DecompositionProblem>();
   DecompositionProblem& p = *problem;
   p.surface = &surface;
   p.cut = options.cut;
   stats.inputFaces = surface.numFaces();
 
-  auto start = std::chrono::steady_clock::now();
+  start = std::chrono::steady_clock::now();
   p.tets = tetrahedralize(surface, options.tet);
   stats.tetgenTets = p.tets.numTets();
   stats.splitTets = splitMultiSurfaceTets(p.tets);

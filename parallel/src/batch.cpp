@@ -1,23 +1,21 @@
-// Many decompositions at once, as a pipeline over the meshes sorted by estimated work
-// (largest first, so that the batch does not end waiting on one big mesh): load (read,
-// segment) and the input's check in parallel → TetGen one mesh at a time → the cut tree,
-// the parts and the store in parallel. TetGen runs one at a time in a process anyway (its
-// predicates keep static state); as a stage of its own, the threads not running it load
-// the next mesh or finish the last one instead of waiting for it. jobs + 1 meshes are in
-// flight, so that one can be loaded while one is in TetGen and one finishes. decompose()
-// runs with threads = 0, so each mesh's task tree is nested in the batch's arena. Each
-// result has a slot of its own, written only by the stages of that mesh.
+// Many decompositions at once. `jobs` mesh loops run as tasks of one task_group; each
+// takes the next mesh from a shared counter over the meshes sorted by estimated work
+// (largest first, so that the batch does not end waiting on one big mesh) and runs its
+// load, decompose and store in place. decompose() is called with threads = 0, so its task
+// tree is nested in the batch's arena: a thread whose loop has run out of meshes, or that
+// waits inside its own mesh's tree, steals from the trees of the meshes still running.
+// Each result has a slot of its own, written by the one task that ran the mesh.
+
 #include "sealdec/batch.h"
 
-#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <chrono>
 #include <new>
 #include <numeric>
 
-#include "decompose_stages.h"
 #include "sealdec/parallel_decompose.h"
 
 namespace sealdec {
@@ -35,27 +33,25 @@ struct Runner {
   const BatchOptions& options;
   bool keepDecompositions;
   std::vector<BatchResult>& results;
+  std::atomic<std::size_t> next{0};
 
-  /// One mesh on its way through the pipeline.
-  struct Flight {
-    std::size_t index = 0;
-    std::chrono::steady_clock::time_point start;
-    BatchItem storage;
-    const BatchItem* item = nullptr;
-    DecomposeOptions options;
-    detail::PreparedRun prepared;
-    bool failed = false;
-  };
-
-  /// Runs one stage of a mesh; an exception fails the mesh (its result says why) and the
-  /// later stages skip it.
-  template <class Stage>
-  void guarded(Flight& f, Stage stage) {
-    if (f.failed) return;
-    BatchResult& result = results[f.index];
+  void runOne(std::size_t index) {
+    BatchResult& result = results[index];
+    const auto start = std::chrono::steady_clock::now();
     try {
-      stage();
-      return;
+      const std::atomic<bool>* cancel = options.decompose.cancel;
+      if (cancel && cancel->load(std::memory_order_relaxed))
+        throw Error(ErrorCode::Cancelled, "the batch was cancelled before this mesh started");
+      BatchItem storage;
+      const BatchItem& item = produce(index, storage);
+      result.faces = item.mesh.numFaces();
+      DecomposeOptions decomposeOptions = options.decompose;
+      decomposeOptions.threads = 0;  // nest in the batch's arena
+      Decomposition d = decompose(item.mesh, item.regions, decomposeOptions);
+      result.parts = d.parts.size();
+      if (store) store(index, item, d);
+      if (keepDecompositions) result.decomposition = std::move(d);
+      result.ok = true;
     } catch (const Error& e) {
       result.error = e.code();
       result.message = e.what();
@@ -70,80 +66,32 @@ struct Runner {
       result.error = ErrorCode::Internal;
       result.message = "unknown exception";
     }
-    f.failed = true;
-    f.prepared = {};
-  }
-
-  void load(Flight& f) {
-    f.start = std::chrono::steady_clock::now();
-    guarded(f, [&] {
-      const std::atomic<bool>* cancel = options.decompose.cancel;
-      if (cancel && cancel->load(std::memory_order_relaxed))
-        throw Error(ErrorCode::Cancelled, "the batch was cancelled before this mesh started");
-      f.item = &produce(f.index, f.storage);
-      results[f.index].faces = f.item->mesh.numFaces();
-      f.options = options.decompose;
-      f.options.threads = 0;  // nest in the batch's arena
-      f.prepared = detail::checkRun(f.item->mesh, f.item->regions, f.options);
-    });
-  }
-
-  void tetrahedralize(Flight& f) {
-    guarded(f, [&] { detail::tetrahedralizeRun(f.item->regions, f.options, f.prepared); });
-  }
-
-  void finish(Flight& f) {
-    BatchResult& result = results[f.index];
-    guarded(f, [&] {
-      Decomposition d = detail::finishRun(f.item->mesh, f.item->regions, std::move(f.prepared), f.options);
-      result.parts = d.parts.size();
-      if (store) store(f.index, *f.item, d);
-      if (keepDecompositions) result.decomposition = std::move(d);
-      result.ok = true;
-    });
     if (!result.ok) result.decomposition.reset();
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - f.start).count();
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.finished) {
       try {
-        options.finished(f.index, result);
+        options.finished(index, result);
       } catch (...) {
         // A reporting callback must not stop the other meshes.
       }
     }
   }
 
+  void loop() {
+    for (;;) {
+      const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+      if (k >= count) return;
+      runOne(order[k]);
+    }
+  }
+
   void run() {
     std::size_t jobs = options.jobs ? options.jobs : static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     jobs = std::clamp<std::size_t>(jobs, 1, std::max<std::size_t>(count, 1));
-    // One job: one mesh at a time, its task tree on all the arena's threads.
-    const std::size_t inFlight = jobs == 1 ? 1 : jobs + 1;
-    std::size_t next = 0;
-    tbb::parallel_pipeline(
-        inFlight,
-        tbb::make_filter<void, Flight*>(tbb::filter_mode::serial_in_order,
-                                        [&](tbb::flow_control& control) -> Flight* {
-                                          if (next >= count) {
-                                            control.stop();
-                                            return nullptr;
-                                          }
-                                          auto* f = new Flight;
-                                          f->index = order[next++];
-                                          return f;
-                                        }) &
-            tbb::make_filter<Flight*, Flight*>(tbb::filter_mode::parallel,
-                                               [&](Flight* f) {
-                                                 load(*f);
-                                                 return f;
-                                               }) &
-            tbb::make_filter<Flight*, Flight*>(tbb::filter_mode::serial_out_of_order,
-                                               [&](Flight* f) {
-                                                 tetrahedralize(*f);
-                                                 return f;
-                                               }) &
-            tbb::make_filter<Flight*, void>(tbb::filter_mode::parallel, [&](Flight* f) {
-              const std::unique_ptr<Flight> owned(f);
-              finish(*f);
-            }));
+    tbb::task_group group;
+    for (std::size_t j = 1; j < jobs; ++j) group.run([this] { loop(); });
+    loop();
+    group.wait();
   }
 };
 

@@ -16,7 +16,6 @@
 #include <exception>
 #include <memory>
 
-#include "decompose_stages.h"
 #include "sealdec/decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/parallel_decompose.h"
@@ -185,40 +184,15 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
 }
 
 Decomposition runSolids(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
-  detail::PreparedRun prepared = detail::checkRun(mesh, regions, options);
-  detail::tetrahedralizeRun(regions, options, prepared);
-  return detail::finishRun(mesh, regions, std::move(prepared), options);
+  // A label count that does not match is refused by run(), with its message.
+  if (regions.size() == mesh.faces.size()) {
+    const std::vector<std::vector<Index>> solids = separateSolids(mesh);
+    if (solids.size() > 1) return runEach(mesh, regions, solids, options);
+  }
+  return run(mesh, regions, options);
 }
 
 }  // namespace
-
-namespace detail {
-
-PreparedRun checkRun(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
-  // Before TetGen, which is where a too-large run would start to grow.
-  checkMemoryLimit(mesh, options);
-  PreparedRun prepared;
-  // A label count that does not match is refused by prepareProblem, with its message.
-  if (regions.size() == mesh.faces.size()) {
-    prepared.solids = separateSolids(mesh);
-    if (prepared.solids.size() > 1) return prepared;
-    prepared.solids.clear();
-  }
-  prepared.checked = checkSolidSurface(mesh, prepared.stats);
-  return prepared;
-}
-
-void tetrahedralizeRun(std::span<const std::int32_t> regions, const DecomposeOptions& options, PreparedRun& run) {
-  if (run.checked) run.problem = prepareProblem(*run.checked, regions, options, run.stats);
-}
-
-Decomposition finishRun(const TriMesh& mesh, std::span<const std::int32_t> regions, PreparedRun prepared,
-                        const DecomposeOptions& options) {
-  if (!prepared.problem) return runEach(mesh, regions, prepared.solids, options);
-  return cutAndAssemble(std::move(prepared.problem), options, prepared.stats);
-}
-
-}  // namespace detail
 
 Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
                         VsaResult* segmentation) {
@@ -245,6 +219,8 @@ Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const Decomp
 }
 
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
+  // Before TetGen, which is where a too-large run would start to grow.
+  checkMemoryLimit(mesh, options);
   if (options.threads == 0) return runSolids(mesh, regions, options);
   tbb::task_arena arena(static_cast<int>(options.threads));
   return arena.execute([&] { return runSolids(mesh, regions, options); });

@@ -77,32 +77,10 @@ struct CutChoice {
   double alpha = 0;              ///< in units of π
 };
 
-/// A surface that passed the checks decompose() makes before TetGen (closed, manifold,
-/// oriented, no bad faces, positive volume, no features below TetGen's tolerance, no
-/// self-intersection). Only checkSolidSurface makes one, so prepareSolid may skip the
-/// check on it; it refers to the mesh, which must stay alive and unchanged.
-class CheckedSurface {
- public:
-  const TriMesh& mesh() const { return *mesh_; }
-
- private:
-  explicit CheckedSurface(const TriMesh& mesh) : mesh_(&mesh) {}
-  const TriMesh* mesh_;
-  friend CheckedSurface checkSolidSurface(const TriMesh& surface, DecomposeStats& stats);
-};
-
-/// Runs the checks (timed in stats.seconds.check).
-/// @throw Error (OpenMesh, NonManifold, BadOrientation, DegenerateFaces, SelfIntersecting,
-///        InvalidArgument) with the counts, on a surface TetGen must not see.
-CheckedSurface checkSolidSurface(const TriMesh& surface, DecomposeStats& stats);
-
 /// Checks and tetrahedralizes the input and builds the regions. `labels` holds one
 /// integer per input face (any values). Fills the input and tet counts of `stats`.
 /// @throw Error on an input that is not a closed solid or that TetGen cannot take.
 std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
-                                                     const DecomposeOptions& options, DecomposeStats& stats);
-/// The same on a surface already checked (the options and the label count still are).
-std::unique_ptr<DecompositionProblem> prepareProblem(const CheckedSurface& surface, std::span<const std::int32_t> labels,
                                                      const DecomposeOptions& options, DecomposeStats& stats);
 
 /// prepareProblem in two steps, so that the labels may be computed while TetGen runs:
@@ -110,9 +88,6 @@ std::unique_ptr<DecompositionProblem> prepareProblem(const CheckedSurface& surfa
 /// surface (fills the check and tet figures of `stats`); setRegions then builds the
 /// regions of `labels` (one per face) and merges the small ones.
 std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
-                                                   DecomposeStats& stats);
-/// The same on a surface already checked: checks only the options.
-std::unique_ptr<DecompositionProblem> prepareSolid(const CheckedSurface& surface, const DecomposeOptions& options,
                                                    DecomposeStats& stats);
 void setRegions(DecompositionProblem& problem, std::span<const std::int32_t> labels, DecomposeStats& stats);
 
