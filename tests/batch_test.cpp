@@ -6,13 +6,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "sealdec/batch.h"
@@ -94,6 +97,46 @@ TEST_CASE("batch: results are in input order and equal to lone decompositions, w
                        [&](auto a, auto b) { return items[a].mesh.numFaces() > items[b].mesh.numFaces(); });
       CHECK(finished == bySize);
     }
+  }
+}
+
+TEST_CASE("batch: with two jobs, two solids in one mesh, a failing mesh and lone solids come out as decompose() makes them") {
+  // Every mesh of a batch must come out as decompose() makes it,
+  // for every kind of input: one solid, several (decomposed solid by solid in the last
+  // stage) and one refused by the check (failing in the first).
+  std::vector<BatchItem> items = threeShapes();
+  BatchItem two;
+  two.mesh = test::join(items[0].mesh, items[1].mesh);
+  for (Vec3& p : std::span(two.mesh.points).subspan(items[0].mesh.numVertices())) p = p + Vec3{100, 0, 0};
+  two.regions = items[0].regions;
+  const std::int32_t offset = *std::max_element(items[0].regions.begin(), items[0].regions.end()) + 1;
+  for (std::int32_t label : items[1].regions) two.regions.push_back(label + offset);
+  items.push_back(two);
+  items.push_back(openBox());
+  std::vector<std::optional<Decomposition>> alone;
+  for (const BatchItem& item : items) {
+    try {
+      alone.push_back(decompose(item.mesh, item.regions));
+    } catch (const Error&) {
+      alone.push_back(std::nullopt);
+    }
+  }
+  REQUIRE(alone[3].has_value());
+  CHECK(alone[3]->parts.size() == alone[0]->parts.size() + alone[1]->parts.size());
+  REQUIRE_FALSE(alone[4].has_value());
+  for (unsigned jobs : {2u, 3u}) {
+    CAPTURE(jobs);
+    BatchOptions options;
+    options.jobs = jobs;
+    options.threads = 2;
+    const std::vector<BatchResult> results = decomposeBatch(items, options);
+    REQUIRE(results.size() == items.size());
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      CAPTURE(i);
+      REQUIRE(results[i].ok == alone[i].has_value());
+      if (alone[i]) checkSame(*results[i].decomposition, *alone[i]);
+    }
+    CHECK(name(results[4].error) == "open_mesh");
   }
 }
 

@@ -3,7 +3,7 @@
 // sealdec::Error, never a crash, a sanitizer report or a broken invariant.
 //
 // Files: tests/fuzz/corpus/<target>/* (seeds) and tests/fuzz/regressions/<target>-<what>
-// (inputs that once crashed, hung or leaked), <target> one of off obj ply stl seg decompose.
+// (inputs that once crashed, hung or leaked), <target> one of off obj ply stl seg repair decompose.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -28,6 +28,7 @@ bool replay(const std::string& target, const std::string& bytes) {
   else if (target == "ply") fuzz::runReader(MeshFormat::Ply, bytes);
   else if (target == "stl") fuzz::runReader(MeshFormat::Stl, bytes);
   else if (target == "seg") fuzz::runSeg(bytes);
+  else if (target == "repair") fuzz::runRepair(bytes);
   else if (target == "decompose") fuzz::runDecompose(bytes);
   else return false;
   return true;
@@ -46,7 +47,7 @@ std::vector<fs::path> sortedFiles(const fs::path& dir) {
 
 TEST_CASE("fuzz: every seed of every target is accepted and keeps the invariants") {
   std::map<std::string, int> seeds;
-  for (const char* target : {"off", "obj", "ply", "stl", "seg", "decompose"}) {
+  for (const char* target : {"off", "obj", "ply", "stl", "seg", "repair", "decompose"}) {
     for (const fs::path& file : sortedFiles(kFuzzDir / "corpus" / target)) {
       CAPTURE(file.string());
       const std::string bytes = readFileBytes(file);
@@ -54,6 +55,7 @@ TEST_CASE("fuzz: every seed of every target is accepted and keeps the invariants
       ++seeds[target];
       // Seeds are valid files: the readers must accept them, not just fail cleanly.
       if (std::string(target) == "seg") CHECK_NOTHROW(readSeg(bytes, file.string()));
+      else if (std::string(target) == "repair") CHECK_NOTHROW(readOff(bytes, file.string()));
       else if (std::string(target) != "decompose")
         CHECK_NOTHROW(readMeshFromBuffer(bytes, *meshFormatFromPath("x." + std::string(target)), file.string()));
     }

@@ -17,9 +17,11 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "sealdec/local_repair.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/seg_io.h"
+#include "sealdec/self_intersect.h"
 #include "sealdec/topology.h"
 
 namespace sealdec::fuzz {
@@ -88,6 +90,41 @@ inline void runSeg(std::string_view data) {
   }
   require(!labels.empty(), "a .seg with no labels was accepted");
   require(readSeg(encodeSeg(labels), "again.seg") == labels, ".seg round trip differs");
+}
+
+/// Meshes the repair target accepts: the local repair's checks are O(n log n), but the
+/// fuzzer learns more from many small inputs.
+inline constexpr Index kRepairMaxFaces = 256;
+
+/// The local surface repair on an OFF mesh: it either gives up with a reason or returns a
+/// closed, oriented, manifold, non-self-intersecting surface whose kept faces are the
+/// input's exactly and whose face maps are consistent.
+inline void runRepair(std::string_view data) {
+  TriMesh mesh;
+  try {
+    mesh = readOff(data, "fuzz.off").mesh;
+  } catch (const Error&) {
+    return;
+  }
+  if (mesh.numFaces() > kRepairMaxFaces) return;
+  const LocalRepair r = repairLocally(mesh);
+  if (!r.ok) {
+    require(!r.failure.empty(), "the local repair gave up without a reason");
+    return;
+  }
+  require(r.failure.empty(), "a successful local repair carries a failure");
+  require(checkTopology(r.mesh).isClosedSolid(), "the local repair's result is not a closed solid");
+  require(signedVolume(r.mesh) > 0, "the local repair's result encloses no positive volume");
+  require(!findSelfIntersections(r.mesh).intersects(), "the local repair's result intersects itself");
+  require(r.inputToSurface.size() == mesh.faces.size(), "inputToSurface does not cover the input");
+  require(r.surfaceToInput.size() == r.mesh.faces.size(), "surfaceToInput does not cover the output");
+  for (Index f = 0; f < mesh.numFaces(); ++f) {
+    const Index g = r.inputToSurface[f];
+    if (g == kInvalid) continue;
+    require(g < r.mesh.numFaces() && r.surfaceToInput[g] == f, "the face maps disagree");
+    for (int k = 0; k < 3; ++k)
+      require(r.mesh.points[r.mesh.faces[g][k]] == mesh.points[mesh.faces[f][k]], "a kept face moved");
+  }
 }
 
 /// Meshes the decompose target accepts: bigger ones spend the fuzzer's time in TetGen.

@@ -1,0 +1,7 @@
+// libFuzzer target: sealdec::repairLocally on OFF meshes (see fuzz_targets.h).
+#include "fuzz_targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  sealdec::fuzz::runRepair(std::string_view(reinterpret_cast<const char*>(data), size));
+  return 0;
+}
