@@ -101,9 +101,9 @@ TEST_CASE("batch: results are in input order and equal to lone decompositions, w
 }
 
 TEST_CASE("batch: with two jobs, two solids in one mesh, a failing mesh and lone solids come out as decompose() makes them") {
-  // Every mesh of a batch must come out as decompose() makes it,
-  // for every kind of input: one solid, several (decomposed solid by solid in the last
-  // stage) and one refused by the check (failing in the first).
+  // Every mesh of a batch comes out as decompose() makes it alone, whatever kind of input
+  // it is: one solid, several in one mesh (decomposed solid by solid) or one the check
+  // refuses, with meshes running concurrently.
   std::vector<BatchItem> items = threeShapes();
   BatchItem two;
   two.mesh = test::join(items[0].mesh, items[1].mesh);
