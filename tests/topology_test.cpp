@@ -98,6 +98,13 @@ TEST_CASE("geometry: exact volume and area of a unit cube and a scaled one") {
   TriMesh inverted = test::box();
   for (Triangle& t : inverted.faces) std::swap(t[1], t[2]);
   CHECK(signedVolume(inverted) == doctest::Approx(-1.0));
+  // A point no face uses, however far, does not count (it once moved the origin of the sum
+  // so far that rounding decided the sign).
+  TriMesh stray = test::box();
+  stray.points.push_back({3e61, 0, 4});
+  CHECK(signedVolume(stray) == doctest::Approx(1.0).epsilon(1e-15));
+  stray.points.push_back({-3e61, 0, 4});
+  CHECK(signedVolume(stray) == doctest::Approx(1.0).epsilon(1e-15));
 }
 
 TEST_CASE("geometry: exterior dihedral angle is above pi at convex edges, below at concave") {

@@ -34,7 +34,12 @@ Box boundingBox(std::span<const Vec3> points) {
 Box boundingBox(const TriMesh& mesh) { return boundingBox(mesh.points); }
 
 double signedVolume(const TriMesh& mesh) {
-  const Box box = boundingBox(mesh);
+  // The origin is the centre of the corners the faces use, not of every point: for a closed
+  // surface any origin gives the same volume, but a far point no face uses would put the
+  // origin far away and the terms' rounding would swamp the sum.
+  Box box;
+  for (const Triangle& t : mesh.faces)
+    for (Index v : t) box.extend(mesh.points[v]);
   const Vec3 origin = box.empty() ? Vec3{} : (box.lo + box.hi) * 0.5;
   // Pairwise-free but compensated: Neumaier summation keeps the sum of a million
   // small signed terms accurate to a few ulps.
