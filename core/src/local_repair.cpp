@@ -100,35 +100,12 @@ bool dropUntilManifold(const std::vector<Vec3>& points, const std::vector<Triang
       changed = true;
     }
     if (changed) continue;  // vertex fans are defined once edges are manifold
-    // Fans around each vertex: its faces joined across the two-face edges at it.
-    const std::vector<Index> neighbours = faceNeighbours(edges);
+    // Every face around a pinched vertex (its faces form more than one fan).
+    const std::vector<Index> fans = vertexFanCounts(kept, edges);
     const VertexFaces around(nv, kept.faces, {});
-    std::vector<Index> parent;
     for (Index v = 0; v < nv; ++v) {
-      const Index begin = around.offsets[v], end = around.offsets[v + 1];
-      if (end - begin < 2) continue;
-      parent.resize(end - begin);
-      std::iota(parent.begin(), parent.end(), Index{0});
-      auto find = [&](Index x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-      };
-      for (Index i = begin; i < end; ++i) {
-        const Index f = around.faces[i];
-        for (int k = 0; k < 3; ++k) {
-          const Triangle& t = kept.faces[f];
-          if (t[k] != v && t[(k + 1) % 3] != v) continue;
-          const Index g = neighbours[3 * std::size_t{f} + k];
-          if (g == kInvalid) continue;
-          const auto it = std::find(around.faces.begin() + begin, around.faces.begin() + end, g);
-          const Index a = find(i - begin), b = find(static_cast<Index>(it - around.faces.begin()) - begin);
-          if (a != b) parent[a] = b;
-        }
-      }
-      Index fans = 0;
-      for (Index i = 0; i < end - begin; ++i) fans += find(i) == i;
-      if (fans < 2) continue;
-      for (Index i = begin; i < end; ++i) drop[keptFace[around.faces[i]]] = 1;
+      if (fans[v] < 2) continue;
+      for (Index i = around.offsets[v]; i < around.offsets[v + 1]; ++i) drop[keptFace[around.faces[i]]] = 1;
       changed = true;
     }
     if (!changed) return true;

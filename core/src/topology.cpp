@@ -106,6 +106,49 @@ std::vector<Index> faceComponents(const TriMesh& mesh, const EdgeTable& edges, I
   return component;
 }
 
+std::vector<Index> vertexFanCounts(const TriMesh& mesh, const EdgeTable& edges) {
+  const Index nv = mesh.numVertices();
+  const Index nf = mesh.numFaces();
+  std::vector<Index> fanCount(nv, 0);
+  std::vector<Index> vertexStart(static_cast<std::size_t>(nv) + 1, 0);
+  for (const Triangle& t : mesh.faces)
+    for (Index v : t) ++vertexStart[v + 1];
+  std::partial_sum(vertexStart.begin(), vertexStart.end(), vertexStart.begin());
+  std::vector<Index> vertexFaces(vertexStart.back());
+  {
+    std::vector<Index> cursor(vertexStart.begin(), vertexStart.end() - 1);
+    for (Index f = 0; f < nf; ++f)
+      for (Index v : mesh.faces[f]) vertexFaces[cursor[v]++] = f;
+  }
+  const std::vector<Index> neighbours = faceNeighbours(edges);
+  std::vector<Index> localParent;
+  for (Index v = 0; v < nv; ++v) {
+    const Index begin = vertexStart[v], end = vertexStart[v + 1];
+    if (begin == end) continue;
+    localParent.resize(end - begin);
+    std::iota(localParent.begin(), localParent.end(), Index{0});
+    auto find = [&](Index x) {
+      while (localParent[x] != x) x = localParent[x] = localParent[localParent[x]];
+      return x;
+    };
+    for (Index i = begin; i < end; ++i) {
+      const Index f = vertexFaces[i];
+      for (int k = 0; k < 3; ++k) {
+        const Triangle& t = mesh.faces[f];
+        if (t[k] != v && t[(k + 1) % 3] != v) continue;  // edge k does not touch v
+        const Index g = neighbours[3 * f + k];
+        if (g == kInvalid) continue;
+        const auto it = std::find(vertexFaces.begin() + begin, vertexFaces.begin() + end, g);
+        if (it == vertexFaces.begin() + end) continue;
+        const Index a = find(i - begin), b = find(static_cast<Index>(it - vertexFaces.begin()) - begin);
+        if (a != b) localParent[a] = b;
+      }
+    }
+    for (Index i = 0; i < end - begin; ++i) fanCount[v] += find(i) == i;
+  }
+  return fanCount;
+}
+
 TopologyReport checkTopology(const TriMesh& mesh) {
   TopologyReport report;
   const Index nv = mesh.numVertices();
@@ -143,47 +186,9 @@ TopologyReport checkTopology(const TriMesh& mesh) {
   for (Index f = 1; f < nf; ++f)
     if (sortedFaces[f] == sortedFaces[f - 1]) ++report.duplicateFaces;
 
-  // Vertex manifoldness: the faces around a vertex must form a single fan, i.e. be
-  // connected through the two-face edges that end at the vertex.
-  std::vector<Index> vertexStart(static_cast<std::size_t>(nv) + 1, 0);
-  for (const Triangle& t : mesh.faces)
-    for (Index v : t) ++vertexStart[v + 1];
-  std::partial_sum(vertexStart.begin(), vertexStart.end(), vertexStart.begin());
-  std::vector<Index> vertexFaces(vertexStart.back());
-  {
-    std::vector<Index> cursor(vertexStart.begin(), vertexStart.end() - 1);
-    for (Index f = 0; f < nf; ++f)
-      for (Index v : mesh.faces[f]) vertexFaces[cursor[v]++] = f;
-  }
-  const std::vector<Index> neighbours = faceNeighbours(edges);
-  std::vector<Index> localParent;
-  for (Index v = 0; v < nv; ++v) {
-    const Index begin = vertexStart[v], end = vertexStart[v + 1];
-    if (begin == end) {
-      ++report.unreferencedVertices;
-      continue;
-    }
-    localParent.resize(end - begin);
-    std::iota(localParent.begin(), localParent.end(), Index{0});
-    auto find = [&](Index x) {
-      while (localParent[x] != x) x = localParent[x] = localParent[localParent[x]];
-      return x;
-    };
-    for (Index i = begin; i < end; ++i) {
-      const Index f = vertexFaces[i];
-      for (int k = 0; k < 3; ++k) {
-        const Triangle& t = mesh.faces[f];
-        if (t[k] != v && t[(k + 1) % 3] != v) continue;  // edge k does not touch v
-        const Index g = neighbours[3 * f + k];
-        if (g == kInvalid) continue;
-        const auto it = std::find(vertexFaces.begin() + begin, vertexFaces.begin() + end, g);
-        if (it == vertexFaces.begin() + end) continue;
-        const Index a = find(i - begin), b = find(static_cast<Index>(it - vertexFaces.begin()) - begin);
-        if (a != b) localParent[a] = b;
-      }
-    }
-    Index fans = 0;
-    for (Index i = 0; i < end - begin; ++i) fans += find(i) == i;
+  // Vertex manifoldness: the faces around a vertex must form a single fan.
+  for (Index fans : vertexFanCounts(mesh, edges)) {
+    if (fans == 0) ++report.unreferencedVertices;
     if (fans > 1) ++report.nonManifoldVertices;
   }
 

@@ -28,6 +28,11 @@ EdgeTable buildEdgeTable(const TriMesh& mesh);
 /// kInvalid on a boundary or non-manifold edge. 3 entries per face.
 std::vector<Index> faceNeighbours(const EdgeTable& edges);
 
+/// Per vertex, the fans its faces form: sets of faces connected through the two-face edges
+/// that end at the vertex. 0 for a vertex no face uses, 1 for a manifold vertex, 2 or more
+/// for a pinched one. `edges` is the mesh's buildEdgeTable.
+std::vector<Index> vertexFanCounts(const TriMesh& mesh, const EdgeTable& edges);
+
 /// Everything wrong with a mesh as the boundary of a solid, found in one pass.
 struct TopologyReport {
   Index vertices = 0, faces = 0, edges = 0;
