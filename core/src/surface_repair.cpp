@@ -537,20 +537,16 @@ class PointTree {
   std::vector<unsigned char> axis_;
 };
 
-/// Completes the local repair's face maps: a dropped input face gets the output face whose
-/// centroid is nearest, a fill face the input face whose centroid is nearest.
-void fillFaceMaps(const TriMesh& input, const TriMesh& output, std::vector<Index>& inputToSurface,
-                  std::vector<Index>& surfaceToInput) {
-  auto nearest = [](const TriMesh& from, const TriMesh& to, std::vector<Index>& map) {
-    if (std::find(map.begin(), map.end(), kInvalid) == map.end()) return;
-    std::vector<Vec3> centroids(to.numFaces());
-    for (Index f = 0; f < to.numFaces(); ++f) centroids[f] = faceCentroid(to, f);
-    const PointTree tree(std::move(centroids));
-    for (Index f = 0; f < from.numFaces(); ++f)
-      if (map[f] == kInvalid) map[f] = tree.nearest(faceCentroid(from, f));
-  };
-  nearest(input, output, inputToSurface);
-  nearest(output, input, surfaceToInput);
+/// Sets every kInvalid entry of `map` (one per face of `from`) to the face of `to` whose
+/// centroid is nearest (ties to the lower index): a k-d tree over `to`'s centroids, built
+/// only when some entry is missing.
+void fillNearest(const TriMesh& from, const TriMesh& to, std::vector<Index>& map) {
+  if (std::find(map.begin(), map.end(), kInvalid) == map.end()) return;
+  std::vector<Vec3> centroids(to.numFaces());
+  for (Index f = 0; f < to.numFaces(); ++f) centroids[f] = faceCentroid(to, f);
+  const PointTree tree(std::move(centroids));
+  for (Index f = 0; f < from.numFaces(); ++f)
+    if (map[f] == kInvalid) map[f] = tree.nearest(faceCentroid(from, f));
 }
 
 }  // namespace
@@ -604,7 +600,10 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
       const double change =
           result.inputVolume > 0 ? (signedVolume(local.mesh) - result.inputVolume) / result.inputVolume : 0;
       if (result.inputVolume > 0 && std::abs(change) <= options.maxVolumeChange) {
-        fillFaceMaps(input, local.mesh, local.inputToSurface, local.surfaceToInput);
+        // Dropped input faces go to their nearest output face, fill faces to their nearest
+        // input face.
+        fillNearest(input, local.mesh, local.inputToSurface);
+        fillNearest(local.mesh, input, local.surfaceToInput);
         result.mesh = std::move(local.mesh);
         result.inputToSurface = std::move(local.inputToSurface);
         result.surfaceToInput = std::move(local.surfaceToInput);
@@ -684,11 +683,8 @@ std::vector<Index> mapFacesToNearest(const TriMesh& input, const TriMesh& rebuil
   validateIndices(input, "the input mesh");
   validateIndices(rebuilt, "the rebuilt mesh");
   if (rebuilt.faces.empty()) throw Error(ErrorCode::InvalidArgument, "mapFacesToNearest: the rebuilt mesh has no faces");
-  std::vector<Vec3> centroids(rebuilt.numFaces());
-  for (Index f = 0; f < rebuilt.numFaces(); ++f) centroids[f] = faceCentroid(rebuilt, f);
-  const PointTree tree(std::move(centroids));
-  std::vector<Index> map(input.numFaces());
-  for (Index f = 0; f < input.numFaces(); ++f) map[f] = tree.nearest(faceCentroid(input, f));
+  std::vector<Index> map(input.numFaces(), kInvalid);
+  fillNearest(input, rebuilt, map);
   return map;
 }
 
