@@ -90,6 +90,13 @@ void checkSurface(const TriMesh& surface) {
   }
 }
 
+void checkLabelCount(const TriMesh& surface, std::span<const std::int32_t> labels) {
+  if (labels.size() == surface.faces.size()) return;
+  std::ostringstream msg;
+  msg << "the segmentation has " << labels.size() << " labels but the mesh has " << surface.faces.size() << " faces";
+  throw Error(ErrorCode::InvalidArgument, msg.str());
+}
+
 /// Index of face f in a sub-mesh's face list (which is sorted), or kInvalid.
 Index faceSlot(const SubMesh& sub, Index f) {
   const auto it = std::lower_bound(sub.faces.begin(), sub.faces.end(), f);
@@ -246,11 +253,7 @@ Index mergeSmallRegions(DecompositionProblem& p, double minArea) {
 std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
                                                      const DecomposeOptions& options, DecomposeStats& stats) {
   checkOptions(options);
-  if (labels.size() != surface.faces.size()) {
-    std::ostringstream msg;
-    msg << "the segmentation has " << labels.size() << " labels but the mesh has " << surface.faces.size() << " faces";
-    throw Error(ErrorCode::InvalidArgument, msg.str());
-  }
+  checkLabelCount(surface, labels);  // before TetGen, not only in setRegions after it
   std::unique_ptr<DecompositionProblem> problem = prepareSolid(surface, options, stats);
   setRegions(*problem, labels, stats);
   return problem;
@@ -304,8 +307,7 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
 
 void setRegions(DecompositionProblem& p, std::span<const std::int32_t> labels, DecomposeStats& stats) {
   const TriMesh& surface = *p.surface;
-  if (labels.size() != surface.faces.size())
-    throw Error(ErrorCode::InvalidArgument, "the segmentation's label count differs from the mesh's face count");
+  checkLabelCount(surface, labels);
   // Regions: connected sets of faces with one label, numbered by their smallest face.
   const Index nf = surface.numFaces();
   p.faceRegion.assign(nf, kInvalid);
