@@ -25,6 +25,10 @@
 namespace sealdec {
 namespace {
 
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 struct TreeNode {
   std::optional<CutRecord> cut;   ///< set for inner nodes
   SubMesh leaf;                   ///< set for leaves
@@ -81,7 +85,7 @@ Decomposition cutAndAssemble(std::unique_ptr<DecompositionProblem> problem, cons
   std::vector<SubMesh> leaves;
   std::vector<CutRecord> cuts;
   flatten(root, leaves, cuts);
-  stats.seconds.decompose = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.seconds.decompose = secondsSince(start);
 
   const ForEach parallelForEach = [](Index n, const std::function<void(Index)>& body) {
     tbb::parallel_for(Index{0}, n, [&](Index i) { body(i); });
@@ -110,7 +114,7 @@ Decomposition runWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const Decom
         try {
           const auto start = std::chrono::steady_clock::now();
           segmentation = segmentSurface(mesh, vsa);
-          stats.seconds.segment = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          stats.seconds.segment = secondsSince(start);
         } catch (...) {
           vsaError = std::current_exception();
         }
@@ -206,7 +210,7 @@ Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const Decomp
     if (solids.size() > 1) {
       const auto start = std::chrono::steady_clock::now();
       result = segmentSurface(mesh, vsa);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double seconds = secondsSince(start);
       Decomposition d = runEach(mesh, result.labels, solids, options);
       d.stats.seconds.segment = seconds;
       return d;

@@ -244,7 +244,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--min-seed-area", options.cut.minSeedAreaFraction)->capture_default_str();
   app.add_option("--tet-quality", options.tet.quality)->capture_default_str();
-  app.add_option("--repair", repair, "never (refuse what TetGen cannot take) or auto (rebuild it)")
+  app.add_option("--repair", repair, "never (refuse what TetGen cannot take) or auto (repair it: locally where that suffices, else as a voxel level set)")
       ->check(CLI::IsMember({"never", "auto"}))
       ->capture_default_str();
   app.add_option("--threads", threads, "Worker threads (0 = all)")->capture_default_str();
