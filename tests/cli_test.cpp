@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -354,6 +355,75 @@ TEST_CASE("cli: a full disk ends in one line and exit status 5, with no output, 
   CHECK_FALSE(fs::exists(s.dir / "batch" / "batch.json"));
   CHECK_FALSE(fs::exists(s.dir / "batch" / "batch.json.tmp"));
   CHECK(hiddenSiblings(s.dir / "batch", "d").empty());
+}
+
+/// The files of a folder by name, with their bytes; report.json left out (it holds timings).
+std::map<std::string, std::string> filesExceptReport(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().filename() != "report.json") files[entry.path().filename().string()] = slurpFile(entry.path());
+  return files;
+}
+
+TEST_CASE("cli: batch in worker processes writes what it writes in threads; a worker that dies fails alone") {
+  Scratch s;
+  fs::create_directories(s.dir / "in");
+  REQUIRE(sealdecCli("shape dumbbell -o " + s.path("in/dumbbell.off"), s.dir).status == 0);
+  REQUIRE(sealdecCli("shape lbracket -o " + s.path("in/lbracket.off"), s.dir).status == 0);
+  writeOff(s.dir / "in" / "box.off", test::box());
+  Run r = sealdecCli("batch " + s.path("in") + " -o " + s.path("procs") + " -q --jobs 2 --workers processes", s.dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("threads") + " -q --jobs 2 --workers threads", s.dir);
+  REQUIRE(r.status == 0);
+  const auto procs = nlohmann::json::parse(slurpFile(s.dir / "procs" / "batch.json"));
+  const auto threads = nlohmann::json::parse(slurpFile(s.dir / "threads" / "batch.json"));
+  CHECK(procs["workers"] == "processes");
+  CHECK(threads["workers"] == "threads");
+  REQUIRE(procs["results"].size() == 3);
+  REQUIRE(threads["results"].size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& p = procs["results"][i];
+    const auto& t = threads["results"][i];
+    CAPTURE(p["mesh"].get<std::string>());
+    CHECK(p["mesh"] == t["mesh"]);
+    CHECK(p["status"] == "ok");
+    CHECK(p["faces"] == t["faces"]);
+    CHECK(p["parts"] == t["parts"]);
+    CHECK(p["parts"].get<int>() >= 1);
+    const std::string stem = fs::path(p["mesh"].get<std::string>()).stem().string();
+    const auto fromProcesses = filesExceptReport(s.dir / "procs" / stem);
+    CHECK(fromProcesses.count("faces.seg") == 1);
+    CHECK(fromProcesses == filesExceptReport(s.dir / "threads" / stem));
+  }
+  // The two-primitive shapes really were split (so the comparison above compares cuts).
+  CHECK(procs["results"][1]["parts"].get<int>() >= 2);
+
+  // A soft limit of 2 s of CPU per process (SIGXCPU past it): the box's worker finishes
+  // within it, the finely voxelized ant's worker does not. With worker processes that
+  // mesh fails alone and says how; in threads the whole batch dies with it.
+  REQUIRE(sealdecCli("shape ant --resolution 160 -o " + s.path("in/ant.off"), s.dir).status == 0);
+  fs::remove(s.dir / "in" / "dumbbell.off");
+  fs::remove(s.dir / "in" / "lbracket.off");
+  const std::string cpuLimit = "ulimit -S -t 2; ";
+  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("limited") + " -q --jobs 2", s.dir, cpuLimit);
+  CHECK(r.status == 1);
+  const auto limited = nlohmann::json::parse(slurpFile(s.dir / "limited" / "batch.json"));
+  REQUIRE(limited["results"].size() == 2);
+  const auto& ant = limited["results"][0];
+  const auto& box = limited["results"][1];
+  CHECK(ant["status"] == "failed");
+  CHECK(ant["error"] == "internal");
+  CHECK(ant["exit_status"] == 70);
+  CHECK(ant["message"].get<std::string>().find("killed by signal " + std::to_string(SIGXCPU)) != std::string::npos);
+  CHECK(r.err.find("ant.off: the worker process for this mesh was killed by signal") != std::string::npos);
+  CHECK_FALSE(fs::exists(s.dir / "limited" / "ant"));
+  CHECK(box["status"] == "ok");
+  CHECK(fs::exists(s.dir / "limited" / "box" / "faces.seg"));
+  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("limited-threads") + " -q --jobs 2 --workers threads", s.dir,
+                 cpuLimit);
+  CHECK(r.status == -1);  // killed by the signal
+  CHECK_FALSE(fs::exists(s.dir / "limited-threads" / "batch.json"));
 }
 
 #endif  // SEALDEC_CLI

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """What a second core buys: the stages after TetGen with 1 and 2 threads on single
 meshes (outputs compared byte for byte), and `sealdec batch` throughput over the shared
-meshes with --jobs 1 and --jobs 2.
+meshes with --jobs 1 and with --jobs 2 in worker processes and in threads.
 
     tools/bench/parallel_bench.py [--build build] [--work DIR] [--runs R]
                                   [--meshes PATH ...] [--no-batch]
@@ -68,22 +68,27 @@ def main():
 
     if args.no_batch:
         return
-    walls = {1: [], 2: []}
+    # One mesh at a time with both threads, then two at a time in worker processes (the
+    # default) and in threads of one process.
+    variants = {"j1": ["--jobs", "1", "--threads", "2"],
+                "j2-processes": ["--jobs", "2", "--workers", "processes"],
+                "j2-threads": ["--jobs", "2", "--workers", "threads"]}
+    walls = {name: [] for name in variants}
     for _ in range(args.runs):
-        for jobs in (1, 2):
-            walls[jobs].append(run([sealdec, "batch", shared, "-o", os.path.join(args.work, f"batch-j{jobs}"), "-q",
-                                    "--jobs", str(jobs), "--threads", "2"]))
-    identical = all(same_outputs(os.path.join(args.work, "batch-j1", d), os.path.join(args.work, "batch-j2", d))
-                    for d in os.listdir(os.path.join(args.work, "batch-j1"))
-                    if os.path.isdir(os.path.join(args.work, "batch-j1", d)))
-    one, two = statistics.median(walls[1]), statistics.median(walls[2])
-    print()
-    print("| batch over the shared meshes | --jobs 1 s | --jobs 2 s | throughput ratio | outputs identical |")
-    print("|---|---:|---:|---:|:---:|")
+        for name, options in variants.items():
+            walls[name].append(run([sealdec, "batch", shared, "-o", os.path.join(args.work, f"batch-{name}"), "-q"]
+                                   + options))
+    base = os.path.join(args.work, "batch-j1")
     meshes = sum(1 for n in os.listdir(shared) if n.endswith(".off"))
-    print(f"| {meshes} meshes of {shared} | {one:.1f} | {two:.1f} | {one / two:.2f} |"
-          f" {'yes' if identical else 'NO'} |")
-
+    one = statistics.median(walls["j1"])
+    print()
+    print(f"| batch over the {meshes} meshes of {shared} | s | throughput over --jobs 1 | outputs identical |")
+    print("|---|---:|---:|:---:|")
+    for name, options in variants.items():
+        identical = all(same_outputs(os.path.join(base, d), os.path.join(args.work, f"batch-{name}", d))
+                        for d in os.listdir(base) if os.path.isdir(os.path.join(base, d)))
+        wall = statistics.median(walls[name])
+        print(f"| `{' '.join(options)}` | {wall:.1f} | {one / wall:.2f} | {'yes' if identical else 'NO'} |")
 
 if __name__ == "__main__":
     main()

@@ -1,7 +1,14 @@
-// sealdec batch LIST_OR_DIR -o OUTDIR [--jobs N]: many meshes decomposed concurrently,
-// one output folder per mesh (OUTDIR/<stem>/), a summary table and OUTDIR/batch.json.
-// Reading, segmenting and writing run inside each mesh's task (sealdec::decomposeBatch's
-// stages), so file work overlaps with the other meshes' computation.
+// sealdec batch LIST_OR_DIR -o OUTDIR [--jobs N] [--workers processes|threads]: many
+// meshes decomposed concurrently, one output folder per mesh (OUTDIR/<stem>/), a summary
+// table and OUTDIR/batch.json.
+//
+// By default each mesh runs in a worker process: this program again, on the same command
+// line plus --worker-mesh, which runs that one mesh and reports on its standard output.
+// TetGen keeps process-wide state, so within one process its calls take turns (it is
+// over half of a typical batch's work); in separate processes they overlap. A worker that
+// dies (a signal, a resource limit) fails its own mesh only. With --workers threads all
+// meshes run in this process through sealdec::decomposeBatch, with reading, segmenting and
+// writing inside each mesh's task; a worker process runs its one mesh the same way.
 
 #include <unistd.h>
 
@@ -13,8 +20,12 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <string_view>
 #include <system_error>
+#include <thread>
 
+#include "child_processes.h"
 #include "commands.h"
 #include "run_mesh.h"
 #include "sealdec/batch.h"
@@ -108,16 +119,148 @@ void writeTextAtomically(const fs::path& path, const std::string& text) {
   }
 }
 
+/// A mesh's file size: the estimate of its work by which the largest meshes start first,
+/// so that the batch does not end waiting on one big mesh.
+double fileBytes(const fs::path& mesh) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(mesh, ec);
+  return ec ? 0.0 : static_cast<double>(bytes);
+}
+
+/// What became of one mesh, with the warnings of its run (reader, repair).
+struct MeshOutcome {
+  BatchResult result;
+  std::vector<std::string> warnings;
+};
+
+/// The meshes decomposed in this process: sealdec::decomposeBatch with reading,
+/// segmenting and writing inside each mesh's task.
+std::vector<MeshOutcome> runInThisProcess(const std::vector<fs::path>& meshes, const fs::path& outDir,
+                                          const MeshRunSettings& settings, unsigned jobs, unsigned threads,
+                                          const std::function<void()>& finishedOne) {
+  // Per mesh, written only by that mesh's task: the report's account of its input and,
+  // when its surface was rebuilt, the face map. The surface itself moves into the
+  // BatchItem, which store() receives.
+  std::vector<PreparedMesh> prepared(meshes.size());
+  BatchStages stages;
+  stages.cost = [&](std::size_t i) { return fileBytes(meshes[i]); };
+  stages.load = [&](std::size_t i) {
+    prepareMesh(meshes[i], "", settings, prepared[i]);
+    return BatchItem{std::move(prepared[i].surface), std::move(prepared[i].regions)};
+  };
+  stages.store = [&](std::size_t i, const BatchItem& item, const Decomposition& d) {
+    const fs::path out = outDir / meshes[i].stem();
+    if (prepared[i].inputToSurface.empty()) {
+      writeMeshOutput(out, d, prepared[i], item.mesh);
+      return;
+    }
+    Decomposition labelled = d;
+    labelInputFaces(labelled, prepared[i]);
+    writeMeshOutput(out, labelled, prepared[i], item.mesh);
+  };
+  BatchOptions batch;
+  batch.jobs = jobs;
+  batch.threads = threads;
+  batch.decompose = settings.decompose;
+  std::mutex finishing;
+  if (finishedOne)
+    batch.finished = [&](std::size_t, const BatchResult&) {
+      std::lock_guard<std::mutex> lock(finishing);
+      finishedOne();
+    };
+  std::vector<BatchResult> results = decomposeBatch(meshes.size(), stages, batch);
+  std::vector<MeshOutcome> outcomes(meshes.size());
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+    outcomes[i] = {std::move(results[i]), std::move(prepared[i].info.warnings)};
+  return outcomes;
+}
+
+/// A worker's account of its mesh, one JSON line on its standard output.
+nlohmann::json toJson(const MeshOutcome& o) {
+  const BatchResult& r = o.result;
+  return {{"ok", r.ok},
+          {"error", static_cast<int>(r.error)},
+          {"message", r.message},
+          {"out_of_memory", r.outOfMemory},
+          {"faces", r.faces},
+          {"parts", r.parts},
+          {"seconds", r.seconds},
+          {"warnings", o.warnings}};
+}
+
+/// The outcome a worker reported, or a failure that says how the worker ended when it
+/// reported none (it died, or failed before it could run the mesh).
+MeshOutcome fromWorker(const ChildOutcome& child) {
+  MeshOutcome o;
+  o.result.seconds = child.seconds;
+  if (child.started && child.signal == 0 && child.exitStatus == 0) {
+    try {
+      // The report is the last line; anything a dependency printed comes before it.
+      std::string_view text(child.output);
+      while (!text.empty() && text.back() == '\n') text.remove_suffix(1);
+      const std::size_t lineStart = text.find_last_of('\n');
+      if (lineStart != std::string_view::npos) text.remove_prefix(lineStart + 1);
+      const nlohmann::json j = nlohmann::json::parse(text);
+      o.result.ok = j.at("ok").get<bool>();
+      o.result.error = static_cast<ErrorCode>(j.at("error").get<int>());
+      o.result.message = j.at("message").get<std::string>();
+      o.result.outOfMemory = j.at("out_of_memory").get<bool>();
+      o.result.faces = j.at("faces").get<Index>();
+      o.result.parts = j.at("parts").get<std::size_t>();
+      o.result.seconds = j.at("seconds").get<double>();
+      o.warnings = j.at("warnings").get<std::vector<std::string>>();
+      return o;
+    } catch (const nlohmann::json::exception&) {
+      // Falls through: an unreadable report is a failed worker.
+    }
+  }
+  o.result.ok = false;
+  o.result.error = ErrorCode::Internal;
+  o.result.message = "the worker process for this mesh " + describeEnd(child) + " without a result";
+  return o;
+}
+
+/// The meshes decomposed in worker processes, `jobs` at a time, largest file first: each
+/// worker is this program run again on the same command line with --worker-mesh.
+std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const std::vector<std::string>& commandLine,
+                                      unsigned jobs, unsigned threadsEach, const std::function<void()>& finishedOne) {
+  std::vector<std::size_t> order(meshes.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<double> bytes(meshes.size());
+  for (std::size_t i = 0; i < meshes.size(); ++i) bytes[i] = fileBytes(meshes[i]);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
+
+  std::vector<std::string> base = commandLine;
+  base.at(0) = currentExecutable();
+  std::vector<std::vector<std::string>> programs;
+  programs.reserve(meshes.size());
+  for (const std::size_t i : order) {
+    std::vector<std::string> program = base;
+    program.insert(program.end(),
+                   {"--worker-mesh", meshes[i].string(), "--worker-threads", std::to_string(threadsEach)});
+    programs.push_back(std::move(program));
+  }
+  const std::vector<ChildOutcome> children =
+      runChildren(programs, jobs, [&](std::size_t, const ChildOutcome&) {
+        if (finishedOne) finishedOne();
+      });
+  std::vector<MeshOutcome> outcomes(meshes.size());
+  for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = fromWorker(children[k]);
+  return outcomes;
+}
+
 }  // namespace
 
-void addBatchCommand(CLI::App& app, int& status) {
+void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> commandLine) {
   auto* cmd = app.add_subcommand("batch", "Decompose many meshes concurrently: one output folder per mesh, a summary "
                                           "table and OUTDIR/batch.json; exits 1 if any mesh failed");
   struct Args {
-    std::string source, out;
+    std::string source, out, workers = "processes";
     MeshRunArgs run;
     unsigned jobs = 0, threads = 0;
     bool quiet = false;
+    std::string workerMesh;  // set in a worker process: the one mesh it runs
+    unsigned workerThreads = 1;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("list_or_dir", args->source,
@@ -126,16 +269,35 @@ void addBatchCommand(CLI::App& app, int& status) {
   cmd->add_option("-o,--output", args->out, "Output folder: OUTDIR/<mesh stem>/ per mesh, and OUTDIR/batch.json")
       ->required();
   cmd->add_option("--jobs", args->jobs, "Meshes decomposed at once (0 = all cores)")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads shared by all meshes (0 = as many as --jobs, or all cores)")
+  cmd->add_option("--threads", args->threads,
+                  "Worker threads shared by all meshes (0 = as many as --jobs, or all cores); with worker "
+                  "processes each has threads / jobs of them (at least 1)")
+      ->capture_default_str();
+  cmd->add_option("--workers", args->workers,
+                  "processes: each mesh in a process of its own, so that the meshes' TetGen runs overlap and a "
+                  "mesh that brings its process down fails alone; threads: all meshes in this process, one "
+                  "TetGen call at a time")
+      ->check(CLI::IsMember({"processes", "threads"}))
       ->capture_default_str();
   addMeshRunOptions(*cmd, args->run);
   cmd->add_flag("-q,--quiet", args->quiet, "No summary table on stdout");
-  cmd->callback([&status, args] {
+  // The worker's side of --workers processes; not for people.
+  cmd->add_option("--worker-mesh", args->workerMesh)->group("");
+  cmd->add_option("--worker-threads", args->workerThreads)->group("");
+  cmd->callback([&status, args, commandLine] {
     const MeshRunSettings settings = resolveMeshRun(args->run);
+    const fs::path outDir(args->out);
+
+    if (!args->workerMesh.empty()) {
+      const std::vector<fs::path> one{args->workerMesh};
+      const std::vector<MeshOutcome> outcome =
+          runInThisProcess(one, outDir, settings, 1, std::max(args->workerThreads, 1u), {});
+      std::cout << toJson(outcome[0]).dump() << std::endl;
+      return;
+    }
 
     const std::vector<fs::path> meshes = batchInputs(args->source);
     checkDistinctStems(meshes);
-    const fs::path outDir(args->out);
     std::error_code ec;
     fs::create_directories(outDir, ec);
     if (ec || !fs::is_directory(outDir))
@@ -143,61 +305,39 @@ void addBatchCommand(CLI::App& app, int& status) {
                                               (ec ? ": " + ec.message() : std::string()));
     auto outputOf = [&](std::size_t i) { return outDir / meshes[i].stem(); };
 
-    // Per mesh, written only by that mesh's task: the report's account of its input and,
-    // when its surface was rebuilt, the face map. The surface itself moves into the
-    // BatchItem, which store() receives.
-    std::vector<PreparedMesh> prepared(meshes.size());
-    BatchStages stages;
-    stages.cost = [&](std::size_t i) {
-      std::error_code sizeError;
-      const auto bytes = fs::file_size(meshes[i], sizeError);
-      return sizeError ? 0.0 : static_cast<double>(bytes);
-    };
-    stages.load = [&](std::size_t i) {
-      prepareMesh(meshes[i], "", settings, prepared[i]);
-      return BatchItem{std::move(prepared[i].surface), std::move(prepared[i].regions)};
-    };
-    stages.store = [&](std::size_t i, const BatchItem& item, const Decomposition& d) {
-      if (prepared[i].inputToSurface.empty()) {
-        writeMeshOutput(outputOf(i), d, prepared[i], item.mesh);
-        return;
-      }
-      Decomposition labelled = d;
-      labelInputFaces(labelled, prepared[i]);
-      writeMeshOutput(outputOf(i), labelled, prepared[i], item.mesh);
-    };
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned jobs = std::min<std::size_t>(args->jobs ? args->jobs : cores, meshes.size());
+    const unsigned threads = args->threads ? args->threads : (args->jobs ? args->jobs : 0);
+    const bool inWorkers = args->workers == "processes";
 
-    BatchOptions batch;
-    batch.jobs = args->jobs;
-    batch.threads = args->threads ? args->threads : args->jobs;
-    batch.decompose = settings.decompose;
-    std::mutex printing;
     std::size_t done = 0;
     const bool showProgress = !args->quiet && isatty(STDERR_FILENO);
+    std::function<void()> finishedOne;
     if (showProgress)
-      batch.finished = [&](std::size_t, const BatchResult&) {
-        std::lock_guard<std::mutex> lock(printing);
+      finishedOne = [&] {
         std::fprintf(stderr, "\rsealdec: %zu of %zu meshes done", ++done, meshes.size());
         std::fflush(stderr);
       };
 
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<BatchResult> results = decomposeBatch(meshes.size(), stages, batch);
+    const std::vector<MeshOutcome> outcomes =
+        inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs), finishedOne)
+                  : runInThisProcess(meshes, outDir, settings, jobs, threads, finishedOne);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (showProgress) std::fprintf(stderr, "\n");
 
     // A failed mesh leaves no output folder, not even one from an earlier run.
     std::size_t failed = 0;
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      if (results[i].ok) continue;
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      if (outcomes[i].result.ok) continue;
       ++failed;
       std::error_code removeError;
       fs::remove_all(outputOf(i), removeError);
     }
 
     nlohmann::json list = nlohmann::json::array();
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const BatchResult& r = results[i];
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      const BatchResult& r = outcomes[i].result;
       nlohmann::json entry = {{"mesh", meshes[i].string()},
                               {"status", r.ok ? "ok" : "failed"},
                               {"faces", r.faces},
@@ -210,36 +350,38 @@ void addBatchCommand(CLI::App& app, int& status) {
         entry["exit_status"] = r.outOfMemory ? int(kExitOutOfMemory) : exitStatusFor(r.error);
         entry["message"] = r.message;
       }
-      entry["warnings"] = prepared[i].info.warnings;
+      entry["warnings"] = outcomes[i].warnings;
       list.push_back(std::move(entry));
     }
     const nlohmann::json summary = {{"source", args->source},
                                     {"output", outDir.string()},
-                                    {"jobs", args->jobs},
-                                    {"threads", batch.threads},
-                                    {"meshes", results.size()},
-                                    {"succeeded", results.size() - failed},
+                                    {"workers", args->workers},
+                                    {"jobs", jobs},
+                                    {"threads", threads ? threads : cores},
+                                    {"meshes", outcomes.size()},
+                                    {"succeeded", outcomes.size() - failed},
                                     {"failed", failed},
                                     {"seconds", wall},
                                     {"results", std::move(list)}};
     writeTextAtomically(outDir / "batch.json", summary.dump(2) + "\n");
 
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      for (const std::string& w : prepared[i].info.warnings) std::cerr << "sealdec: warning: " << w << '\n';
-      if (!results[i].ok) std::cerr << "sealdec: error: " << meshes[i].string() << ": " << results[i].message << '\n';
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      for (const std::string& w : outcomes[i].warnings) std::cerr << "sealdec: warning: " << w << '\n';
+      if (!outcomes[i].result.ok)
+        std::cerr << "sealdec: error: " << meshes[i].string() << ": " << outcomes[i].result.message << '\n';
     }
     if (!args->quiet) {
       std::size_t width = 4;
       for (const fs::path& m : meshes) width = std::max(width, m.filename().string().size());
       std::printf("%-*s %9s %6s %9s  %s\n", int(width), "mesh", "faces", "parts", "seconds", "status");
-      for (std::size_t i = 0; i < results.size(); ++i) {
-        const BatchResult& r = results[i];
+      for (std::size_t i = 0; i < outcomes.size(); ++i) {
+        const BatchResult& r = outcomes[i].result;
         const std::string statusText =
             r.ok ? "ok" : std::string("failed: ") + (r.outOfMemory ? "out_of_memory" : toString(r.error));
         std::printf("%-*s %9u %6zu %9.3f  %s\n", int(width), meshes[i].filename().string().c_str(), r.faces, r.parts,
                     r.seconds, statusText.c_str());
       }
-      std::printf("%zu meshes, %zu ok, %zu failed, %.3f s -> %s\n", results.size(), results.size() - failed, failed,
+      std::printf("%zu meshes, %zu ok, %zu failed, %.3f s -> %s\n", outcomes.size(), outcomes.size() - failed, failed,
                   wall, (outDir / "batch.json").string().c_str());
     }
     if (failed) status = kExitVerdictNegative;

@@ -5,6 +5,8 @@
 // Errors are thrown as sealdec::Error and mapped to exit statuses in main().
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 #include "sealdec/error.h"
 
@@ -40,6 +42,7 @@ void addCheckCommand(CLI::App& app, int& status);
 void addEvalCommand(CLI::App& app, int& status);
 void addRenderCommand(CLI::App& app, int& status);
 void addViewCommand(CLI::App& app, int& status);
-void addBatchCommand(CLI::App& app, int& status);
+/// `commandLine`: the process's arguments, which batch passes on to its worker processes.
+void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> commandLine);
 
 }  // namespace sealdec::cli

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   addEvalCommand(app, status);
   addRenderCommand(app, status);
   addViewCommand(app, status);
-  addBatchCommand(app, status);
+  addBatchCommand(app, status, std::vector<std::string>(argv, argv + argc));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
