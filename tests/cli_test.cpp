@@ -401,12 +401,13 @@ TEST_CASE("cli: batch in worker processes writes what it writes in threads; a wo
 
   // A soft limit of 2 s of CPU per process (SIGXCPU past it): the box's worker finishes
   // within it, the finely voxelized ant's worker does not. With worker processes that
-  // mesh fails alone and says how; in threads the whole batch dies with it.
+  // mesh fails alone and says how, and a new worker takes the box (one job: the ant,
+  // larger, goes first); in threads the whole batch dies with it.
   REQUIRE(sealdecCli("shape ant --resolution 160 -o " + s.path("in/ant.off"), s.dir).status == 0);
   fs::remove(s.dir / "in" / "dumbbell.off");
   fs::remove(s.dir / "in" / "lbracket.off");
   const std::string cpuLimit = "ulimit -S -t 2; ";
-  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("limited") + " -q --jobs 2", s.dir, cpuLimit);
+  r = sealdecCli("batch " + s.path("in") + " -o " + s.path("limited") + " -q --jobs 1", s.dir, cpuLimit);
   CHECK(r.status == 1);
   const auto limited = nlohmann::json::parse(slurpFile(s.dir / "limited" / "batch.json"));
   REQUIRE(limited["results"].size() == 2);
@@ -417,6 +418,7 @@ TEST_CASE("cli: batch in worker processes writes what it writes in threads; a wo
   CHECK(ant["exit_status"] == 70);
   CHECK(ant["message"].get<std::string>().find("killed by signal " + std::to_string(SIGXCPU)) != std::string::npos);
   CHECK(r.err.find("ant.off: the worker process for this mesh was killed by signal") != std::string::npos);
+  CHECK(r.err.find("before it was done") != std::string::npos);
   CHECK_FALSE(fs::exists(s.dir / "limited" / "ant"));
   CHECK(box["status"] == "ok");
   CHECK(fs::exists(s.dir / "limited" / "box" / "faces.seg"));

@@ -70,7 +70,7 @@ def main():
         return
     # One mesh at a time with both threads, then two at a time in worker processes (the
     # default) and in threads of one process.
-    variants = {"j1": ["--jobs", "1", "--threads", "2"],
+    variants = {"j1": ["--jobs", "1", "--threads", "2", "--workers", "threads"],
                 "j2-processes": ["--jobs", "2", "--workers", "processes"],
                 "j2-threads": ["--jobs", "2", "--workers", "threads"]}
     walls = {name: [] for name in variants}

@@ -2,13 +2,13 @@
 // meshes decomposed concurrently, one output folder per mesh (OUTDIR/<stem>/), a summary
 // table and OUTDIR/batch.json.
 //
-// By default each mesh runs in a worker process: this program again, on the same command
-// line plus --worker-mesh, which runs that one mesh and reports on its standard output.
+// By default the meshes run in --jobs worker processes: this program again, on the same
+// command line plus --worker, each taking one mesh after another (runInWorkers).
 // TetGen keeps process-wide state, so within one process its calls take turns (it is
 // over half of a typical batch's work); in separate processes they overlap. A worker that
 // dies (a signal, a resource limit) fails its own mesh only. With --workers threads all
 // meshes run in this process through sealdec::decomposeBatch, with reading, segmenting and
-// writing inside each mesh's task; a worker process runs its one mesh the same way.
+// writing inside each mesh's task; a worker process runs each of its meshes the same way.
 
 #include <unistd.h>
 
@@ -21,16 +21,15 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <string_view>
 #include <system_error>
 #include <thread>
 
-#include "child_processes.h"
 #include "commands.h"
 #include "run_mesh.h"
 #include "sealdec/batch.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
+#include "worker_processes.h"
 
 namespace sealdec::cli {
 namespace {
@@ -188,19 +187,34 @@ nlohmann::json toJson(const MeshOutcome& o) {
           {"warnings", o.warnings}};
 }
 
-/// The outcome a worker reported, or a failure that says how the worker ended when it
-/// reported none (it died, or failed before it could run the mesh).
-MeshOutcome fromWorker(const ChildOutcome& child) {
+/// A mesh's path as one line of text for a worker: its bytes in hexadecimal (a path may
+/// hold a newline, or bytes that are not UTF-8).
+std::string pathToTask(const fs::path& path) {
+  static const char digits[] = "0123456789abcdef";
+  std::string task;
+  for (const unsigned char c : path.native()) task += {digits[c >> 4], digits[c & 15]};
+  return task;
+}
+
+fs::path pathFromTask(const std::string& task) {
+  auto value = [&](char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    throw Error(ErrorCode::InvalidArgument, "a worker's task is not a hexadecimal path: " + task);
+  };
+  if (task.size() % 2) throw Error(ErrorCode::InvalidArgument, "a worker's task is not a hexadecimal path: " + task);
+  std::string bytes;
+  for (std::size_t i = 0; i < task.size(); i += 2) bytes += static_cast<char>(value(task[i]) * 16 + value(task[i + 1]));
+  return fs::path(bytes);
+}
+
+/// The outcome a worker answered, or a failure that says how the worker ended when it did
+/// not answer (it died in the middle of the mesh).
+MeshOutcome fromWorker(const TaskOutcome& task) {
   MeshOutcome o;
-  o.result.seconds = child.seconds;
-  if (child.started && child.signal == 0 && child.exitStatus == 0) {
+  if (task.answered) {
     try {
-      // The report is the last line; anything a dependency printed comes before it.
-      std::string_view text(child.output);
-      while (!text.empty() && text.back() == '\n') text.remove_suffix(1);
-      const std::size_t lineStart = text.find_last_of('\n');
-      if (lineStart != std::string_view::npos) text.remove_prefix(lineStart + 1);
-      const nlohmann::json j = nlohmann::json::parse(text);
+      const nlohmann::json j = nlohmann::json::parse(task.answer);
       o.result.ok = j.at("ok").get<bool>();
       o.result.error = static_cast<ErrorCode>(j.at("error").get<int>());
       o.result.message = j.at("message").get<std::string>();
@@ -210,18 +224,20 @@ MeshOutcome fromWorker(const ChildOutcome& child) {
       o.result.seconds = j.at("seconds").get<double>();
       o.warnings = j.at("warnings").get<std::vector<std::string>>();
       return o;
-    } catch (const nlohmann::json::exception&) {
-      // Falls through: an unreadable report is a failed worker.
+    } catch (const nlohmann::json::exception& e) {
+      o.result.error = ErrorCode::Internal;
+      o.result.message = std::string("the worker process's answer for this mesh is unreadable: ") + e.what();
+      return o;
     }
   }
-  o.result.ok = false;
   o.result.error = ErrorCode::Internal;
-  o.result.message = "the worker process for this mesh " + describeEnd(child) + " without a result";
+  o.result.message = "the worker process for this mesh " + task.workerEnd + " before it was done";
   return o;
 }
 
-/// The meshes decomposed in worker processes, `jobs` at a time, largest file first: each
-/// worker is this program run again on the same command line with --worker-mesh.
+/// The meshes decomposed by `jobs` worker processes, largest file first: each worker is
+/// this program run again on the same command line with --worker, which reads mesh
+/// paths on its standard input and answers each with a line of JSON (the MeshOutcome).
 std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const std::vector<std::string>& commandLine,
                                       unsigned jobs, unsigned threadsEach, const std::function<void()>& finishedOne) {
   std::vector<std::size_t> order(meshes.size());
@@ -230,22 +246,17 @@ std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const
   for (std::size_t i = 0; i < meshes.size(); ++i) bytes[i] = fileBytes(meshes[i]);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
 
-  std::vector<std::string> base = commandLine;
-  base.at(0) = currentExecutable();
-  std::vector<std::vector<std::string>> programs;
-  programs.reserve(meshes.size());
-  for (const std::size_t i : order) {
-    std::vector<std::string> program = base;
-    program.insert(program.end(),
-                   {"--worker-mesh", meshes[i].string(), "--worker-threads", std::to_string(threadsEach)});
-    programs.push_back(std::move(program));
-  }
-  const std::vector<ChildOutcome> children =
-      runChildren(programs, jobs, [&](std::size_t, const ChildOutcome&) {
-        if (finishedOne) finishedOne();
-      });
+  std::vector<std::string> program = commandLine;
+  program.at(0) = currentExecutable();
+  program.insert(program.end(), {"--worker", "--worker-threads", std::to_string(threadsEach)});
+  std::vector<std::string> tasks;
+  tasks.reserve(meshes.size());
+  for (const std::size_t i : order) tasks.push_back(pathToTask(meshes[i]));
+  const std::vector<TaskOutcome> done = runInWorkerProcesses(program, tasks, jobs, [&](std::size_t, const TaskOutcome&) {
+    if (finishedOne) finishedOne();
+  });
   std::vector<MeshOutcome> outcomes(meshes.size());
-  for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = fromWorker(children[k]);
+  for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = fromWorker(done[k]);
   return outcomes;
 }
 
@@ -259,7 +270,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
     MeshRunArgs run;
     unsigned jobs = 0, threads = 0;
     bool quiet = false;
-    std::string workerMesh;  // set in a worker process: the one mesh it runs
+    bool worker = false;  // set in a worker process (see runInWorkers)
     unsigned workerThreads = 1;
   };
   auto args = std::make_shared<Args>();
@@ -274,25 +285,31 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
                   "processes each has threads / jobs of them (at least 1)")
       ->capture_default_str();
   cmd->add_option("--workers", args->workers,
-                  "processes: each mesh in a process of its own, so that the meshes' TetGen runs overlap and a "
-                  "mesh that brings its process down fails alone; threads: all meshes in this process, one "
+                  "processes: the meshes in --jobs worker processes, so that their TetGen runs overlap and a "
+                  "mesh that brings its worker down fails alone; threads: all meshes in this process, one "
                   "TetGen call at a time")
       ->check(CLI::IsMember({"processes", "threads"}))
       ->capture_default_str();
   addMeshRunOptions(*cmd, args->run);
   cmd->add_flag("-q,--quiet", args->quiet, "No summary table on stdout");
   // The worker's side of --workers processes; not for people.
-  cmd->add_option("--worker-mesh", args->workerMesh)->group("");
+  cmd->add_flag("--worker", args->worker)->group("");
   cmd->add_option("--worker-threads", args->workerThreads)->group("");
   cmd->callback([&status, args, commandLine] {
     const MeshRunSettings settings = resolveMeshRun(args->run);
     const fs::path outDir(args->out);
 
-    if (!args->workerMesh.empty()) {
-      const std::vector<fs::path> one{args->workerMesh};
-      const std::vector<MeshOutcome> outcome =
-          runInThisProcess(one, outDir, settings, 1, std::max(args->workerThreads, 1u), {});
-      std::cout << toJson(outcome[0]).dump() << std::endl;
+    if (args->worker) {
+      std::FILE* answers = takeStandardOutputForAnswers();
+      std::string task;
+      while (std::getline(std::cin, task)) {
+        const std::vector<fs::path> one{pathFromTask(task)};
+        const std::vector<MeshOutcome> outcome =
+            runInThisProcess(one, outDir, settings, 1, std::max(args->workerThreads, 1u), {});
+        const std::string answer = toJson(outcome[0]).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        if (std::fprintf(answers, "%s\n", answer.c_str()) < 0 || std::fflush(answers) != 0)
+          throw Error(ErrorCode::WriteFailed, "a worker cannot answer: its output is closed");
+      }
       return;
     }
 
