@@ -263,7 +263,15 @@ TEST_CASE("batch: the CLI writes a folder per mesh and batch.json, and exits 1 w
     return s.str();
   };
 
-  CHECK(run("'" + (dir / "in").string() + "' -o '" + (dir / "out").string() + "' --jobs 2 --repair never") == 1);
+  // A path as one shell word. (Built by appending: GCC 12 warns, falsely, of overlapping
+  // copies in "'" + std::string&&; its bug 105329.)
+  auto quoted = [](const fs::path& path) {
+    std::string word(1, '\'');
+    word.append(path.string()).push_back('\'');
+    return word;
+  };
+
+  CHECK(run(quoted(dir / "in") + " -o " + quoted(dir / "out") + " --jobs 2 --repair never") == 1);
   const std::string table = slurp(dir / "stdout.txt");
   CHECK(table.find("open.off") != std::string::npos);
   CHECK(table.find("failed: open_mesh") != std::string::npos);
@@ -292,11 +300,11 @@ TEST_CASE("batch: the CLI writes a folder per mesh and batch.json, and exits 1 w
 
   // A list file, relative to its own folder: all succeed, exit 0.
   { std::ofstream(dir / "in" / "list.txt") << "# two meshes\nbracket.off\n\n" << (dir / "in" / "dumbbell.off").string() << "\n"; }
-  CHECK(run("'" + (dir / "in" / "list.txt").string() + "' -o '" + (dir / "out2").string() + "' --jobs 1 -q") == 0);
+  CHECK(run(quoted(dir / "in" / "list.txt") + " -o " + quoted(dir / "out2") + " --jobs 1 -q") == 0);
   CHECK(slurp(dir / "stdout.txt").empty());
   CHECK(nlohmann::json::parse(slurp(dir / "out2" / "batch.json"))["succeeded"] == 2);
 
-  CHECK(run("'" + (dir / "missing").string() + "' -o '" + (dir / "out3").string() + "'") == 3);
+  CHECK(run(quoted(dir / "missing") + " -o " + quoted(dir / "out3")) == 3);
   fs::remove_all(dir);
 }
 #endif
