@@ -27,6 +27,9 @@ using namespace sealdec;
 
 namespace {
 
+/// The method by name, which doctest can print.
+std::string method(const RepairedSurface& r) { return toString(r.method); }
+
 /// Merges vertices at identical coordinates (the first index of each position is kept).
 TriMesh weld(const TriMesh& mesh) {
   TriMesh out;
@@ -58,7 +61,7 @@ void checkValid(const RepairedSurface& r) {
 
 void checkRebuilt(const RepairedSurface& r) {
   checkValid(r);
-  CHECK(r.method == "voxel");
+  CHECK(method(r) == "voxel");
 }
 
 /// Both face maps are complete and in range (for "local" and "voxel").
@@ -73,7 +76,7 @@ void checkMapping(const TriMesh& input, const RepairedSurface& r) {
 /// same coordinates, in the same order; the maps say which; facesTouched counts the others.
 void checkLocal(const TriMesh& input, const RepairedSurface& r) {
   checkValid(r);
-  CHECK(r.method == "local");
+  CHECK(method(r) == "local");
   checkMapping(input, r);
   std::size_t kept = 0;
   for (Index g = 0; g < r.mesh.numFaces(); ++g) {
@@ -96,7 +99,7 @@ RepairedSurface repairCase(const char* name, const TriMesh& input, double refere
   RepairedSurface r = repairSurface(input, options);
   const double t = seconds(start);
   const double change = signedVolume(r.mesh) / referenceVolume - 1;
-  MESSAGE(std::string(name) << ": " << r.method << ", faces " << input.numFaces() << " -> " << r.mesh.numFaces()
+  MESSAGE(std::string(name) << ": " << toString(r.method) << ", faces " << input.numFaces() << " -> " << r.mesh.numFaces()
                << ", touched " << r.facesTouched << ", volume change " << 100 * change << "% (reported "
                << 100 * r.volumeChange << "%), voxel " << r.voxelSize << ", " << r.attempts << " attempts, " << t
                << " s; input: " << r.inputProblems
@@ -145,7 +148,7 @@ TEST_CASE("repair: a valid closed solid is kept in auto mode and rebuilt in alwa
   const TriMesh box = test::box();
   const RepairedSurface kept = repairSurface(box);
   CHECK_FALSE(kept.rebuilt);
-  CHECK(kept.method == "none");
+  CHECK(method(kept) == "none");
   CHECK(kept.facesTouched == 0);
   CHECK(kept.mesh.faces == box.faces);
   CHECK(kept.mesh.points == box.points);
@@ -199,7 +202,7 @@ TEST_CASE("repair: an open mesh (a box with one face deleted) is closed locally,
   RepairOptions voxel;
   voxel.tryLocal = false;
   const RepairedSurface v = repairCase("open box, voxel", open, 1.0, voxel);
-  CHECK(v.method == "voxel");
+  CHECK(method(v) == "voxel");
   CHECK(v.facesTouched == open.numFaces());
   CHECK(v.mesh.numFaces() > 12);
 }
@@ -286,7 +289,7 @@ TEST_CASE("repair: a mesh with a non-manifold edge (two boxes sharing an edge)")
   // Input volume: the two unit boxes, 2. Locally the edge's faces, then those around its ends
   // (two fans each), go: most of both boxes, far above the 5% limit, so the voxels rebuild it.
   const RepairedSurface r = repairCase("boxes sharing an edge", two, 2.0);
-  CHECK(r.method == "voxel");
+  CHECK(method(r) == "voxel");
   CHECK(r.localFailure.find("dropped") != std::string::npos);
 }
 
@@ -296,7 +299,7 @@ TEST_CASE("repair: two overlapping closed cubes in one mesh") {
   // counts the overlap twice). Locally most faces cross: the voxel rebuild makes the union.
   const RepairedSurface r = repairCase("overlapping cubes", cubes, 2 - 0.125);
   CHECK(r.inputIntersectingPairs > 0);
-  CHECK(r.method == "voxel");
+  CHECK(method(r) == "voxel");
   CHECK_FALSE(r.localFailure.empty());
 }
 
@@ -327,9 +330,9 @@ TEST_CASE("repair: the local repair gives way to the voxel rebuild where it cann
   const TriMesh withBox = test::join(holed, test::box({-0.25, -0.25, rimZ - 0.3}, {0.25, 0.25, rimZ + 0.4}));
   REQUIRE_FALSE(findSelfIntersections(withBox).intersects());
   const RepairedSurface r = repairSurface(withBox);
-  MESSAGE("sphere cap and box: " << r.method << "; not locally: " << r.localFailure);
+  MESSAGE("sphere cap and box: " << toString(r.method) << "; not locally: " << r.localFailure);
   checkValid(r);
-  CHECK(r.method == "voxel");
+  CHECK(method(r) == "voxel");
   CHECK_FALSE(r.localFailure.empty());
   checkMapping(withBox, r);
 
@@ -338,7 +341,7 @@ TEST_CASE("repair: the local repair gives way to the voxel rebuild where it cann
   open.faces.pop_back();
   RepairOptions always;
   always.mode = RepairMode::Always;
-  CHECK(repairSurface(open, always).method == "voxel");
+  CHECK(method(repairSurface(open, always)) == "voxel");
 }
 
 TEST_CASE("repair: repairLocally on its own reports why it gives up") {
@@ -374,8 +377,8 @@ TEST_CASE("repair: Princeton 282 (self-intersecting) is rebuilt and decomposes i
   const RepairedSurface r = repairCase("psb 282", input, signedVolume(input));
   CHECK(r.inputIntersectingPairs == 4);
   // Its four crossings are local: the few faces around them are dropped and refilled.
-  CHECK(r.method == "local");
-  if (r.method == "local") checkLocal(input, r);
+  CHECK(method(r) == "local");
+  if (r.method == RepairMethod::Local) checkLocal(input, r);
 
   const auto start = std::chrono::steady_clock::now();
   const VsaResult regions = segmentSurface(r.mesh);
@@ -399,14 +402,14 @@ TEST_CASE("repair: Princeton 302 (self-intersecting) is rebuilt") {
   // Input volume: the input's signed volume.
   const RepairedSurface r = repairCase("psb 302", input, signedVolume(input));
   CHECK(r.inputIntersectingPairs == 1282);
-  if (r.method == "local") checkLocal(input, r);
+  if (r.method == RepairMethod::Local) checkLocal(input, r);
 }
 
 TEST_CASE("repair: an inside-out closed solid is flipped, not rebuilt") {
   TriMesh inverted = test::box();
   for (Triangle& t : inverted.faces) std::swap(t[1], t[2]);
   const RepairedSurface r = repairSurface(inverted);
-  CHECK(r.method == "flipped");
+  CHECK(method(r) == "flipped");
   CHECK(r.rebuilt);
   CHECK(r.mesh.points == inverted.points);
   CHECK(checkTopology(r.mesh).isClosedSolid());
@@ -428,7 +431,7 @@ TEST_CASE("repair: the local repair is deterministic") {
   const TriMesh full = sphere();
   const TriMesh holed = withoutFaces(full, facesNear(full, {0, 0, 1}, 0.5));
   const RepairedSurface a = repairSurface(holed), b = repairSurface(holed);
-  CHECK(a.method == "local");
+  CHECK(method(a) == "local");
   CHECK((a.mesh.faces == b.mesh.faces));
   CHECK((a.mesh.points == b.mesh.points));
   CHECK((a.inputToSurface == b.inputToSurface));

@@ -560,6 +560,16 @@ const char* toString(RepairMode mode) {
   return "?";
 }
 
+const char* toString(RepairMethod method) {
+  switch (method) {
+    case RepairMethod::None: return "none";
+    case RepairMethod::Flipped: return "flipped";
+    case RepairMethod::Local: return "local";
+    case RepairMethod::Voxel: return "voxel";
+  }
+  return "?";
+}
+
 RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options) {
   if (!(options.voxelSize >= 0) || !std::isfinite(options.voxelSize))
     throw Error(ErrorCode::InvalidArgument, "repair: the voxel size must be positive (or 0 to choose it)");
@@ -586,7 +596,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     for (Triangle& t : result.mesh.faces) std::swap(t[1], t[2]);
     result.inputVolume = -signedVolume(input);
     result.rebuilt = true;
-    result.method = "flipped";
+    result.method = RepairMethod::Flipped;
     result.facesTouched = input.numFaces();
     result.seconds = elapsed();
     return result;
@@ -608,7 +618,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
         result.inputToSurface = std::move(local.inputToSurface);
         result.surfaceToInput = std::move(local.surfaceToInput);
         result.rebuilt = true;
-        result.method = "local";
+        result.method = RepairMethod::Local;
         result.facesTouched = local.facesTouched;
         result.facesAdded = local.facesAdded;
         result.holesFilled = local.holesFilled;
@@ -670,7 +680,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     throw Error(ErrorCode::Internal, "repair: no lattice gave a closed, manifold, non-self-intersecting surface (" +
                                          std::to_string(result.attempts) + " attempts)");
   result.rebuilt = true;
-  result.method = "voxel";
+  result.method = RepairMethod::Voxel;
   result.facesTouched = input.numFaces();
   result.facesAdded = result.mesh.numFaces();
   result.inputToSurface = mapFacesToNearest(input, result.mesh);

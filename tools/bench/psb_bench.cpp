@@ -293,7 +293,7 @@ int main(int argc, char** argv) {
       const RepairedSurface repaired = repairSurface(input, repairOptions);
       const TriMesh& mesh = repaired.rebuilt ? repaired.mesh : input;
       std::vector<Index> inputToMesh;  // per input face, its face of `mesh` (empty: the same)
-      row.repairMethod = repaired.method;
+      row.repairMethod = toString(repaired.method);
       if (!repaired.inputToSurface.empty()) {
         inputToMesh = repaired.inputToSurface;
         row.repairedFaces = repaired.mesh.numFaces();

@@ -121,15 +121,15 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
   // take the input (input faces then map to the output face that stands for them: themselves
   // where the local repair kept them, the nearest output face otherwise).
   RepairedSurface repaired = repairSurface(input, settings.repair);
-  info.repair = repaired.method;
+  info.repair = toString(repaired.method);
   info.repairFacesTouched = repaired.facesTouched;
   info.repairVolumeChange = repaired.volumeChange;
   std::vector<Index> surfaceToInput;
-  if (repaired.method == "voxel" || repaired.method == "local") {
+  if (repaired.method == RepairMethod::Voxel || repaired.method == RepairMethod::Local) {
     prepared.inputToSurface = std::move(repaired.inputToSurface);
     surfaceToInput = std::move(repaired.surfaceToInput);
     char line[768];
-    if (repaired.method == "local")
+    if (repaired.method == RepairMethod::Local)
       std::snprintf(line, sizeof line,
                     "the surface was repaired locally (%s): %zu of %u input faces dropped, %zu holes filled with "
                     "%zu faces, the other input faces kept exactly; volume changed by %+.3f%% (%.2f s)",
@@ -143,7 +143,7 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
                     100 * repaired.volumeChange, repaired.seconds,
                     repaired.localFailure.empty() ? "" : "; not locally: ", repaired.localFailure.c_str());
     info.warnings.push_back(line);
-  } else if (repaired.method == "flipped") {
+  } else if (repaired.method == RepairMethod::Flipped) {
     info.warnings.push_back("the mesh was inside out (negative volume): its faces were flipped");
   }
 

@@ -67,15 +67,21 @@ struct RepairOptions {
   bool projectToInput = true;
 };
 
+/// What repairSurface did to its input.
+enum class RepairMethod {
+  None,     ///< nothing: the input passes every check
+  Flipped,  ///< every face reversed (same points, same face order)
+  Local,    ///< the input's faces but the offending ones, in input order, then hole fills
+  Voxel,    ///< rebuilt from a level set
+};
+const char* toString(RepairMethod method);  ///< "none", "flipped", "local", "voxel"
+
 struct RepairedSurface {
   /// Closed, manifold, outward, without degenerate or duplicate faces or self-intersections:
   /// it passes every check decompose() makes before TetGen.
   TriMesh mesh;
   bool rebuilt = false;          ///< false: mesh is the input, unchanged
-  /// "none" (the input), "flipped" (the input with every face reversed: same points, same
-  /// face order), "local" (the input's faces but the offending ones, in input order, then the
-  /// faces filling the holes) or "voxel" (rebuilt from a level set).
-  std::string method = "none";
+  RepairMethod method = RepairMethod::None;
   /// Input faces not kept exactly in the output: all of them for "voxel" and "flipped", the
   /// dropped ones for "local", 0 for "none".
   std::size_t facesTouched = 0;
