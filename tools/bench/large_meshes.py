@@ -7,7 +7,7 @@ floor: TetGen alone on the same input with the same switches (sealdec_tetgen_flo
 
 The inputs are shared benchmark meshes refined by 1-to-4 midpoint subdivision
 (sealdec_subdivide), which keeps their surface exactly; the default is the Ant (Princeton
-91) at 1, 2 and 3 levels: 69k, 276k and 1.1M faces. Each figure is the median of R runs
+91) at 1, 2 and 3 levels: 69k, 276k and 1.1M faces (level 0 is the mesh itself). Each figure is the median of R runs
 (default 1); every run is its own process, so its peak resident memory (/usr/bin/time -v)
 is its own. Prints a markdown table for the README.
 """
@@ -32,6 +32,11 @@ def timed(cmd):
     seconds = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
     peak_kb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", proc.stderr).group(1))
     return proc.stdout, seconds, peak_kb / 1024.0
+
+
+def seconds(s):
+    """Two decimals for the figures near a second, one above ten."""
+    return f"{s:.2f}" if s < 10 else f"{s:.1f}"
 
 
 def main():
@@ -90,7 +95,7 @@ def main():
         st = r["stages"]
         print(f"| {r['mesh']} | {r['faces']:,} | {r['tets']:,} | {r['parts']} | " +
               " | ".join(f"{st[s]:.2f}" for s in STAGES) +
-              f" | {r['wall_s']:.1f} | {r['floor_s']:.1f} | {r['wall_s'] / r['floor_s']:.2f} |"
+              f" | {seconds(r['wall_s'])} | {seconds(r['floor_s'])} | {r['wall_s'] / r['floor_s']:.2f} |"
               f" {r['peak_mb']:,.0f} | {r['floor_mb']:,.0f} |")
 
 
