@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <map>
 #include <tbb/global_control.h>
 
@@ -256,5 +257,43 @@ TEST_CASE("decompose: features below TetGen's tolerance are refused before TetGe
   } catch (const Error& e) {
     CHECK((e.code() == ErrorCode::DegenerateFaces));
     CHECK(std::string(e.what()).find("too small") != std::string::npos);
+  }
+}
+
+TEST_CASE("decompose: a CheckedSurface spares the check of its own mesh, and of no other") {
+  const Shape shape = makeShape("dumbbell");
+  const CheckedSurface checked = checkSurface(shape.mesh);
+  CHECK(checked.matches(shape.mesh));
+  DecomposeOptions vouched;
+  vouched.checked = &checked;
+  const Decomposition spared = decompose(shape.mesh, shape.labels, vouched);
+  const Decomposition full = decompose(shape.mesh, shape.labels);
+  CHECK_FALSE(spared.stats.surfaceChecked);
+  CHECK(full.stats.surfaceChecked);
+  CHECK(spared.facePart == full.facePart);
+  checkSealed(shape.mesh, spared);
+
+  // A mesh that differs by one face's orientation, or one coordinate by one ulp, is not
+  // the mesh that passed: decompose() checks it in full and refuses the flipped one.
+  TriMesh flipped = shape.mesh;
+  std::swap(flipped.faces[7][1], flipped.faces[7][2]);
+  CHECK_FALSE(checked.matches(flipped));
+  try {
+    decompose(flipped, shape.labels, vouched);
+    FAIL("a mesh with a flipped face was accepted on another mesh's certificate");
+  } catch (const Error& e) {
+    CHECK((e.code() == ErrorCode::BadOrientation));
+  }
+  TriMesh moved = shape.mesh;
+  moved.points[3].y = std::nextafter(moved.points[3].y, 1e300);
+  CHECK_FALSE(checked.matches(moved));
+  CHECK(decompose(moved, shape.labels, vouched).stats.surfaceChecked);
+
+  // checkSurface refuses what decompose() refuses, with the same error.
+  try {
+    checkSurface(flipped);
+    FAIL("checkSurface passed a mesh with a flipped face");
+  } catch (const Error& e) {
+    CHECK((e.code() == ErrorCode::BadOrientation));
   }
 }

@@ -54,9 +54,25 @@ void checkOptions(const DecomposeOptions& options) {
   if (!(options.smooth.tolerance > 0) || options.smooth.maxIterations < 0) fail("smoothing tolerance must be > 0");
 }
 
-/// Refuses, with the counts, any input that is not the boundary of a solid: TetGen would
-/// silently mesh some of these wrongly and crash the process on others.
-void checkSurface(const TriMesh& surface) {
+/// FNV-1a over the bytes of the point and face arrays and their sizes.
+std::uint64_t fingerprint(const TriMesh& surface) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  const std::uint64_t sizes[2] = {surface.points.size(), surface.faces.size()};
+  mix(sizes, sizeof sizes);
+  mix(surface.points.data(), surface.points.size() * sizeof(Vec3));
+  mix(surface.faces.data(), surface.faces.size() * sizeof(Triangle));
+  return h;
+}
+
+}  // namespace
+
+bool CheckedSurface::matches(const TriMesh& surface) const { return fingerprint(surface) == fingerprint_; }
+
+CheckedSurface checkSurface(const TriMesh& surface) {
   for (const Vec3& p : surface.points)
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw Error(ErrorCode::InvalidArgument, "the mesh has non-finite coordinates");
@@ -88,7 +104,10 @@ void checkSurface(const TriMesh& surface) {
         << " faces involved";
     throw Error(ErrorCode::SelfIntersecting, msg.str());
   }
+  return CheckedSurface(fingerprint(surface));
 }
+
+namespace {
 
 void checkLabelCount(const TriMesh& surface, std::span<const std::int32_t> labels) {
   if (labels.size() == surface.faces.size()) return;
@@ -263,7 +282,8 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
                                                    DecomposeStats& stats) {
   checkOptions(options);
   auto start = std::chrono::steady_clock::now();
-  checkSurface(surface);
+  stats.surfaceChecked = !(options.checked && options.checked->matches(surface));
+  if (stats.surfaceChecked) checkSurface(surface);
   stats.seconds.check = secondsSince(start);
 
   auto problem = std::make_unique<DecompositionProblem>();

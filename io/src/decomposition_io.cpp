@@ -91,7 +91,7 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
   const StageSeconds& t = s.seconds;
   report["seconds"] = {{"read", info.readSeconds},
                        {"segment", info.segmentationSeconds},
-                       {"check", t.check},
+                       {"check", info.checkSeconds + t.check},
                        {"tetrahedralize", t.tetrahedralize},
                        {"decompose", t.decompose},
                        {"repair", t.repair},

@@ -47,6 +47,7 @@ struct Runner {
       result.faces = item.mesh.numFaces();
       DecomposeOptions decomposeOptions = options.decompose;
       decomposeOptions.threads = 0;  // nest in the batch's arena
+      if (item.checked) decomposeOptions.checked = &*item.checked;
       Decomposition d = decompose(item.mesh, item.regions, decomposeOptions);
       result.parts = d.parts.size();
       if (store) store(index, item, d);

@@ -151,6 +151,7 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
   whole.facePart.assign(mesh.numFaces(), kInvalid);
   std::vector<std::pair<Index, Part>> parts;  // (smallest input face, part)
   DecomposeStats& st = whole.stats;
+  st.surfaceChecked = false;  // true below if any solid was checked
   for (std::size_t s = 0; s < n; ++s) {
     Decomposition& d = results[s];
     for (Part& part : d.parts) {
@@ -170,6 +171,7 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
     st.repairMerges += t.repairMerges;
     st.smoothIterations = std::max(st.smoothIterations, t.smoothIterations);
     st.invertedTets += t.invertedTets;
+    st.surfaceChecked = st.surfaceChecked || t.surfaceChecked;
     // Seconds add up: the time each stage took over all solids.
     st.seconds.check += t.seconds.check;
     st.seconds.tetrahedralize += t.seconds.tetrahedralize;

@@ -145,7 +145,7 @@ std::vector<MeshOutcome> runInThisProcess(const std::vector<fs::path>& meshes, c
   stages.cost = [&](std::size_t i) { return fileBytes(meshes[i]); };
   stages.load = [&](std::size_t i) {
     prepareMesh(meshes[i], "", settings, prepared[i]);
-    return BatchItem{std::move(prepared[i].surface), std::move(prepared[i].regions)};
+    return BatchItem{std::move(prepared[i].surface), std::move(prepared[i].regions), prepared[i].checked};
   };
   stages.store = [&](std::size_t i, const BatchItem& item, const Decomposition& d) {
     const fs::path out = outDir / meshes[i].stem();

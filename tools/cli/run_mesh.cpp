@@ -119,8 +119,22 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
 
   // The surface decomposed: the input itself, or a repaired one where TetGen could not
   // take the input (input faces then map to the output face that stands for them: themselves
-  // where the local repair kept them, the nearest output face otherwise).
-  RepairedSurface repaired = repairSurface(input, settings.repair);
+  // where the local repair kept them, the nearest output face otherwise). The input is
+  // checked first as decompose() checks it: when it passes, the certificate spares
+  // decompose() the same check, and the repair (which would diagnose it again) is skipped.
+  RepairedSurface repaired;
+  bool passed = false;
+  if (settings.repair.mode != RepairMode::Always) {
+    const auto checkStart = std::chrono::steady_clock::now();
+    try {
+      prepared.checked = checkSurface(input);
+      passed = true;
+    } catch (const Error&) {
+      // The repair's diagnosis says what is wrong, and repairs it or refuses the mesh.
+    }
+    info.checkSeconds = secondsSince(checkStart);
+  }
+  if (!passed) repaired = repairSurface(input, settings.repair);
   info.repair = toString(repaired.method);
   info.repairFacesTouched = repaired.facesTouched;
   info.repairVolumeChange = repaired.volumeChange;
@@ -161,7 +175,7 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
     info.segmentation = "file";
     info.segmentationSource = segPath;
   }
-  info.readSeconds = secondsSince(start);
+  info.readSeconds = secondsSince(start) - info.checkSeconds;
   prepared.surface = repaired.rebuilt ? std::move(repaired.mesh) : std::move(read.mesh);
 
   if (segPath.empty() && deferSegmentation) {
@@ -185,7 +199,10 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
   }
 }
 
-Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings, const DecomposeOptions& options) {
+Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings,
+                                const DecomposeOptions& givenOptions) {
+  DecomposeOptions options = givenOptions;
+  if (prepared.checked) options.checked = &*prepared.checked;
   if (!prepared.regions.empty() || prepared.surface.faces.empty()) return decompose(prepared.surface, prepared.regions, options);
   VsaResult segmentation;
   Decomposition d = decompose(prepared.surface, settings.vsa, options, &segmentation);

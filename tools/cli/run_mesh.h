@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,9 @@ struct PreparedMesh {
   /// The surface to decompose: the input, or the input flipped or rebuilt (see repair).
   TriMesh surface;
   std::vector<std::int32_t> regions;  ///< one label per face of `surface`
+  /// Set when the input passed decompose()'s check as it was read (no repair): spares
+  /// decompose() that check. Its fingerprint is of `surface`'s content, so it survives a move.
+  std::optional<CheckedSurface> checked;
   /// Per input face, its nearest face of `surface` when the surface was rebuilt; empty
   /// when the surface's faces are the input's.
   std::vector<Index> inputToSurface;

@@ -64,6 +64,31 @@ struct Progress {
   Index partsSoFar = 0;
 };
 
+/// Proof that a surface passed decompose()'s input check, for a caller who checks the
+/// input itself first (to decide whether to repair it) and would otherwise pay for the
+/// check twice: about 1.6 s at a million faces, most of it the self-intersection test.
+/// Only checkSurface() makes one. It holds a fingerprint of the surface's points and faces
+/// (64 bits, one pass over the arrays to compare), so decompose() takes it only for the
+/// surface it was made from and checks any other in full.
+class CheckedSurface {
+ public:
+  /// Whether `surface` has the points and faces of the surface that passed.
+  bool matches(const TriMesh& surface) const;
+
+ private:
+  friend CheckedSurface checkSurface(const TriMesh& surface);
+  explicit CheckedSurface(std::uint64_t fingerprint) : fingerprint_(fingerprint) {}
+  std::uint64_t fingerprint_;
+};
+
+/// decompose()'s check of its input: a closed, manifold, outward, consistently oriented
+/// surface with finite coordinates, no degenerate or duplicate faces, no feature below
+/// TetGen's tolerance (1e-8 of the bounding box) and no self-intersection. TetGen would
+/// mesh some other inputs wrongly and crash the process on the rest.
+/// @throw Error(OpenMesh | NonManifold | BadOrientation | DegenerateFaces |
+///              SelfIntersecting | InvalidArgument) with the counts, for the first failure.
+CheckedSurface checkSurface(const TriMesh& surface);
+
 struct DecomposeOptions {
   TetOptions tet;
   CutOptions cut;
@@ -78,6 +103,10 @@ struct DecomposeOptions {
   /// the run's estimated peak memory (estimatePeakMemory in sealdec/resources.h) is above
   /// this many bytes. 0 = no limit. The CLI's default is the machine's memory.
   std::uint64_t maxMemoryBytes = 0;
+  /// Optional: the result of checkSurface() on the mesh given to decompose(), which then
+  /// does not check that mesh again (it does when the fingerprint differs). Must outlive
+  /// the call.
+  const CheckedSurface* checked = nullptr;
 };
 
 /// One closed part of the decomposition.
@@ -119,6 +148,9 @@ struct DecomposeStats {
   Index repairMerges = 0;    ///< parts merged whole because moves did not make them solids
   Index smoothIterations = 0;
   Index invertedTets = 0;    ///< after smoothing: always 0
+  /// Whether decompose() ran its own input check; false when DecomposeOptions::checked
+  /// vouched for the mesh.
+  bool surfaceChecked = true;
   StageSeconds seconds;
 };
 

@@ -21,6 +21,9 @@ struct RunInfo {
   int proxies = 0;                ///< regions of the segmentation (VSA: K)
   double segmentationSeconds = 0;
   double readSeconds = 0;
+  /// The caller's own check of the input (checkSurface) before deciding on a repair; the
+  /// report's "check" is this plus decompose()'s.
+  double checkSeconds = 0;
   DecomposeOptions options;
   std::string repair = "none";     ///< "none", "flipped" or "voxel" (the surface was rebuilt)
   std::size_t repairFacesTouched = 0;

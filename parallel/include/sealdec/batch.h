@@ -27,6 +27,9 @@ namespace sealdec {
 struct BatchItem {
   TriMesh mesh;
   std::vector<std::int32_t> regions;
+  /// Optional: checkSurface(mesh), when the caller has checked the mesh already; decompose()
+  /// then skips its own check (see DecomposeOptions::checked).
+  std::optional<CheckedSurface> checked = std::nullopt;
 };
 
 /// What became of one mesh.
