@@ -1,7 +1,8 @@
 #include <doctest/doctest.h>
 
-#include <queue>
+#include <array>
 #include <limits>
+#include <queue>
 #include <random>
 
 #include "sealdec/maxflow.h"
@@ -36,6 +37,22 @@ struct Reference {
       for (int v = t; v != s; v = prev[v]) cap[prev[v]][v] -= b, cap[v][prev[v]] += b;
       total += b;
     }
+  }
+  /// After solve(): the nodes reachable from the source in the residual graph.
+  std::vector<bool> reachable() const {
+    const int s = n, size = n + 2;
+    std::vector<bool> seen(size, false);
+    seen[s] = true;
+    std::queue<int> queue;
+    queue.push(s);
+    while (!queue.empty()) {
+      const int u = queue.front();
+      queue.pop();
+      for (int v = 0; v < size; ++v)
+        if (!seen[v] && cap[u][v] > 0) seen[v] = true, queue.push(v);
+    }
+    seen.resize(n);
+    return seen;
   }
 };
 
@@ -140,5 +157,53 @@ TEST_CASE("maxflow: a first sweep along distance hints gives the same flow and a
     for (const Arc& a : arcs)
       if (ranked.sourceSide(a.u) && !ranked.sourceSide(a.v)) cut += a.c;
     CHECK(cut == doctest::Approx(expected).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("maxflow: the source side is exactly the residual graph's reachable set, with and without hints") {
+  // Integer capacities are exact in floating point, so the reachable set of the maximal
+  // flow's residual graph (the minimal source set, which every maximum flow shares) can be
+  // compared node by node with Edmonds–Karp's. The decomposition's outputs rest on this:
+  // which of several equally cheap cuts is taken does not depend on how the flow was found.
+  std::mt19937 random(2024);
+  const int infinite = 1 << 20;
+  for (int trial = 0; trial < 600; ++trial) {
+    CAPTURE(trial);
+    const int n = 2 + static_cast<int>(random() % (trial < 300 ? 11 : 59));
+    const int edges = static_cast<int>(random() % (4 * n + 1));
+    std::vector<std::array<int, 4>> arcs;  // u, v, forward, backward
+    for (int e = 0; e < edges; ++e) {
+      const int u = static_cast<int>(random() % n), v = static_cast<int>(random() % n);
+      const int f = random() % 12 == 0 ? infinite : static_cast<int>(random() % 8);
+      const int b = random() % 3 == 0 ? 0 : static_cast<int>(random() % 8);
+      arcs.push_back({u, v, f, b});
+    }
+    std::vector<std::array<int, 2>> terminals(n);  // from the source, to the sink
+    std::vector<double> towardSink(n), towardSource(n);
+    for (int u = 0; u < n; ++u) {
+      const int kind = static_cast<int>(random() % 6);
+      terminals[u] = {kind == 0 ? infinite : (kind == 1 || kind == 5 ? 0 : static_cast<int>(random() % 6)),
+                      kind == 2 ? infinite : (kind == 3 || kind == 5 ? 0 : static_cast<int>(random() % 6))};
+      towardSink[u] = random() % 9 == 0 ? std::numeric_limits<double>::infinity() : random() % 20;
+      towardSource[u] = random() % 9 == 0 ? std::numeric_limits<double>::infinity() : random() % 20;
+    }
+    Reference ref(n);
+    for (const auto& [u, v, f, b] : arcs)
+      if (u != v) ref.cap[u][v] += f, ref.cap[v][u] += b;
+    for (int u = 0; u < n; ++u) ref.cap[n][u] += terminals[u][0], ref.cap[u][n + 1] += terminals[u][1];
+    const double expected = ref.solve();
+    const std::vector<bool> reachable = ref.reachable();
+    for (const bool hints : {false, true}) {
+      CAPTURE(hints);
+      MaxFlow flow(static_cast<Index>(n));
+      for (const auto& [u, v, f, b] : arcs) flow.addEdge(u, v, f, b);
+      for (int u = 0; u < n; ++u) flow.addTerminal(u, terminals[u][0], terminals[u][1]);
+      if (hints) flow.setHints(towardSink, towardSource);
+      REQUIRE(flow.solve() == expected);  // integers: exact
+      for (int u = 0; u < n; ++u) {
+        CAPTURE(u);
+        REQUIRE(flow.sourceSide(u) == reachable[u]);
+      }
+    }
   }
 }
