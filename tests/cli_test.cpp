@@ -428,4 +428,31 @@ TEST_CASE("cli: batch in worker processes writes what it writes in threads; a wo
   CHECK_FALSE(fs::exists(s.dir / "limited-threads" / "batch.json"));
 }
 
+TEST_CASE("cli: a file name that is not UTF-8 and holds a newline is decomposed, alone and in a batch") {
+  Scratch s;
+  fs::create_directories(s.dir / "in");
+  const std::string name = "b\xe9" "ar\nx";  // Latin-1 'é' and a newline
+  writeOff(s.dir / "in" / (name + ".off"), test::box());
+  // Through a shell variable: the test's command line cannot quote the newline portably.
+  const std::string mesh = "\"$MESH\"";
+  const std::string setMesh = "MESH=\"$(printf '" + (s.dir / "in").string() + "/b\\351ar\\nx.off')\"; ";
+  Run r = sealdecCli("decompose " + mesh + " -o " + s.path("out") + " -q", s.dir, setMesh);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto report = nlohmann::json::parse(slurpFile(s.dir / "out" / "report.json"));
+  // The byte that is not UTF-8 is shown as U+FFFD; the newline is escaped by JSON.
+  CHECK(report["input"]["path"].get<std::string>().find("b\xef\xbf\xbd" "ar\nx.off") != std::string::npos);
+  for (const char* workers : {"processes", "threads"}) {
+    CAPTURE(workers);
+    const std::string out = std::string("batch-") + workers;
+    r = sealdecCli("batch " + s.path("in") + " -o " + s.path(out) + " -q --workers " + workers, s.dir);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(slurpFile(s.dir / out / "batch.json"));
+    REQUIRE(j["results"].size() == 1);
+    CHECK(j["results"][0]["status"] == "ok");
+    CHECK(j["results"][0]["parts"] == 1);
+    CHECK(fs::exists(s.dir / out / name / "faces.seg"));
+  }
+}
+
 #endif  // SEALDEC_CLI

@@ -102,7 +102,8 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                       {"faces_touched", info.repairFacesTouched},
                       {"volume_change", number(info.repairVolumeChange)}};
   report["warnings"] = info.warnings;
-  return report.dump(2) + "\n";
+  // Paths need not be UTF-8: such bytes become U+FFFD rather than an exception.
+  return report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunInfo& info) {

@@ -389,7 +389,7 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
           "</thead><tbody id=\"rows\"></tbody></table>\n";
   html += "<div class=\"buttons\"><button id=\"all\">show all</button> <button id=\"none\">hide all</button></div>\n";
   html += "<div class=\"hint\">drag to orbit, wheel to zoom, double-click to reset</div></div>\n";
-  html += "<script type=\"application/json\" id=\"sealdec-meta\">" + scriptSafe(meta.dump()) + "</script>\n";
+  html += "<script type=\"application/json\" id=\"sealdec-meta\">" + scriptSafe(meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) + "</script>\n";
   html += "<script type=\"application/octet-stream\" id=\"sealdec-positions\">" + base64(positions) + "</script>\n";
   html += "<script type=\"application/octet-stream\" id=\"sealdec-indices\">" + base64(indices) + "</script>\n";
   html += "<script>" + std::string(kScript) + "</script>\n</body>\n</html>\n";

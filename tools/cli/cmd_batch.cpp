@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "json_text.h"
 #include "run_mesh.h"
 #include "sealdec/batch.h"
 #include "sealdec/decomposition_io.h"
@@ -306,7 +307,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
         const std::vector<fs::path> one{pathFromTask(task)};
         const std::vector<MeshOutcome> outcome =
             runInThisProcess(one, outDir, settings, 1, std::max(args->workerThreads, 1u), {});
-        const std::string answer = toJson(outcome[0]).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        const std::string answer = jsonText(toJson(outcome[0]));
         if (std::fprintf(answers, "%s\n", answer.c_str()) < 0 || std::fflush(answers) != 0)
           throw Error(ErrorCode::WriteFailed, "a worker cannot answer: its output is closed");
       }
@@ -380,7 +381,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
                                     {"failed", failed},
                                     {"seconds", wall},
                                     {"results", std::move(list)}};
-    writeTextAtomically(outDir / "batch.json", summary.dump(2) + "\n");
+    writeTextAtomically(outDir / "batch.json", jsonText(summary, 2) + "\n");
 
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       for (const std::string& w : outcomes[i].warnings) std::cerr << "sealdec: warning: " << w << '\n';

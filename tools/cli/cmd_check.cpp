@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_text.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
@@ -241,7 +242,7 @@ void addCheckCommand(CLI::App& app, int& status) {
     failures.insert(failures.end(), report.failures.begin(), report.failures.end());
     const bool ok = failures.empty();
     if (args->json) {
-      std::cout << toJson(*args, folder, report, ok, failures).dump(2) << '\n';
+      std::cout << jsonText(toJson(*args, folder, report, ok, failures), 2) << '\n';
     } else {
       printTable(*args, folder, report, ok, failures);
     }

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_text.h"
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/metrics.h"
@@ -215,7 +216,7 @@ void runEval(const EvalArgs& a) {
       nlohmann::json m = scoresJson(mean);
       m["meshes"] = results.size();
       m["cut_discrepancy_meshes"] = cdMeshes;
-      std::cout << nlohmann::json{{"meshes", meshes}, {"mean", m}}.dump(2) << '\n';
+      std::cout << jsonText(nlohmann::json{{"meshes", meshes}, {"mean", m}}, 2) << '\n';
     } else {
       printBatch(results, mean, cdMeshes);
     }
@@ -236,7 +237,7 @@ void runEval(const EvalArgs& a) {
     j["cut_discrepancy_count"] = r.cutDiscrepancyDefined;
     j["candidate"] = r.candidate.string();
     j["mesh"] = r.mesh.string();
-    std::cout << j.dump(2) << '\n';
+    std::cout << jsonText(j, 2) << '\n';
   } else {
     printSingle(r);
   }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_text.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/self_intersect.h"
@@ -53,7 +54,7 @@ void addInfoCommand(CLI::App& app, int& status) {
                           {"unreferenced_vertices", r.unreferencedVertices},
                           {"warnings", read.warnings}};
       if (*selfIntersections) j["self_intersecting_pairs"] = si.numPairs;
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       for (const std::string& w : read.warnings) std::cerr << "sealdec: warning: " << w << '\n';
       std::printf("%s\n", path->c_str());
