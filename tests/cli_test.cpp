@@ -419,6 +419,7 @@ TEST_CASE("cli: batch in worker processes writes what it writes in threads; a wo
   CHECK(ant["message"].get<std::string>().find("killed by signal " + std::to_string(SIGXCPU)) != std::string::npos);
   CHECK(r.err.find("ant.off: the worker process for this mesh was killed by signal") != std::string::npos);
   CHECK(r.err.find("before it was done") != std::string::npos);
+  CHECK(ant["seconds"].get<double>() >= 1.0);  // it ran until the limit ended it
   CHECK_FALSE(fs::exists(s.dir / "limited" / "ant"));
   CHECK(box["status"] == "ok");
   CHECK(fs::exists(s.dir / "limited" / "box" / "faces.seg"));

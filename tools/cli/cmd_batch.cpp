@@ -233,6 +233,7 @@ MeshOutcome fromWorker(const TaskOutcome& task) {
   }
   o.result.error = ErrorCode::Internal;
   o.result.message = "the worker process for this mesh " + task.workerEnd + " before it was done";
+  o.result.seconds = task.seconds;
   return o;
 }
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <climits>
 #include <csignal>
 #include <cstdint>
@@ -26,6 +27,7 @@ struct Worker {
   int input = -1;   ///< write end of the worker's standard input; -1 once closed
   int output = -1;  ///< read end of its standard output
   std::size_t task = kNoTask;
+  std::chrono::steady_clock::time_point taskStart;
   std::string partial;  ///< the start of an answer whose newline has not come yet
 };
 
@@ -91,7 +93,7 @@ bool start(const std::vector<std::string>& program, Worker& worker, std::string&
     failure = program[0] + ": " + std::strerror(error);
     return false;
   }
-  worker = Worker{pid, toWorker[1], fromWorker[0], kNoTask, {}};
+  worker = Worker{pid, toWorker[1], fromWorker[0], kNoTask, {}, {}};
   return true;
 }
 
@@ -136,7 +138,10 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
   const IgnoreSigpipe ignoreSigpipe;
   workers = std::max<std::size_t>(workers, 1);
   std::vector<TaskOutcome> outcomes(tasks.size());
-  auto end = [&](std::size_t task) {
+  auto end = [&](std::size_t task, const Worker* worker) {
+    if (worker)
+      outcomes[task].seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - worker->taskStart).count();
     if (finished) finished(task, outcomes[task]);
   };
   std::vector<Worker> pool;
@@ -144,8 +149,12 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
   // Hands the next task to an idle worker, or closes its input when none is left (it
   // then exits). A worker that cannot take it is dying; its end-of-file shows that.
   auto feed = [&](Worker& worker) {
-    if (next < tasks.size() && send(worker, tasks[next])) worker.task = next++;
-    else closeInput(worker);
+    if (next < tasks.size() && send(worker, tasks[next])) {
+      worker.task = next++;
+      worker.taskStart = std::chrono::steady_clock::now();
+    } else {
+      closeInput(worker);
+    }
   };
 
   for (;;) {
@@ -158,7 +167,7 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
         // With no worker running, the task fails rather than waits for one forever.
         if (!pool.empty()) break;
         outcomes[next].workerEnd = "could not be started: " + failure;
-        end(next++);
+        end(next++, nullptr);
         continue;
       }
       feed(worker);
@@ -188,7 +197,7 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
             outcomes[worker.task].answer = worker.partial.substr(0, newline);
             const std::size_t task = worker.task;
             worker.task = kNoTask;
-            end(task);
+            end(task, &worker);
           }
           worker.partial.erase(0, newline + 1);
         }
@@ -198,7 +207,7 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
       const std::string how = reap(worker);
       if (worker.task != kNoTask) {
         outcomes[worker.task].workerEnd = how;
-        end(worker.task);
+        end(worker.task, &worker);
       }
       pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(k));
     }

@@ -25,6 +25,7 @@ struct TaskOutcome {
   /// When not answered, how the worker ended: "exited with status 3", "was killed by
   /// signal 9 (Killed)", "could not be started: ...".
   std::string workerEnd;
+  double seconds = 0;  ///< wall-clock seconds from handing the task out to its end
 };
 
 /// Runs every task (a line of text without a newline) in the given order on at most
