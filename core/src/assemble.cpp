@@ -10,13 +10,10 @@
 #include "sealdec/decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "sealdec/timing.h"
 
 namespace sealdec {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 /// The tets around each vertex (CSR).
 struct VertexTets {

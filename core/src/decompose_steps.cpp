@@ -14,6 +14,7 @@
 #include "sealdec/geometry.h"
 #include "sealdec/maxflow.h"
 #include "sealdec/self_intersect.h"
+#include "sealdec/timing.h"
 
 namespace sealdec {
 
@@ -34,12 +35,7 @@ void SubMesh::claim(const DecompositionProblem& problem) const {
   for (Index i = 0; i < tets.size(); ++i) std::atomic_ref<Index>(problem.tetLocal[tets[i]]).store(i, std::memory_order_relaxed);
 }
 
-
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 void checkOptions(const DecomposeOptions& options) {
   const CutOptions& c = options.cut;

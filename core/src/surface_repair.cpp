@@ -16,6 +16,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
+#include "sealdec/timing.h"
 #include "sealdec/topology.h"
 
 namespace sealdec {
@@ -581,7 +582,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
   if (input.faces.empty()) throw Error(ErrorCode::OpenMesh, "the mesh has no faces");
 
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto elapsed = [&] { return secondsSince(start); };
   RepairedSurface result;
   const Diagnosis diagnosis = diagnose(input);
   result.inputProblems = diagnosis.valid ? std::string() : diagnosis.problems;

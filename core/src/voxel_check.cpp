@@ -21,6 +21,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "sealdec/timing.h"
 #include "sealdec/topology.h"
 #include "sealdec/verify.h"
 
@@ -501,7 +502,7 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
     }
   }
 
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = secondsSince(start);
   return report;
 }
 

@@ -11,6 +11,7 @@
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/seg_io.h"
+#include "sealdec/timing.h"
 
 namespace sealdec {
 namespace fs = std::filesystem;
@@ -130,7 +131,7 @@ void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunIn
     std::vector<std::int32_t> labels(d.facePart.begin(), d.facePart.end());
     writeSeg(staging / "faces.seg", labels);
     if (info.decomposedSurface) writeMesh(staging / "surface.obj", *info.decomposedSurface);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = secondsSince(start);
     writeFileBytes(staging / "report.json", decompositionReport(d, info, seconds));
     // Swap the finished folder in: the old output moves aside first, so at every moment
     // the target is either the old output or the complete new one.

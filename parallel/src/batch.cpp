@@ -17,6 +17,7 @@
 #include <numeric>
 
 #include "sealdec/parallel_decompose.h"
+#include "sealdec/timing.h"
 
 namespace sealdec {
 namespace {
@@ -68,7 +69,7 @@ struct Runner {
       result.message = "unknown exception";
     }
     if (!result.ok) result.decomposition.reset();
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.seconds = secondsSince(start);
     if (options.finished) {
       try {
         options.finished(index, result);

@@ -21,13 +21,10 @@
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/solid_components.h"
+#include "sealdec/timing.h"
 
 namespace sealdec {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 struct TreeNode {
   std::optional<CutRecord> cut;   ///< set for inner nodes

@@ -50,6 +50,7 @@
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/surface_repair.h"
+#include "sealdec/timing.h"
 #include "sealdec/topology.h"
 
 namespace fs = std::filesystem;
@@ -59,10 +60,6 @@ namespace {
 
 const char* kPaperModels = "91 120 131 153 189 338 360 367";
 const char* kAllModels = "2 22 42 62 91 120 131 153 162 189 202 222 242 282 302 338 360 367 382";
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::vector<std::vector<std::int32_t>> humanSegmentations(const fs::path& dir) {
   std::vector<fs::path> files;

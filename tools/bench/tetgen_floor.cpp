@@ -21,6 +21,7 @@
 #include "sealdec/mesh_io.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/tet_mesh.h"
+#include "sealdec/timing.h"
 #include "sealdec/topology.h"
 
 using namespace sealdec;
@@ -54,7 +55,7 @@ double runTetgen(const TriMesh& surface, const std::string& switches, long& tets
   buffer.push_back('\0');
   const auto start = std::chrono::steady_clock::now();
   ::tetrahedralize(buffer.data(), &in, &out);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = secondsSince(start);
   tets = out.numberoftetrahedra;
   return seconds;
 }

@@ -30,6 +30,7 @@
 #include "sealdec/batch.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/timing.h"
 #include "worker_processes.h"
 
 namespace sealdec::cli {
@@ -342,7 +343,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
     const std::vector<MeshOutcome> outcomes =
         inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs), finishedOne)
                   : runInThisProcess(meshes, outDir, settings, jobs, threads, finishedOne);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall = secondsSince(start);
     if (showProgress) std::fprintf(stderr, "\n");
 
     // A failed mesh leaves no output folder, not even one from an earlier run.

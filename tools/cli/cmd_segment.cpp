@@ -19,6 +19,7 @@
 #include "sealdec/mesh_io.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
+#include "sealdec/timing.h"
 
 namespace sealdec::cli {
 namespace {
@@ -56,7 +57,7 @@ void runSegment(const SegmentArgs& args) {
   const TriMesh mesh = readMesh(args.mesh);
   const auto start = std::chrono::steady_clock::now();
   const VsaResult result = segmentSurface(mesh, options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = secondsSince(start);
   writeSeg(args.output, result.labels);
   std::cout << "regions: " << result.proxies << '\n'
             << "metric: " << toString(options.metric) << '\n'

@@ -12,13 +12,10 @@
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
+#include "sealdec/timing.h"
 
 namespace sealdec::cli {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 /// "auto" or a positive count; 0 stands for auto (VsaOptions' convention).
 std::optional<int> parseProxies(const std::string& text) {

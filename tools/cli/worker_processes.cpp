@@ -14,6 +14,7 @@
 #include <cstring>
 
 #include "sealdec/error.h"
+#include "sealdec/timing.h"
 
 extern char** environ;
 
@@ -140,8 +141,7 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
   std::vector<TaskOutcome> outcomes(tasks.size());
   auto end = [&](std::size_t task, const Worker* worker) {
     if (worker)
-      outcomes[task].seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - worker->taskStart).count();
+      outcomes[task].seconds = secondsSince(worker->taskStart);
     if (finished) finished(task, outcomes[task]);
   };
   std::vector<Worker> pool;
