@@ -41,6 +41,11 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Where every program of the build tree finds the OpenVDB module that core loads
+# (core/CMakeLists.txt).
+include(GNUInstallDirs)
+set(SEALDEC_MODULE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/sealdec)
+set(CMAKE_BUILD_RPATH ${SEALDEC_MODULE_OUTPUT_DIR})
 
 # All dependencies come from Debian packages (tools/setup-deps installs them);
 # nothing is downloaded at configure or build time.

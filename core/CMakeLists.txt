@@ -9,15 +9,36 @@ target_include_directories(sealdec_core PUBLIC
 target_compile_features(sealdec_core PUBLIC cxx_std_20)
 # TetGen and Eigen only in the build tree: Eigen is header-only, and an installed static
 # sealdec_core gets TetGen's library from the imported target sealdec::tetgen that the
-# package config (tools/cmake/sealdecConfig.cmake.in) makes. OpenVDB's imported target is
-# exported as a link-only dependency and found again by the package config.
-target_link_libraries(sealdec_core PRIVATE $<BUILD_INTERFACE:sealdec_tetgen> OpenVDB::openvdb
-  $<BUILD_INTERFACE:Eigen3::Eigen>)
+# package config (tools/cmake/sealdecConfig.cmake.in) makes.
+target_link_libraries(sealdec_core PRIVATE $<BUILD_INTERFACE:sealdec_tetgen> $<BUILD_INTERFACE:Eigen3::Eigen>
+  ${CMAKE_DL_LIBS})
 target_link_libraries(sealdec_core INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:sealdec::tetgen>>)
 sealdec_warnings(sealdec_core)
 
-# Installed as sealdec::core (parallel/CMakeLists.txt installs the export set and config).
+# libsealdec_openvdb.so: every OpenVDB call (built-in shapes, voxel repair, voxel check),
+# loaded by core with dlopen on first use (src/openvdb_loader.cpp), so that a program
+# which never needs them does not pay for loading OpenVDB (about 60 ms at every start).
+# dlopen finds it by file name through the run path of the program: in the build tree
+# every target has this folder in its build run path (CMAKE_BUILD_RPATH, set in the top
+# CMakeLists.txt); the installed sealdec carries $ORIGIN/../<libdir>/sealdec, and programs
+# linked against the installed package get <prefix>/<libdir>/sealdec from sealdec::core.
 include(GNUInstallDirs)
+add_library(sealdec_openvdb MODULE openvdb/openvdb_module.cpp)
+target_include_directories(sealdec_openvdb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(sealdec_openvdb PRIVATE OpenVDB::openvdb)
+# Default visibility: OpenVDB's templates instantiated here must be the same objects as
+# those of libopenvdb (openvdb::initialize() crashes when they are hidden).
+set_target_properties(sealdec_openvdb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SEALDEC_MODULE_OUTPUT_DIR})
+sealdec_warnings(sealdec_openvdb)
+add_dependencies(sealdec_core sealdec_openvdb)
+target_compile_definitions(sealdec_core PRIVATE
+  SEALDEC_OPENVDB_MODULE_NAME="$<TARGET_FILE_NAME:sealdec_openvdb>"
+  SEALDEC_OPENVDB_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/sealdec")
+target_link_options(sealdec_core INTERFACE
+  "$<INSTALL_INTERFACE:LINKER:-rpath$<COMMA>$<INSTALL_PREFIX>/${CMAKE_INSTALL_LIBDIR}/sealdec>")
+install(TARGETS sealdec_openvdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sealdec)
+
+# Installed as sealdec::core (parallel/CMakeLists.txt installs the export set and config).
 set_target_properties(sealdec_core PROPERTIES EXPORT_NAME core)
 install(TARGETS sealdec_core EXPORT sealdecTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -29,7 +29,7 @@ set(SEALDEC_PACKAGE_DEPENDENCIES "")
 foreach(library sealdec_core sealdec_io sealdec_parallel)
   get_target_property(links ${library} LINK_LIBRARIES)
   foreach(item IN LISTS links)
-    foreach(pair "TBB::tbb=TBB COMPONENTS tbb" "OpenVDB::openvdb=OpenVDB" "PNG::PNG=PNG" "ZLIB::ZLIB=ZLIB"
+    foreach(pair "TBB::tbb=TBB COMPONENTS tbb" "PNG::PNG=PNG" "ZLIB::ZLIB=ZLIB"
                  "Threads::Threads=Threads")
       string(REPLACE "=" ";" pair "${pair}")
       list(GET pair 0 target)
@@ -40,9 +40,6 @@ foreach(library sealdec_core sealdec_io sealdec_parallel)
     endforeach()
   endforeach()
 endforeach()
-# FindOpenVDB.cmake is a Find module outside CMake's own; the config looks for it here.
-find_file(SEALDEC_FIND_OPENVDB_MODULE FindOpenVDB.cmake PATHS ${CMAKE_MODULE_PATH} NO_DEFAULT_PATH)
-get_filename_component(SEALDEC_OPENVDB_MODULE_DIR "${SEALDEC_FIND_OPENVDB_MODULE}" DIRECTORY)
 get_filename_component(SEALDEC_TETGEN_LIBRARY_DIR "${TETGEN_LIBRARY}" DIRECTORY)
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/tools/cmake/sealdecConfig.cmake.in

@@ -227,6 +227,31 @@ TEST_CASE("cli: by default an open or self-intersecting mesh is rebuilt, decompo
   CHECK(readSeg(s.dir / "overlap-parts" / "faces.seg").size() == 24);
 }
 
+TEST_CASE("cli: OpenVDB is loaded only by the commands and repairs that use it") {
+  // The dynamic loader's own log (LD_DEBUG=files, on stderr) names every library it loads.
+  Scratch s;
+  writeOff(s.dir / "box.off", test::box());
+  const std::string log = "export LD_DEBUG=files; ";
+  auto loadsOpenVdb = [](const Run& r) { return r.err.find("file=libopenvdb.so") != std::string::npos; };
+  auto loadsModule = [](const Run& r) { return r.err.find("file=libsealdec_openvdb.so") != std::string::npos; };
+
+  Run r = sealdecCli("decompose " + s.path("box.off") + " -o " + s.path("parts"), s.dir, log);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("file=") != std::string::npos);  // the log is there
+  CHECK_FALSE(loadsOpenVdb(r));
+  CHECK_FALSE(loadsModule(r));
+
+  // The voxel rebuild and the voxel check need it, and find it.
+  r = sealdecCli("decompose " + s.path("box.off") + " -o " + s.path("voxel-parts") + " --repair always", s.dir, log);
+  INFO(r.err.substr(0, 2000));
+  REQUIRE(r.status == 0);
+  CHECK(loadsModule(r));
+  CHECK(loadsOpenVdb(r));
+  r = sealdecCli("check " + s.path("parts") + " --input " + s.path("box.off"), s.dir, log);
+  CHECK(r.status == 0);
+  CHECK(loadsOpenVdb(r));
+}
+
 TEST_CASE("cli: --max-memory refuses a mesh whose estimated peak is above it, before any output") {
   Scratch s;
   Run r = sealdecCli("shape dumbbell -o " + s.path("d.off"), s.dir);

@@ -17,6 +17,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/openvdb_module.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/shapes.h"
 #include "sealdec/verify.h"
@@ -92,6 +93,14 @@ Index someFace(const TriMesh& input, const TriMesh& part, bool cut) {
 }
 
 }  // namespace
+
+TEST_CASE("verify: the OpenVDB module is the one this build made, found through the program's run path") {
+  const std::string path = openVdbModulePath();
+  INFO(path);
+  REQUIRE(std::filesystem::exists(path));
+  CHECK(std::filesystem::equivalent(path, SEALDEC_OPENVDB_MODULE_FILE));
+  CHECK(openVdbModulePath() == path);  // loaded once
+}
 
 TEST_CASE("verify: decompositions of the built-in shapes pass") {
   for (const std::string name : {"dumbbell", "table", "lbracket", "tpipe", "ant"}) {

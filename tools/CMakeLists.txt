@@ -46,6 +46,10 @@ else()
   message(STATUS "sealdec_maxflow_bench skipped: Boost.Graph's headers not found (boost/graph/boykov_kolmogorov_max_flow.hpp)")
 endif()
 
-# `cmake --install` puts the command-line tool beside the libraries' package.
+# `cmake --install` puts the command-line tool beside the libraries' package. It finds the
+# OpenVDB module relative to itself, in the build tree (tools/../<libdir>/sealdec) as when
+# installed (bin/../<libdir>/sealdec).
 include(GNUInstallDirs)
+set_target_properties(sealdec PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/sealdec"
+  BUILD_WITH_INSTALL_RPATH ON)
 install(TARGETS sealdec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,6 +17,7 @@ const char* toString(ErrorCode code) {
     case ErrorCode::BoundaryMismatch: return "boundary_mismatch";
     case ErrorCode::Cancelled: return "cancelled";
     case ErrorCode::ResourceLimit: return "resource_limit";
+    case ErrorCode::MissingComponent: return "missing_component";
     case ErrorCode::Internal: return "internal";
   }
   return "unknown";

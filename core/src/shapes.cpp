@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <mutex>
 #include <numbers>
 #include <numeric>
 #include <string>
 
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/SignedFloodFill.h>
-#include <openvdb/tools/VolumeToMesh.h>
 
+#include "openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/topology.h"
@@ -275,11 +272,6 @@ double unionDistance(std::span<const ShapePrimitive> primitives, Vec3 p) {
 // ---------------------------------------------------------------------------------------------
 // Meshing.
 
-void initializeOpenVdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
-}
-
 /// Half-width of the narrow band in voxels: OpenVDB's usual level-set width, enough for
 /// volumeToMesh, which reads the signs of a voxel's 8 corners.
 constexpr int kHalfWidth = 3;
@@ -301,21 +293,15 @@ Vec3 latticeShift(int attempt, double voxel) {
   return shift;
 }
 
-/// Samples the union's signed distance on a narrow-band level set. The domain is walked in
-/// 8³ blocks aligned with OpenVDB's leaf nodes; since the union distance is 1-Lipschitz, a
-/// block whose centre is farther from the surface than the band plus the block's half-diagonal
-/// holds no band voxel and is skipped, so the cost follows the surface, not the volume. A block
-/// with band voxels is written whole (inactive voxels at ±band), and signedFloodFill gives the
-/// skipped interior its negative sign.
-openvdb::FloatGrid::Ptr sampleLevelSet(std::span<const ShapePrimitive> primitives, const Box& bounds,
-                                       double voxel, Vec3 shift) {
+/// Samples the union's signed distance on a narrow-band level set and meshes its zero
+/// isosurface. The domain is walked in 8³ blocks aligned with OpenVDB's leaf nodes; since the
+/// union distance is 1-Lipschitz, a block whose centre is farther from the surface than the
+/// band plus the block's half-diagonal holds no band voxel and is skipped, so the cost follows
+/// the surface, not the volume. A block with band voxels is written whole (inactive voxels at
+/// ±band), and the module's flood fill gives the skipped interior its negative sign.
+openvdb_module::Isosurface sampleAndMesh(std::span<const ShapePrimitive> primitives, const Box& bounds, double voxel,
+                                         Vec3 shift) {
   const double band = kHalfWidth * voxel;
-  auto grid = openvdb::FloatGrid::create(static_cast<float>(band));
-  auto transform = openvdb::math::Transform::createLinearTransform(voxel);
-  transform->postTranslate(openvdb::Vec3d(shift.x, shift.y, shift.z));
-  grid->setTransform(transform);
-  grid->setGridClass(openvdb::GRID_LEVEL_SET);
-
   int lo[3], hi[3];
   for (int i = 0; i < 3; ++i) {
     lo[i] = static_cast<int>(std::floor((bounds.lo[i] - shift[i]) / voxel)) - kHalfWidth - 2;
@@ -326,8 +312,8 @@ openvdb::FloatGrid::Ptr sampleLevelSet(std::span<const ShapePrimitive> primitive
   auto world = [&](int i, int j, int k) {
     return Vec3{i * voxel + shift.x, j * voxel + shift.y, k * voxel + shift.z};
   };
-  auto accessor = grid->getAccessor();
-  std::vector<float> values(512);
+  std::vector<openvdb_module::SampleBlock> blocks;
+  openvdb_module::SampleBlock block;
   for (int bi = lo[0]; bi <= hi[0]; bi += 8)
     for (int bj = lo[1]; bj <= hi[1]; bj += 8)
       for (int bk = lo[2]; bk <= hi[2]; bk += 8) {
@@ -337,19 +323,13 @@ openvdb::FloatGrid::Ptr sampleLevelSet(std::span<const ShapePrimitive> primitive
         for (int n = 0; n < 512; ++n) {
           const double d = unionDistance(primitives, world(bi + (n >> 6), bj + ((n >> 3) & 7), bk + (n & 7)));
           anyInBand |= std::abs(d) < band;
-          values[n] = static_cast<float>(std::clamp(d, -band, band));
+          block.values[n] = static_cast<float>(std::clamp(d, -band, band));
         }
         if (!anyInBand) continue;
-        for (int n = 0; n < 512; ++n) {
-          const openvdb::Coord ijk(bi + (n >> 6), bj + ((n >> 3) & 7), bk + (n & 7));
-          if (std::abs(values[n]) < band)
-            accessor.setValueOn(ijk, values[n]);
-          else
-            accessor.setValueOff(ijk, values[n]);
-        }
+        block.origin = {bi, bj, bk};
+        blocks.push_back(block);
       }
-  openvdb::tools::signedFloodFill(grid->tree());
-  return grid;
+  return openvdb_module::api().meshSampledLevelSet(blocks, voxel, shift, static_cast<float>(band));
 }
 
 /// Shape quality of a triangle, 4√3·area / Σ edge², 1 for equilateral, 0 for degenerate.
@@ -358,19 +338,13 @@ double triangleQuality(Vec3 a, Vec3 b, Vec3 c) {
   return edges > 0 ? 2 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / edges : 0;
 }
 
-TriMesh meshLevelSet(const openvdb::FloatGrid& grid) {
-  std::vector<openvdb::Vec3s> points;
-  std::vector<openvdb::Vec3I> triangles;
-  std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(grid, points, triangles, quads, /*isovalue=*/0.0,
-                               /*adaptivity=*/0.0);
-
+TriMesh triangulate(const openvdb_module::Isosurface& surface) {
   TriMesh mesh;
-  mesh.points.reserve(points.size());
-  for (const auto& p : points) mesh.points.push_back({p.x(), p.y(), p.z()});
-  mesh.faces.reserve(triangles.size() + 2 * quads.size());
-  for (const auto& t : triangles) mesh.faces.push_back({t[0], t[1], t[2]});
-  for (const auto& q : quads) {
+  mesh.points.reserve(surface.points.size());
+  for (const auto& p : surface.points) mesh.points.push_back({p[0], p[1], p[2]});
+  mesh.faces.reserve(surface.triangles.size() + 2 * surface.quads.size());
+  for (const auto& t : surface.triangles) mesh.faces.push_back(t);
+  for (const auto& q : surface.quads) {
     // Of the two diagonals, take the one whose worse triangle is better.
     const Vec3 p0 = mesh.points[q[0]], p1 = mesh.points[q[1]], p2 = mesh.points[q[2]],
                p3 = mesh.points[q[3]];
@@ -535,17 +509,14 @@ Shape makeShape(const std::string& name, const ShapeOptions& options) {
                 "shape '" + name + "': resolution " + std::to_string(options.resolution) +
                     " out of range [" + std::to_string(minimum) + ", " +
                     std::to_string(kMaxResolution) + "]");
-  initializeOpenVdb();
-
   const Box bounds = definitionBounds(definition);
   const double extent = largestExtent(bounds);
   Shape shape;
   shape.name = name;
   shape.voxelSize = extent / options.resolution;
   for (int attempt = 0;; ++attempt) {
-    const auto grid = sampleLevelSet(definition.primitives, bounds, shape.voxelSize,
-                                     latticeShift(attempt, shape.voxelSize));
-    shape.mesh = meshLevelSet(*grid);
+    shape.mesh = triangulate(sampleAndMesh(definition.primitives, bounds, shape.voxelSize,
+                                           latticeShift(attempt, shape.voxelSize)));
     projectOntoSurface(shape.mesh, definition.primitives, shape.voxelSize);
     const TopologyReport report = checkTopology(shape.mesh);
     if (report.isClosedSolid()) break;

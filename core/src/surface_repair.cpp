@@ -4,15 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <utility>
 
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
-#include <openvdb/tools/VolumeToMesh.h>
 
+#include "openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
@@ -22,11 +19,6 @@
 namespace sealdec {
 
 namespace {
-
-void initializeOpenVdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
-}
 
 // ---------------------------------------------------------------------------------------------
 // Input checks: the same checks, in the same order and with the same codes, as decompose()
@@ -319,31 +311,21 @@ Vec3 latticeShift(int attempt, double voxel) {
 /// The zero level set of the closed mesh's narrow-band level set, as an outward triangle mesh
 /// in the input's coordinates. `centre` is subtracted before converting to single precision.
 TriMesh rebuildOnLattice(const TriMesh& closed, Vec3 centre, double voxel, Vec3 shift) {
-  std::vector<openvdb::Vec3s> points;
+  std::vector<std::array<float, 3>> points;
   points.reserve(closed.points.size());
   for (const Vec3& p : closed.points) {
     const Vec3 q = p - centre;
-    points.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z));
+    points.push_back({static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z)});
   }
-  std::vector<openvdb::Vec3I> triangles;
-  triangles.reserve(closed.faces.size());
-  for (const Triangle& t : closed.faces) triangles.emplace_back(t[0], t[1], t[2]);
-
-  auto transform = openvdb::math::Transform::createLinearTransform(voxel);
-  transform->postTranslate(openvdb::Vec3d(shift.x, shift.y, shift.z));
-  const auto grid = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*transform, points, triangles, 3.0f);
-
-  std::vector<openvdb::Vec3s> outPoints;
-  std::vector<openvdb::Vec3I> outTriangles;
-  std::vector<openvdb::Vec4I> outQuads;
-  openvdb::tools::volumeToMesh(*grid, outPoints, outTriangles, outQuads, /*isovalue=*/0.0, /*adaptivity=*/0.0);
+  const openvdb_module::Isosurface surface =
+      openvdb_module::api().rebuildLevelSet(points, closed.faces, voxel, shift, /*halfWidth=*/3.0f);
 
   TriMesh mesh;
-  mesh.points.reserve(outPoints.size());
-  for (const auto& p : outPoints) mesh.points.push_back(Vec3{p.x(), p.y(), p.z()} + centre);
-  mesh.faces.reserve(outTriangles.size() + 2 * outQuads.size());
-  for (const auto& t : outTriangles) mesh.faces.push_back({t[0], t[1], t[2]});
-  for (const auto& q : outQuads) {
+  mesh.points.reserve(surface.points.size());
+  for (const auto& p : surface.points) mesh.points.push_back(Vec3{p[0], p[1], p[2]} + centre);
+  mesh.faces.reserve(surface.triangles.size() + 2 * surface.quads.size());
+  for (const auto& t : surface.triangles) mesh.faces.push_back(t);
+  for (const auto& q : surface.quads) {
     const Vec3 p0 = mesh.points[q[0]], p1 = mesh.points[q[1]], p2 = mesh.points[q[2]], p3 = mesh.points[q[3]];
     const double across02 = std::min(triangleQuality(p0, p1, p2), triangleQuality(p0, p2, p3));
     const double across13 = std::min(triangleQuality(p0, p1, p3), triangleQuality(p1, p2, p3));
@@ -635,7 +617,6 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     result.localFailure = std::move(local.failure);
   }
 
-  initializeOpenVdb();
   const Box bounds = boundingBox(closed);
   const Vec3 size = bounds.size();
   const double extent = std::max({size.x, size.y, size.z});

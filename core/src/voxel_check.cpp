@@ -1,6 +1,6 @@
 // The independent check of a decomposition (verify.h): exact per-part measures, OpenVDB
-// level sets of the parts and the input, and exact matching of faces by coordinates.
-// OpenVDB's headers stay in this file.
+// level sets of the parts and the input (made and measured by the OpenVDB module,
+// openvdb_api.h), and exact matching of faces by coordinates.
 
 #include <algorithm>
 #include <array>
@@ -9,16 +9,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/Composite.h>
-#include <openvdb/tools/LevelSetMeasure.h>
-#include <openvdb/tools/MeshToVolume.h>
-
+#include "openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/timing.h"
@@ -28,10 +23,8 @@
 namespace sealdec {
 namespace {
 
-void initOpenVdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
-}
+using openvdb_module::api;
+using openvdb_module::GridHandle;
 
 std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
   char buf[256];
@@ -39,52 +32,21 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
   return buf;
 }
 
-/// A TriMesh as OpenVDB's MeshDataAdapter: index-space points in double precision,
-/// (p − origin) / h, so that meshes far from the world origin keep their precision.
-class IndexSpaceMesh {
- public:
-  IndexSpaceMesh(const TriMesh& mesh, Vec3 origin, double voxelSize)
-      : mesh_(mesh), origin_(origin), inv_(1.0 / voxelSize) {}
-  size_t polygonCount() const { return mesh_.faces.size(); }
-  size_t pointCount() const { return mesh_.points.size(); }
-  size_t vertexCount(size_t) const { return 3; }
-  void getIndexSpacePoint(size_t face, size_t corner, openvdb::Vec3d& pos) const {
-    const Vec3 p = (mesh_.points[mesh_.faces[face][corner]] - origin_) * inv_;
-    pos = openvdb::Vec3d(p.x, p.y, p.z);
-  }
-
- private:
-  const TriMesh& mesh_;
-  Vec3 origin_;
-  double inv_;
-};
-
 /// Narrow-band half width of the level sets, in voxels. Two is what levelSetVolume's
 /// smeared Dirac delta (1.5 voxels) and the half-voxel erosion need, and it spares
 /// meshToVolume the iterative band expansion: half the time of OpenVDB's default three.
 constexpr float kHalfWidth = 2.0f;
 
-openvdb::FloatGrid::Ptr levelSet(const TriMesh& mesh, const openvdb::math::Transform& transform, Vec3 origin,
-                                 double voxelSize) {
-  const IndexSpaceMesh adapter(mesh, origin, voxelSize);
-  auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, transform, kHalfWidth, kHalfWidth);
-  grid->setGridClass(openvdb::GRID_LEVEL_SET);
-  return grid;
+/// The mesh's level set on the lattice of spacing h anchored at `origin` (points are taken
+/// to index space in double precision, so meshes far from the world origin keep theirs).
+GridHandle levelSet(const TriMesh& mesh, Vec3 origin, double voxelSize) {
+  return GridHandle(api().levelSet(mesh, origin, voxelSize, kHalfWidth));
 }
 
 /// h³ × the number of voxels whose value is below `threshold` (active or not, tiles
 /// counted by their voxels; the background, negative only inside nothing, is never).
-double volumeBelow(const openvdb::FloatGrid& grid, float threshold, double voxelSize) {
-  openvdb::Index64 count = 0;
-  for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
-    if (*it < threshold) count += it.getVoxelCount();
-  }
-  return static_cast<double>(count) * voxelSize * voxelSize * voxelSize;
-}
-
-double voxelVolume(const openvdb::FloatGrid& grid) {
-  if (grid.tree().activeVoxelCount() == 0) return 0;
-  return openvdb::tools::levelSetVolume(grid);
+double volumeBelow(const GridHandle& grid, float threshold, double voxelSize) {
+  return static_cast<double>(api().voxelsBelow(*grid, threshold)) * voxelSize * voxelSize * voxelSize;
 }
 
 /// Squared distance from p to the triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
@@ -127,7 +89,7 @@ double squaredDistanceToTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
 /// gets in. Returns h³ × the reached points that the level set holds inside (φ < 0),
 /// or −1 when the part's box holds too many lattice points to fill (the test is then
 /// not run).
-double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, const openvdb::FloatGrid& grid) {
+double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, const GridHandle& grid) {
   std::array<long, 3> lo{}, dim{};
   double cells = 1;
   for (int k = 0; k < 3; ++k) {
@@ -188,24 +150,29 @@ double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, 
     if (k + 1 < nz) push(i, j, k + 1);
   }
   // The level set's inside, voxels and tiles alike, against the fill.
-  std::uint64_t leaked = 0;
-  for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
-    if (!(*it < 0)) continue;
-    openvdb::CoordBBox b;
-    it.getBoundingBox(b);
-    for (int c = 0; c < 3; ++c) {
-      b.min()[c] = static_cast<int>(std::max<long>(b.min()[c], lo[c]));
-      b.max()[c] = static_cast<int>(std::min<long>(b.max()[c], lo[c] + dim[c] - 1));
-    }
-    for (int i = b.min()[0]; i <= b.max()[0]; ++i) {
-      for (int j = b.min()[1]; j <= b.max()[1]; ++j) {
-        for (int k = b.min()[2]; k <= b.max()[2]; ++k) {
-          leaked += state[at(i - lo[0], j - lo[1], k - lo[2])] == kReached;
+  struct Count {
+    std::uint64_t leaked = 0;
+    const std::array<long, 3>& lo;
+    const std::array<long, 3>& dim;
+    const std::vector<std::uint8_t>& state;
+    size_t ny, nz;
+  } count{0, lo, dim, state, ny, nz};
+  api().forEachInside(
+      *grid,
+      [](void* context, const int* boxLo, const int* boxHi) {
+        Count& c = *static_cast<Count*>(context);
+        long from[3], to[3];
+        for (int k = 0; k < 3; ++k) {
+          from[k] = std::max<long>(boxLo[k], c.lo[k]);
+          to[k] = std::min<long>(boxHi[k], c.lo[k] + c.dim[k] - 1);
         }
-      }
-    }
-  }
-  return static_cast<double>(leaked) * h * h * h;
+        for (long i = from[0]; i <= to[0]; ++i)
+          for (long j = from[1]; j <= to[1]; ++j)
+            for (long k = from[2]; k <= to[2]; ++k)
+              c.leaked += c.state[((i - c.lo[0]) * c.ny + (j - c.lo[1])) * c.nz + (k - c.lo[2])] == kReached;
+      },
+      &count);
+  return static_cast<double>(count.leaked) * h * h * h;
 }
 
 /// A face by the exact coordinates of its corners, rotated to start at the
@@ -334,19 +301,15 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
   if (!(h > 0) || !std::isfinite(h)) {
     throw Error(ErrorCode::InvalidArgument, format("verify: voxel size %g is not positive", h));
   }
-  initOpenVdb();
-
   VerifyReport report;
   report.voxelSize = h;
   // One lattice for every grid, anchored at the input's low corner, so that level sets
   // of touching parts sample the same points.
   const Vec3 origin = inputBox.lo;
-  auto transform = openvdb::math::Transform::createLinearTransform(h);
-  transform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
 
   // Per part.
   const size_t n = parts.size();
-  std::vector<openvdb::FloatGrid::Ptr> grids(n);
+  std::vector<GridHandle> grids(n);
   std::vector<Box> boxes(n);
   report.parts.resize(n);
   for (size_t i = 0; i < n; ++i) {
@@ -384,8 +347,8 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
     if (!v.volumeOk) {
       v.failures.push_back(v.name + format(": exact volume %.9g is not positive (faces flipped?)", v.exactVolume));
     }
-    grids[i] = levelSet(mesh, *transform, origin, h);
-    v.voxelVolume = voxelVolume(*grids[i]);
+    grids[i] = levelSet(mesh, origin, h);
+    v.voxelVolume = api().volume(*grids[i]);
     v.voxelTolerance = kVoxelVolumeFactor * v.area * h;
     v.voxelOk = std::abs(v.voxelVolume - v.exactVolume) <= v.voxelTolerance;
     if (std::abs(v.voxelVolume - v.exactVolume) > v.voxelTolerance) {
@@ -393,7 +356,8 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
                                             "(tolerance %.3g)",
                                             v.voxelVolume, v.exactVolume,
                                             std::abs(v.voxelVolume - v.exactVolume), v.voxelTolerance));
-    }    v.leakedVolume = leakedVolume(mesh, boxes[i], origin, h, *grids[i]);
+    }
+    v.leakedVolume = leakedVolume(mesh, boxes[i], origin, h, grids[i]);
     if (v.leakedVolume > v.voxelTolerance) {
       v.voxelOk = false;
       v.failures.push_back(v.name + format(": a flood fill from outside reaches %.6g of the level set's inside "
@@ -437,8 +401,8 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
         OverlapVerdict o;
         o.a = static_cast<Index>(a);
         o.b = static_cast<Index>(b);
-        const auto both = openvdb::tools::csgIntersectionCopy(*grids[a], *grids[b]);
-        o.volume = volumeBelow(*both, erosion, h);
+        const GridHandle both(api().intersection(*grids[a], *grids[b]));
+        o.volume = volumeBelow(both, erosion, h);
         o.tolerance = kOverlapFactor * h * std::min(report.parts[a].area, report.parts[b].area);
         o.ok = o.volume <= o.tolerance;
         if (!o.ok) {
@@ -456,19 +420,19 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
 
   // Missing and extra volume: the input's level set against the union of the parts'.
   {
-    const auto inputGrid = levelSet(input, *transform, origin, h);
-    openvdb::FloatGrid::Ptr all;
+    const GridHandle inputGrid = levelSet(input, origin, h);
+    GridHandle all;
     for (size_t i = 0; i < n; ++i) {
       if (!grids[i]) continue;
-      all = all ? openvdb::tools::csgUnionCopy(*all, *grids[i]) : grids[i]->deepCopy();
+      all = GridHandle(all ? api().unite(*all, *grids[i]) : api().copy(*grids[i]));
     }
     const double inputArea = surfaceArea(input);
     report.missingTolerance = kMissingFactor * h * inputArea;
     if (all) {
-      report.missingVolume = volumeBelow(*openvdb::tools::csgDifferenceCopy(*inputGrid, *all), erosion, h);
-      report.extraVolume = volumeBelow(*openvdb::tools::csgDifferenceCopy(*all, *inputGrid), erosion, h);
+      report.missingVolume = volumeBelow(GridHandle(api().difference(*inputGrid, *all)), erosion, h);
+      report.extraVolume = volumeBelow(GridHandle(api().difference(*all, *inputGrid)), erosion, h);
     } else {
-      report.missingVolume = volumeBelow(*inputGrid, erosion, h);
+      report.missingVolume = volumeBelow(inputGrid, erosion, h);
     }
     report.missingOk = report.missingVolume <= report.missingTolerance && report.extraVolume <= report.missingTolerance;
     if (report.missingVolume > report.missingTolerance) {

@@ -1,14 +1,19 @@
 // Uses the installed sealdec package: builds two built-in shapes, decomposes one directly
 // and both as a batch, and checks that every shape splits into one part per primitive and
-// that the parts are closed solids. Exits non-zero on any failure.
+// that the parts are closed solids; with the install prefix as its argument, also that the
+// OpenVDB module the shapes needed was loaded from under that prefix. Exits non-zero on any
+// failure.
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "sealdec/batch.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/openvdb_module.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
@@ -33,7 +38,7 @@ void checkParts(const std::string& name, const sealdec::Decomposition& d, std::s
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   try {
     const sealdec::Shape dumbbell = sealdec::makeShape("dumbbell");
     const sealdec::Shape bracket = sealdec::makeShape("lbracket");
@@ -57,6 +62,13 @@ int main() {
       expect(results[i].ok && results[i].decomposition.has_value(), name + ": " + results[i].message);
       if (results[i].decomposition)
         checkParts(name, *results[i].decomposition, (i == 0 ? dumbbell : bracket).primitives.size());
+    }
+    if (argc > 1) {
+      // Through the run path sealdec::core gave this program, not from sealdec's build tree.
+      const std::filesystem::path module = std::filesystem::canonical(sealdec::openVdbModulePath());
+      const std::filesystem::path prefix = std::filesystem::canonical(argv[1]);
+      const auto [end, unused] = std::mismatch(prefix.begin(), prefix.end(), module.begin(), module.end());
+      expect(end == prefix.end(), "the OpenVDB module " + module.string() + " is not under " + prefix.string());
     }
   } catch (const sealdec::Error& e) {
     std::fprintf(stderr, "package_example: error: %s\n", e.what());

@@ -24,4 +24,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR} -B ${build
                         -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
                 COMMAND_ERROR_IS_FATAL ANY)
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${build} --config ${BUILD_TYPE} COMMAND_ERROR_IS_FATAL ANY)
-execute_process(COMMAND ${build}/package_example COMMAND_ERROR_IS_FATAL ANY)
+execute_process(COMMAND ${build}/package_example ${prefix} COMMAND_ERROR_IS_FATAL ANY)
+# The installed command-line tool finds its OpenVDB module relative to itself.
+if(EXISTS ${prefix}/bin/sealdec)
+  execute_process(COMMAND ${prefix}/bin/sealdec shape box -o ${WORK_DIR}/box.off COMMAND_ERROR_IS_FATAL ANY)
+endif()

@@ -24,6 +24,7 @@ int exitStatusFor(ErrorCode code) {
     case ErrorCode::BoundaryMismatch: return kExitBoundaryMismatch;
     case ErrorCode::Cancelled: return kExitCancelled;
     case ErrorCode::ResourceLimit: return kExitResourceLimit;
+    case ErrorCode::MissingComponent: return kExitMissingComponent;
     case ErrorCode::Internal: return kExitInternal;
   }
   return kExitInternal;

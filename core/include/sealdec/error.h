@@ -22,6 +22,7 @@ enum class ErrorCode {
   BoundaryMismatch,   ///< the tet mesh's boundary is not the input surface
   Cancelled,          ///< the caller asked the call to stop
   ResourceLimit,      ///< the run would need more memory than the caller allows (refused before it starts)
+  MissingComponent,   ///< a part of sealdec's installation (its OpenVDB module) cannot be loaded
   Internal,           ///< a broken invariant: a bug in sealdec
 };
 

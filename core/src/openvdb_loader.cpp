@@ -1,0 +1,82 @@
+// Loads libsealdec_openvdb.so (openvdb_api.h) on first use.
+//
+// dlopen looks for the bare file name in the run path of the program or library that
+// holds this code: sealdec's own programs carry the module's folder in theirs (the build
+// folder, or <libdir>/sealdec relative to an installed bin/), and the installed package
+// adds <prefix>/<libdir>/sealdec to every program linked against sealdec::core. The
+// folder the project was configured to install into is tried last, for programs linked
+// by hand against an installed copy.
+
+#include <dlfcn.h>
+
+#include <mutex>
+#include <string>
+
+#include "openvdb_api.h"
+#include "sealdec/error.h"
+#include "sealdec/openvdb_module.h"
+
+#ifndef SEALDEC_OPENVDB_MODULE_NAME
+#error "the build defines SEALDEC_OPENVDB_MODULE_NAME, the module's file name"
+#endif
+#ifndef SEALDEC_OPENVDB_MODULE_INSTALL_DIR
+#error "the build defines SEALDEC_OPENVDB_MODULE_INSTALL_DIR, the module's installed folder"
+#endif
+
+namespace sealdec {
+namespace openvdb_module {
+namespace {
+
+struct Loaded {
+  const Api* api = nullptr;
+  std::string path;
+};
+
+Loaded load() {
+  std::string failures;
+  for (const std::string& candidate :
+       {std::string(SEALDEC_OPENVDB_MODULE_NAME),
+        std::string(SEALDEC_OPENVDB_MODULE_INSTALL_DIR) + "/" + SEALDEC_OPENVDB_MODULE_NAME}) {
+    // Never closed: OpenVDB keeps registries of grid and metadata types for the process.
+    void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = dlerror();
+      failures += std::string("; ") + (why ? why : candidate + ": not loaded");
+      continue;
+    }
+    using Entry = const Api* (*)();
+    const auto entry = reinterpret_cast<Entry>(dlsym(handle, "sealdec_openvdb_api"));
+    const Api* table = entry ? entry() : nullptr;
+    if (!table || table->version != kApiVersion || table->size != sizeof(Api)) {
+      failures += "; " + candidate + ": not this version of sealdec's OpenVDB module";
+      continue;
+    }
+    Loaded loaded;
+    loaded.api = table;
+    Dl_info info{};
+    loaded.path = dladdr(reinterpret_cast<void*>(entry), &info) && info.dli_fname ? info.dli_fname : candidate;
+    return loaded;
+  }
+  throw Error(ErrorCode::MissingComponent, std::string("sealdec's OpenVDB module (") + SEALDEC_OPENVDB_MODULE_NAME +
+                                               "), which built-in shapes, voxel repairs and voxel checks need, "
+                                               "could not be loaded" + failures);
+}
+
+const Loaded& loaded() {
+  // Once per process; a failed load throws and is tried again by the next call.
+  static std::mutex mutex;
+  static Loaded module;
+  const std::lock_guard lock(mutex);
+  if (!module.api) module = load();
+  return module;
+}
+
+}  // namespace
+
+const Api& api() { return *loaded().api; }
+
+}  // namespace openvdb_module
+
+std::string openVdbModulePath() { return openvdb_module::loaded().path; }
+
+}  // namespace sealdec
