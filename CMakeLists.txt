@@ -45,7 +45,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # (core/CMakeLists.txt).
 include(GNUInstallDirs)
 set(SEALDEC_MODULE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/sealdec)
-set(CMAKE_BUILD_RPATH ${SEALDEC_MODULE_OUTPUT_DIR})
+list(APPEND CMAKE_BUILD_RPATH ${SEALDEC_MODULE_OUTPUT_DIR})
 
 # All dependencies come from Debian packages (tools/setup-deps installs them);
 # nothing is downloaded at configure or build time.

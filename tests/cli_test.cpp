@@ -232,8 +232,16 @@ TEST_CASE("cli: OpenVDB is loaded only by the commands and repairs that use it")
   Scratch s;
   writeOff(s.dir / "box.off", test::box());
   const std::string log = "export LD_DEBUG=files; ";
-  auto loadsOpenVdb = [](const Run& r) { return r.err.find("file=libopenvdb.so") != std::string::npos; };
-  auto loadsModule = [](const Run& r) { return r.err.find("file=libsealdec_openvdb.so") != std::string::npos; };
+  auto loads = [](const Run& r, const std::string& library) {
+    std::istringstream lines(r.err);
+    for (std::string line; std::getline(lines, line);) {
+      const auto file = line.find("file=");
+      if (file != std::string::npos && line.find(library, file) != std::string::npos) return true;
+    }
+    return false;
+  };
+  auto loadsOpenVdb = [&](const Run& r) { return loads(r, "libopenvdb.so"); };
+  auto loadsModule = [&](const Run& r) { return loads(r, "libsealdec_openvdb.so"); };
 
   Run r = sealdecCli("decompose " + s.path("box.off") + " -o " + s.path("parts"), s.dir, log);
   REQUIRE(r.status == 0);
