@@ -7,7 +7,8 @@ target_link_libraries(sealdec_tests PRIVATE sealdec_parallel sealdec_io sealdec_
 # Tests that read the Princeton meshes look here and skip when the folder is absent.
 target_compile_definitions(sealdec_tests PRIVATE
   SEALDEC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-  SEALDEC_OPENVDB_MODULE_FILE="$<TARGET_FILE:sealdec_openvdb>")
+  SEALDEC_OPENVDB_MODULE_FILE="$<TARGET_FILE:sealdec_openvdb>"
+  SEALDEC_OPENVDB_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/sealdec/$<TARGET_FILE_NAME:sealdec_openvdb>")
 # CLI tests run the real executable.
 if(TARGET sealdec)
   add_dependencies(sealdec_tests sealdec)

@@ -260,6 +260,34 @@ TEST_CASE("cli: OpenVDB is loaded only by the commands and repairs that use it")
   CHECK(loadsOpenVdb(r));
 }
 
+TEST_CASE("cli: without its OpenVDB module sealdec still decomposes clean meshes, and says what is missing") {
+  // A copy of the program away from the build tree: its run path ($ORIGIN/../<libdir>/sealdec)
+  // then leads nowhere.
+  Scratch s;
+  fs::create_directories(s.dir / "bin");
+  fs::copy_file(SEALDEC_CLI, s.dir / "bin" / "sealdec");
+  writeOff(s.dir / "box.off", test::box());
+  const std::string lone = "'" + (s.dir / "bin" / "sealdec").string() + "'";
+  auto run = [&](const std::string& args) {
+    return std::system(("exec " + lone + " " + args + " > '" + (s.dir / "out.txt").string() + "' 2> '" +
+                        (s.dir / "err.txt").string() + "'")
+                           .c_str());
+  };
+  int raw = run("decompose " + s.path("box.off") + " -o " + s.path("parts"));
+  CHECK(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 0);
+  CHECK(fs::exists(s.dir / "parts" / "report.json"));
+  // The loader's last resort is the folder sealdec installs into; a copy there would be found.
+  if (fs::exists(SEALDEC_OPENVDB_MODULE_INSTALLED)) return;
+  raw = run("shape box -o " + s.path("shape.off"));
+  CHECK(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 23);
+  const std::string err = slurpFile(s.dir / "err.txt");
+  CHECK(err.find("libsealdec_openvdb.so") != std::string::npos);
+  CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(s.dir / "shape.off"));
+}
+
 TEST_CASE("cli: --max-memory refuses a mesh whose estimated peak is above it, before any output") {
   Scratch s;
   Run r = sealdecCli("shape dumbbell -o " + s.path("d.off"), s.dir);
