@@ -18,16 +18,18 @@ sealdec_warnings(sealdec_core)
 # libsealdec_openvdb.so: every OpenVDB call (built-in shapes, voxel repair, voxel check),
 # loaded by core with dlopen on first use (src/openvdb_loader.cpp), so that a program
 # which never needs them does not pay for loading OpenVDB (about 60 ms at every start).
-# dlopen finds it by file name through the run path of the program: in the build tree
-# every target has this folder in its build run path (CMAKE_BUILD_RPATH, set in the top
-# CMakeLists.txt); the installed sealdec carries $ORIGIN/../<libdir>/sealdec, and programs
-# linked against the installed package get <prefix>/<libdir>/sealdec from sealdec::core.
+# The loader looks for it along the library search path of the program (or library) core
+# is linked into: in the build tree every target has this folder in its run path
+# (CMAKE_BUILD_RPATH, appended to in the top CMakeLists.txt); the installed sealdec carries
+# $ORIGIN/../<libdir>/sealdec, and programs linked against the installed package get
+# <prefix>/<libdir>/sealdec from sealdec::core.
 include(GNUInstallDirs)
 add_library(sealdec_openvdb MODULE openvdb/openvdb_module.cpp)
 target_include_directories(sealdec_openvdb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sealdec_openvdb PRIVATE OpenVDB::openvdb)
-# Default visibility: OpenVDB's templates instantiated here must be the same objects as
-# those of libopenvdb (openvdb::initialize() crashes when they are hidden).
+# Default symbol visibility (no CXX_VISIBILITY_PRESET): OpenVDB's templates instantiated
+# here must be the same objects as those of libopenvdb (openvdb::initialize() crashes
+# when they are hidden).
 set_target_properties(sealdec_openvdb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SEALDEC_MODULE_OUTPUT_DIR})
 sealdec_warnings(sealdec_openvdb)
 add_dependencies(sealdec_core sealdec_openvdb)
