@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "sealdec/mesh.h"
@@ -73,6 +74,15 @@ struct Api {
   void (*forEachInside)(const Grid& grid, void (*visit)(void* context, const int* lo, const int* hi),
                         void* context);
 };
+
+/// The isosurface as a triangle mesh, each point moved by `offset` when one is given: of a
+/// quad's two diagonals, the one whose worse triangle is better (core/src/isosurface.cpp).
+TriMesh triangulate(const Isosurface& surface, std::optional<Vec3> offset = std::nullopt);
+
+/// The lattice's offset (in world units, for spacing `voxel`) at the given attempt:
+/// irrational fractions of a voxel, so that flat faces at round coordinates do not fall on
+/// lattice points; each attempt moves it by golden-ratio steps.
+Vec3 latticeShift(int attempt, double voxel);
 
 /// The module's table, loaded on the first call. Thread-safe.
 /// @throw Error(ErrorCode::MissingComponent) when libsealdec_openvdb.so cannot be loaded.

@@ -275,23 +275,12 @@ double unionDistance(std::span<const ShapePrimitive> primitives, Vec3 p) {
 /// Half-width of the narrow band in voxels: OpenVDB's usual level-set width, enough for
 /// volumeToMesh, which reads the signs of a voxel's 8 corners.
 constexpr int kHalfWidth = 3;
-/// The lattice is shifted by these fractions of a voxel so that no plane of a box (all at
-/// round coordinates) falls on lattice points, where a zero sample would put several dual
-/// vertices at one position and create zero-area faces.
-constexpr double kLatticeShift[3] = {0.3183098861837907, 0.2718281828459045, 0.1414213562373095};
-/// Even so, at rare resolutions two neighbouring cells' dual vertices land on the same point
+/// The lattice is shifted (latticeShift) so that no plane of a box (all at round
+/// coordinates) falls on lattice points, where a zero sample would put several dual
+/// vertices at one position and create zero-area faces. Even so, at rare resolutions two neighbouring cells' dual vertices land on the same point
 /// (both cells' edge crossings lie on their shared face), giving a zero-area face. Such a
 /// coincidence depends on where the lattice falls, so makeShape retries with other shifts.
 constexpr int kLatticeAttempts = 4;
-
-Vec3 latticeShift(int attempt, double voxel) {
-  Vec3 shift;
-  for (int i = 0; i < 3; ++i) {
-    const double f = kLatticeShift[i] + attempt * 0.6180339887498949 * (i + 1);
-    shift[i] = (f - std::floor(f)) * voxel;
-  }
-  return shift;
-}
 
 /// Samples the union's signed distance on a narrow-band level set and meshes its zero
 /// isosurface. The domain is walked in 8³ blocks aligned with OpenVDB's leaf nodes; since the
@@ -332,32 +321,9 @@ openvdb_module::Isosurface sampleAndMesh(std::span<const ShapePrimitive> primiti
   return openvdb_module::api().meshSampledLevelSet(blocks, voxel, shift, static_cast<float>(band));
 }
 
-/// Shape quality of a triangle, 4√3·area / Σ edge², 1 for equilateral, 0 for degenerate.
-double triangleQuality(Vec3 a, Vec3 b, Vec3 c) {
-  const double edges = squaredNorm(b - a) + squaredNorm(c - b) + squaredNorm(a - c);
-  return edges > 0 ? 2 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / edges : 0;
-}
-
-TriMesh triangulate(const openvdb_module::Isosurface& surface) {
-  TriMesh mesh;
-  mesh.points.reserve(surface.points.size());
-  for (const auto& p : surface.points) mesh.points.push_back({p[0], p[1], p[2]});
-  mesh.faces.reserve(surface.triangles.size() + 2 * surface.quads.size());
-  for (const auto& t : surface.triangles) mesh.faces.push_back(t);
-  for (const auto& q : surface.quads) {
-    // Of the two diagonals, take the one whose worse triangle is better.
-    const Vec3 p0 = mesh.points[q[0]], p1 = mesh.points[q[1]], p2 = mesh.points[q[2]],
-               p3 = mesh.points[q[3]];
-    const double across02 = std::min(triangleQuality(p0, p1, p2), triangleQuality(p0, p2, p3));
-    const double across13 = std::min(triangleQuality(p0, p1, p3), triangleQuality(p1, p2, p3));
-    if (across02 >= across13) {
-      mesh.faces.push_back({q[0], q[1], q[2]});
-      mesh.faces.push_back({q[0], q[2], q[3]});
-    } else {
-      mesh.faces.push_back({q[0], q[1], q[3]});
-      mesh.faces.push_back({q[1], q[2], q[3]});
-    }
-  }
+/// The isosurface as an outward triangle mesh without unused points.
+TriMesh shapeMesh(const openvdb_module::Isosurface& surface) {
+  TriMesh mesh = openvdb_module::triangulate(surface);
 
   // Drop points no face uses, keeping the order of the rest.
   std::vector<Index> remap(mesh.points.size(), kInvalid);
@@ -515,8 +481,8 @@ Shape makeShape(const std::string& name, const ShapeOptions& options) {
   shape.name = name;
   shape.voxelSize = extent / options.resolution;
   for (int attempt = 0;; ++attempt) {
-    shape.mesh = triangulate(sampleAndMesh(definition.primitives, bounds, shape.voxelSize,
-                                           latticeShift(attempt, shape.voxelSize)));
+    shape.mesh = shapeMesh(sampleAndMesh(definition.primitives, bounds, shape.voxelSize,
+                                         openvdb_module::latticeShift(attempt, shape.voxelSize)));
     projectOntoSurface(shape.mesh, definition.primitives, shape.voxelSize);
     const TopologyReport report = checkTopology(shape.mesh);
     if (report.isClosedSolid()) break;

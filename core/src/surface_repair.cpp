@@ -290,23 +290,7 @@ class TriangleTree {
 // ---------------------------------------------------------------------------------------------
 // Level set and meshing.
 
-/// Shape quality of a triangle, 4√3·area / Σ edge², 1 for equilateral, 0 for degenerate.
-double triangleQuality(Vec3 a, Vec3 b, Vec3 c) {
-  const double edges = squaredNorm(b - a) + squaredNorm(c - b) + squaredNorm(a - c);
-  return edges > 0 ? 2 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / edges : 0;
-}
-
-/// Lattice offsets (fractions of a voxel) per attempt: irrational, so that flat input faces at
-/// round coordinates do not fall on lattice points.
-Vec3 latticeShift(int attempt, double voxel) {
-  static constexpr double kBase[3] = {0.3183098861837907, 0.2718281828459045, 0.1414213562373095};
-  Vec3 shift;
-  for (int i = 0; i < 3; ++i) {
-    const double f = kBase[i] + attempt * 0.6180339887498949 * (i + 1);
-    shift[i] = (f - std::floor(f)) * voxel;
-  }
-  return shift;
-}
+using openvdb_module::latticeShift;
 
 /// The zero level set of the closed mesh's narrow-band level set, as an outward triangle mesh
 /// in the input's coordinates. `centre` is subtracted before converting to single precision.
@@ -320,23 +304,7 @@ TriMesh rebuildOnLattice(const TriMesh& closed, Vec3 centre, double voxel, Vec3 
   const openvdb_module::Isosurface surface =
       openvdb_module::api().rebuildLevelSet(points, closed.faces, voxel, shift, /*halfWidth=*/3.0f);
 
-  TriMesh mesh;
-  mesh.points.reserve(surface.points.size());
-  for (const auto& p : surface.points) mesh.points.push_back(Vec3{p[0], p[1], p[2]} + centre);
-  mesh.faces.reserve(surface.triangles.size() + 2 * surface.quads.size());
-  for (const auto& t : surface.triangles) mesh.faces.push_back(t);
-  for (const auto& q : surface.quads) {
-    const Vec3 p0 = mesh.points[q[0]], p1 = mesh.points[q[1]], p2 = mesh.points[q[2]], p3 = mesh.points[q[3]];
-    const double across02 = std::min(triangleQuality(p0, p1, p2), triangleQuality(p0, p2, p3));
-    const double across13 = std::min(triangleQuality(p0, p1, p3), triangleQuality(p1, p2, p3));
-    if (across02 >= across13) {
-      mesh.faces.push_back({q[0], q[1], q[2]});
-      mesh.faces.push_back({q[0], q[2], q[3]});
-    } else {
-      mesh.faces.push_back({q[0], q[1], q[3]});
-      mesh.faces.push_back({q[1], q[2], q[3]});
-    }
-  }
+  TriMesh mesh = openvdb_module::triangulate(surface, centre);
   // Drop bubbles: components far below the voxel scale (a ten-thousandth of the volume)
   // are artefacts of the level set, not parts of the solid, and no decomposition of
   // them could be checked.
