@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -225,6 +226,21 @@ TEST_CASE("cli: by default an open or self-intersecting mesh is rebuilt, decompo
   const auto overlap = nlohmann::json::parse(std::ifstream(s.dir / "overlap-parts" / "report.json"));
   CHECK(overlap["parts_volume"].get<double>() == doctest::Approx(1.875).epsilon(0.01));
   CHECK(readSeg(s.dir / "overlap-parts" / "faces.seg").size() == 24);
+
+  // An edge below TetGen's tolerance (which would make TetGen fail): repaired, not refused;
+  // with --repair never, refused with the check's status and one line.
+  writeOff(s.dir / "tiny.off", test::splitEdge(test::box(), 1e-10));
+  r = sealdecCli("decompose " + s.path("tiny.off") + " -o " + s.path("tiny-parts"), s.dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto tiny = nlohmann::json::parse(std::ifstream(s.dir / "tiny-parts" / "report.json"));
+  CHECK(tiny["repair"]["method"] != "none");
+  CHECK(tiny["parts_volume"].get<double>() == doctest::Approx(1).epsilon(0.01));
+  CHECK(readSeg(s.dir / "tiny-parts" / "faces.seg").size() == 14);
+  r = sealdecCli("decompose " + s.path("tiny.off") + " -o " + s.path("tiny-never") + " --repair never", s.dir);
+  CHECK(r.status == 13);
+  CHECK(r.err.find("features too small") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
 }
 
 TEST_CASE("cli: OpenVDB is loaded only by the commands and repairs that use it") {

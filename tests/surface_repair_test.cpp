@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
@@ -184,6 +185,56 @@ TEST_CASE("repair: never mode refuses what decompose refuses, with the same code
   RepairOptions bad;
   bad.voxelSize = -1;
   CHECK_THROWS_AS(repairSurface(open, bad), Error);
+}
+
+TEST_CASE("repair: an edge below TetGen's tolerance is collapsed locally; never mode refuses it") {
+  const TriMesh tiny = test::splitEdge(test::box(), 1e-10);
+  REQUIRE(checkTopology(tiny).isClosedSolid());
+  try {
+    checkSurface(tiny);
+    FAIL("checkSurface passed an edge of 1e-10");
+  } catch (const Error& e) {
+    CHECK((e.code() == ErrorCode::DegenerateFaces));
+  }
+  RepairOptions never;
+  never.mode = RepairMode::Never;
+  CHECK_THROWS_AS(repairSurface(tiny, never), Error);
+
+  // The split point merges into the edge's end: the two slivers on the short edge become
+  // degenerate and go, the other two are the box's faces again, and no hole is left. (Two
+  // of 14 faces are above the default limit on the share of faces a local repair may
+  // touch, which is meant for real meshes.)
+  RepairOptions options;
+  options.local.maxTouchedFraction = 0.2;
+  const RepairedSurface r = repairSurface(tiny, options);
+  CHECK(method(r) == "local");
+  CHECK(r.verticesMerged == 1);
+  CHECK(r.facesTouched == 2);
+  CHECK(r.holesFilled == 0);
+  CHECK(r.mesh.numFaces() == test::box().numFaces());
+  CHECK(r.mesh.numVertices() == test::box().numVertices());
+  CHECK_NOTHROW(checkSurface(r.mesh));
+  CHECK(std::abs(signedVolume(r.mesh) - 1) < 1e-12);
+  CHECK_FALSE(r.checked.has_value());  // a repaired surface is checked by decompose()
+
+  // Above the tolerance nothing is merged: the mesh is valid and kept as it is.
+  const TriMesh small = test::splitEdge(test::box(), 1e-6);
+  const RepairedSurface kept = repairSurface(small);
+  CHECK(method(kept) == "none");
+  CHECK(kept.mesh.faces == small.faces);
+}
+
+TEST_CASE("repair: a kept input comes with decompose()'s certificate, for that mesh only") {
+  const TriMesh box = test::box();
+  const RepairedSurface kept = repairSurface(box);
+  REQUIRE(kept.checked.has_value());
+  CHECK(kept.checked->matches(box));
+  TriMesh moved = box;
+  moved.points[0].x += 1e-3;
+  CHECK_FALSE(kept.checked->matches(moved));
+  RepairOptions always;
+  always.mode = RepairMode::Always;
+  CHECK_FALSE(repairSurface(box, always).checked.has_value());
 }
 
 TEST_CASE("repair: an open mesh (a box with one face deleted) is closed locally, or by voxels when told") {

@@ -32,4 +32,25 @@ inline TriMesh join(const TriMesh& a, const TriMesh& b) {
   return m;
 }
 
+/// `mesh` with a point put on the edge from the first corner of face 0 to its second, at
+/// `fraction` of the edge's length from the first, and both faces of the edge split there:
+/// still closed, with an edge `fraction` as long as the one split. Unchanged when the
+/// edge has no second face.
+inline TriMesh splitEdge(TriMesh mesh, double fraction) {
+  const Triangle first = mesh.faces[0];
+  const Index a = first[0], b = first[1], c = first[2];
+  for (Index f = 1; f < mesh.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.faces[f][k] == b && mesh.faces[f][(k + 1) % 3] == a) {
+        const Index d = mesh.faces[f][(k + 2) % 3], m = mesh.numVertices();
+        mesh.points.push_back(mesh.points[a] + (mesh.points[b] - mesh.points[a]) * fraction);
+        mesh.faces[0] = {a, m, c};
+        mesh.faces.push_back({m, b, c});
+        mesh.faces[f] = {b, m, d};
+        mesh.faces.push_back({m, a, d});
+        return mesh;
+      }
+  return mesh;
+}
+
 }  // namespace sealdec::test

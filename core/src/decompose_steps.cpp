@@ -13,7 +13,6 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/maxflow.h"
-#include "sealdec/self_intersect.h"
 #include "sealdec/timing.h"
 
 namespace sealdec {
@@ -49,61 +48,6 @@ void checkOptions(const DecomposeOptions& options) {
   if (!(options.tet.quality >= 0) || !(options.tet.maxVolume >= 0)) fail("tet quality and maximum volume must be >= 0");
   if (!(options.smooth.tolerance > 0) || options.smooth.maxIterations < 0) fail("smoothing tolerance must be > 0");
 }
-
-/// FNV-1a over the bytes of the point and face arrays and their sizes.
-std::uint64_t fingerprint(const TriMesh& surface) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  };
-  const std::uint64_t sizes[2] = {surface.points.size(), surface.faces.size()};
-  mix(sizes, sizeof sizes);
-  mix(surface.points.data(), surface.points.size() * sizeof(Vec3));
-  mix(surface.faces.data(), surface.faces.size() * sizeof(Triangle));
-  return h;
-}
-
-}  // namespace
-
-bool CheckedSurface::matches(const TriMesh& surface) const { return fingerprint(surface) == fingerprint_; }
-
-CheckedSurface checkSurface(const TriMesh& surface) {
-  for (const Vec3& p : surface.points)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw Error(ErrorCode::InvalidArgument, "the mesh has non-finite coordinates");
-  const TopologyReport r = checkTopology(surface);
-  const std::string problems = r.problems();
-  if (r.faces == 0) throw Error(ErrorCode::OpenMesh, "the mesh has no faces");
-  if (r.boundaryEdges) throw Error(ErrorCode::OpenMesh, "the mesh is not closed: " + problems);
-  if (r.nonManifoldEdges || r.nonManifoldVertices) throw Error(ErrorCode::NonManifold, "the mesh is not manifold: " + problems);
-  if (r.misorientedEdges) throw Error(ErrorCode::BadOrientation, "the mesh is not consistently oriented: " + problems);
-  if (r.degenerateFaces || r.duplicateFaces) throw Error(ErrorCode::DegenerateFaces, "the mesh has bad faces: " + problems);
-  if (signedVolume(surface) <= 0)
-    throw Error(ErrorCode::BadOrientation, "the mesh is inside out (its faces point inwards: negative volume)");
-  // TetGen treats features below its relative tolerance (1e-8 of the bounding box) as
-  // degenerate and fails, which kills the process: refuse such inputs here.
-  const double diagonal = boundingBox(surface).diagonal();
-  double shortest = std::numeric_limits<double>::infinity();
-  for (const Triangle& t : surface.faces)
-    for (int k = 0; k < 3; ++k) shortest = std::min(shortest, norm(surface.points[t[k]] - surface.points[t[(k + 1) % 3]]));
-  if (!(diagonal < 1e300) || shortest < 1e-8 * diagonal) {
-    std::ostringstream msg;
-    msg << "the mesh has features too small for its size: shortest edge " << shortest << ", bounding-box diagonal "
-        << diagonal << " (TetGen needs a ratio above 1e-8)";
-    throw Error(ErrorCode::DegenerateFaces, msg.str());
-  }
-  const SelfIntersectionReport si = findSelfIntersections(surface);
-  if (si.intersects()) {
-    std::ostringstream msg;
-    msg << "the mesh intersects itself: " << si.numPairs << " pairs of faces cross, " << si.faces.size()
-        << " faces involved";
-    throw Error(ErrorCode::SelfIntersecting, msg.str());
-  }
-  return CheckedSurface(fingerprint(surface));
-}
-
-namespace {
 
 void checkLabelCount(const TriMesh& surface, std::span<const std::int32_t> labels) {
   if (labels.size() == surface.faces.size()) return;

@@ -1,12 +1,15 @@
 #include "sealdec/local_repair.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
 #include <unordered_set>
 #include <utility>
 
+#include "surface_check.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
@@ -20,22 +23,63 @@ std::uint64_t edgeKey(Index a, Index b) {
   return (std::uint64_t{a} << 32) | b;
 }
 
-/// Every vertex → the lowest index at the same coordinates.
-std::vector<Index> weldMap(const TriMesh& mesh) {
+/// Every vertex → the lowest index of its cluster: vertices closer than `tolerance` are
+/// joined (transitively), identical coordinates always. Points go into a grid of cells
+/// `tolerance` wide, sorted by cell, and each is compared with the points of its own and
+/// the 26 neighbouring cells; O(n log n) unless many points crowd into one cell.
+std::vector<Index> weldMap(const TriMesh& mesh, double tolerance) {
   const Index nv = mesh.numVertices();
-  std::vector<Index> order(nv);
-  std::iota(order.begin(), order.end(), Index{0});
-  auto less = [&](Index a, Index b) {
-    const Vec3 p = mesh.points[a], q = mesh.points[b];
-    if (p.x != q.x) return p.x < q.x;
-    if (p.y != q.y) return p.y < q.y;
-    if (p.z != q.z) return p.z < q.z;
-    return a < b;
-  };
-  std::sort(order.begin(), order.end(), less);
   std::vector<Index> rep(nv);
-  for (Index i = 0; i < nv; ++i)
-    rep[order[i]] = i > 0 && mesh.points[order[i]] == mesh.points[order[i - 1]] ? rep[order[i - 1]] : order[i];
+  std::iota(rep.begin(), rep.end(), Index{0});
+  auto find = [&](Index v) {
+    while (rep[v] != v) v = rep[v] = rep[rep[v]];
+    return v;
+  };
+  auto join = [&](Index a, Index b) {
+    a = find(a), b = find(b);
+    if (a != b) rep[std::max(a, b)] = std::min(a, b);
+  };
+  const Box box = boundingBox(mesh);
+  // Cells are counted from the box's corner; a tolerance too small for the box (or 0)
+  // falls back to identical coordinates.
+  const double cell = tolerance > 0 && box.diagonal() / tolerance < 1e15 ? tolerance : 0;
+  using Key = std::array<std::int64_t, 3>;
+  auto keyOf = [&](const Vec3& p) -> Key {
+    return {static_cast<std::int64_t>(std::floor((p.x - box.lo.x) / cell)),
+            static_cast<std::int64_t>(std::floor((p.y - box.lo.y) / cell)),
+            static_cast<std::int64_t>(std::floor((p.z - box.lo.z) / cell))};
+  };
+  if (cell == 0) {
+    // One cell: sort by coordinates instead and join equal neighbours.
+    std::vector<Index> order(nv);
+    std::iota(order.begin(), order.end(), Index{0});
+    std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+      const Vec3 p = mesh.points[a], q = mesh.points[b];
+      if (p.x != q.x) return p.x < q.x;
+      if (p.y != q.y) return p.y < q.y;
+      if (p.z != q.z) return p.z < q.z;
+      return a < b;
+    });
+    for (Index i = 1; i < nv; ++i)
+      if (mesh.points[order[i]] == mesh.points[order[i - 1]]) join(order[i], order[i - 1]);
+  } else {
+    std::vector<std::pair<Key, Index>> sorted(nv);
+    for (Index v = 0; v < nv; ++v) sorted[v] = {keyOf(mesh.points[v]), v};
+    std::sort(sorted.begin(), sorted.end());
+    const double squared = tolerance * tolerance;
+    for (const auto& [key, v] : sorted) {
+      const Vec3 p = mesh.points[v];
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            const Key near{key[0] + dx, key[1] + dy, key[2] + dz};
+            auto it = std::lower_bound(sorted.begin(), sorted.end(), std::pair<Key, Index>{near, 0});
+            for (; it != sorted.end() && it->first == near; ++it)
+              if (it->second > v && squaredNorm(mesh.points[it->second] - p) < squared) join(v, it->second);
+          }
+    }
+  }
+  for (Index v = 0; v < nv; ++v) rep[v] = find(v);
   return rep;
 }
 
@@ -253,7 +297,10 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
   LocalRepair result;
   const Index nv = input.numVertices();
   const Index nf = input.numFaces();
-  const std::vector<Index> rep = weldMap(input);
+  // Vertices TetGen would take for one point are one point (their edge would make it fail).
+  const std::vector<Index> rep = weldMap(input, detail::kTetGenTolerance * boundingBox(input).diagonal());
+  for (Index v = 0; v < nv; ++v)
+    if (input.points[rep[v]] != input.points[v]) ++result.verticesMerged;
   std::vector<Triangle> tris(nf);
   for (Index f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) tris[f][k] = rep[input.faces[f][k]];
@@ -354,6 +401,10 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
     }
     if (!(signedVolume(candidate) > 0)) {
       result.failure = "the filled surface encloses no positive volume";
+      return result;
+    }
+    if (detail::featureSize(candidate).tooSmall()) {
+      result.failure = "the filled surface has an edge below TetGen's tolerance";
       return result;
     }
     SelfIntersectOptions si;

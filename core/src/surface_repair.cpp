@@ -10,6 +10,7 @@
 
 
 #include "openvdb_api.h"
+#include "surface_check.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
@@ -19,19 +20,6 @@
 namespace sealdec {
 
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// Input checks: the same checks, in the same order and with the same codes, as decompose()
-// makes before TetGen.
-
-struct Diagnosis {
-  bool valid = true;
-  ErrorCode code = ErrorCode::Internal;
-  std::string message;   ///< for RepairMode::Never
-  std::string problems;  ///< one line, for the caller's report
-  std::size_t intersectingPairs = 0;
-  bool onlyInsideOut = false;  ///< a valid closed solid but for its faces pointing inwards
-};
 
 void validateIndices(const TriMesh& mesh, const char* what) {
   for (const Vec3& p : mesh.points)
@@ -43,41 +31,6 @@ void validateIndices(const TriMesh& mesh, const char* what) {
       if (v >= nv)
         throw Error(ErrorCode::InvalidArgument,
                     std::string(what) + " has a face referring to missing vertex " + std::to_string(v));
-}
-
-Diagnosis diagnose(const TriMesh& mesh) {
-  Diagnosis d;
-  const TopologyReport r = checkTopology(mesh);
-  const std::string problems = r.problems();
-  auto fail = [&](ErrorCode code, std::string message) {
-    if (!d.valid) return;
-    d.valid = false;
-    d.code = code;
-    d.message = std::move(message);
-  };
-  if (r.boundaryEdges) fail(ErrorCode::OpenMesh, "the mesh is not closed: " + problems);
-  if (r.nonManifoldEdges || r.nonManifoldVertices)
-    fail(ErrorCode::NonManifold, "the mesh is not manifold: " + problems);
-  if (r.misorientedEdges) fail(ErrorCode::BadOrientation, "the mesh is not consistently oriented: " + problems);
-  if (r.degenerateFaces || r.duplicateFaces) fail(ErrorCode::DegenerateFaces, "the mesh has bad faces: " + problems);
-  d.problems = problems;
-  if (d.valid && signedVolume(mesh) <= 0) {
-    fail(ErrorCode::BadOrientation, "the mesh is inside out (its faces point inwards: negative volume)");
-    d.problems = "negative volume";
-    d.onlyInsideOut = true;
-  }
-  SelfIntersectOptions siOptions;
-  siOptions.maxPairs = 0;
-  const SelfIntersectionReport si = findSelfIntersections(mesh, siOptions);
-  d.intersectingPairs = si.numPairs;
-  if (si.intersects()) {
-    std::ostringstream msg;
-    msg << si.numPairs << " pairs of faces cross, " << si.faces.size() << " faces involved";
-    fail(ErrorCode::SelfIntersecting, "the mesh intersects itself: " + msg.str());
-    d.problems += (d.problems.empty() ? "" : ", ") + msg.str();
-    d.onlyInsideOut = false;
-  }
-  return d;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -391,10 +344,13 @@ void projectOntoInput(TriMesh& mesh, const TriMesh& original, const TriangleTree
   }
 }
 
+/// A closed solid TetGen can take, but for self-intersections (checked apart, after the
+/// projection): a lattice point that volumeToMesh puts next to another can leave an edge
+/// below TetGen's tolerance, which decompose() would refuse.
 bool isValidSolid(const TriMesh& mesh) {
   if (mesh.faces.empty()) return false;
   const TopologyReport r = checkTopology(mesh);
-  return r.isClosedSolid() && signedVolume(mesh) > 0;
+  return r.isClosedSolid() && signedVolume(mesh) > 0 && !detail::featureSize(mesh).tooSmall();
 }
 
 bool selfIntersects(const TriMesh& mesh, std::vector<Index>* faces = nullptr) {
@@ -534,12 +490,14 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return secondsSince(start); };
   RepairedSurface result;
-  const Diagnosis diagnosis = diagnose(input);
-  result.inputProblems = diagnosis.valid ? std::string() : diagnosis.problems;
+  const detail::SurfaceDiagnosis diagnosis = detail::diagnoseSurface(input);
+  result.checkSeconds = elapsed();
+  result.inputProblems = diagnosis.problems;
   result.inputIntersectingPairs = diagnosis.intersectingPairs;
   if (options.mode == RepairMode::Never && !diagnosis.valid) throw Error(diagnosis.code, diagnosis.message);
   if (options.mode != RepairMode::Always && diagnosis.valid) {
     result.mesh = input;
+    result.checked = detail::CheckedSurfaceIssuer::issue(input);
     return result;
   }
   if (options.mode == RepairMode::Auto && diagnosis.onlyInsideOut) {
@@ -573,6 +531,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
         result.facesTouched = local.facesTouched;
         result.facesAdded = local.facesAdded;
         result.holesFilled = local.holesFilled;
+        result.verticesMerged = local.verticesMerged;
         result.volumeChange = change;
         result.seconds = elapsed();
         return result;

@@ -116,22 +116,12 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
 
   // The surface decomposed: the input itself, or a repaired one where TetGen could not
   // take the input (input faces then map to the output face that stands for them: themselves
-  // where the local repair kept them, the nearest output face otherwise). The input is
-  // checked first as decompose() checks it: when it passes, the certificate spares
-  // decompose() the same check, and the repair (which would diagnose it again) is skipped.
-  RepairedSurface repaired;
-  bool passed = false;
-  if (settings.repair.mode != RepairMode::Always) {
-    const auto checkStart = std::chrono::steady_clock::now();
-    try {
-      prepared.checked = checkSurface(input);
-      passed = true;
-    } catch (const Error&) {
-      // The repair's diagnosis says what is wrong, and repairs it or refuses the mesh.
-    }
-    info.checkSeconds = secondsSince(checkStart);
-  }
-  if (!passed) repaired = repairSurface(input, settings.repair);
+  // where the local repair kept them, the nearest output face otherwise). The repair starts
+  // with decompose()'s own check of the input; when the input passes, its certificate spares
+  // decompose() the same check.
+  RepairedSurface repaired = repairSurface(input, settings.repair);
+  info.checkSeconds = repaired.checkSeconds;
+  prepared.checked = std::move(repaired.checked);
   info.repair = toString(repaired.method);
   info.repairFacesTouched = repaired.facesTouched;
   info.repairVolumeChange = repaired.volumeChange;
@@ -140,13 +130,17 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
     prepared.inputToSurface = std::move(repaired.inputToSurface);
     surfaceToInput = std::move(repaired.surfaceToInput);
     char line[768];
-    if (repaired.method == RepairMethod::Local)
+    if (repaired.method == RepairMethod::Local) {
+      char merged[128] = "";
+      if (repaired.verticesMerged)
+        std::snprintf(merged, sizeof merged, " (vertices merged into a neighbour within TetGen's tolerance: %zu)",
+                      repaired.verticesMerged);
       std::snprintf(line, sizeof line,
                     "the surface was repaired locally (%s): %zu of %u input faces dropped, %zu holes filled with "
-                    "%zu faces, the other input faces kept exactly; volume changed by %+.3f%% (%.2f s)",
+                    "%zu faces, the other input faces kept exactly%s; volume changed by %+.3f%% (%.2f s)",
                     repaired.inputProblems.c_str(), repaired.facesTouched, input.numFaces(), repaired.holesFilled,
-                    repaired.facesAdded, 100 * repaired.volumeChange, repaired.seconds);
-    else
+                    repaired.facesAdded, merged, 100 * repaired.volumeChange, repaired.seconds);
+    } else
       std::snprintf(line, sizeof line,
                     "the surface was rebuilt as a voxel level set (%s): all %zu input faces replaced by %u, volume "
                     "changed by %+.3f%% (%.2f s)%s%s",

@@ -64,19 +64,26 @@ struct Progress {
   Index partsSoFar = 0;
 };
 
+namespace detail {
+struct CheckedSurfaceIssuer;
+}
+
 /// Proof that a surface passed decompose()'s input check, for a caller who checks the
 /// input itself first (to decide whether to repair it) and would otherwise pay for the
 /// check twice: about 1.6 s at a million faces, most of it the self-intersection test.
-/// Only checkSurface() makes one. It holds a fingerprint of the surface's points and faces
-/// (64 bits, one pass over the arrays to compare), so decompose() takes it only for the
-/// surface it was made from and checks any other in full.
+/// Only checkSurface() and repairSurface() (for an input it keeps as it is) make one. It
+/// holds a fingerprint of the surface's points and faces (64 bits, one pass over the
+/// arrays to compare), so decompose() takes it only for the surface it was made from and
+/// checks any other in full.
 class CheckedSurface {
  public:
   /// Whether `surface` has the points and faces of the surface that passed.
   bool matches(const TriMesh& surface) const;
 
  private:
-  friend CheckedSurface checkSurface(const TriMesh& surface);
+  // The library's own check (checkSurface, and repairSurface's diagnosis of a valid input)
+  // is the only issuer.
+  friend struct detail::CheckedSurfaceIssuer;
   explicit CheckedSurface(std::uint64_t fingerprint) : fingerprint_(fingerprint) {}
   std::uint64_t fingerprint_;
 };

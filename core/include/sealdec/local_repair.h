@@ -5,8 +5,11 @@
 /// input face is kept exactly (same corners, same coordinates).
 ///
 /// Steps, all deterministic:
-/// 1. Vertices at identical coordinates are merged (the lowest index stands for them), so that
-///    a mesh whose faces were written with their own corners (an STL soup) is connected.
+/// 1. Vertices closer than TetGen's tolerance (1e-8 of the bounding box's diagonal; identical
+///    coordinates always) are merged, the lowest index standing for them: a mesh whose faces
+///    were written with their own corners (an STL soup) is connected, and an edge too short
+///    for TetGen collapses (its two faces become degenerate and go). A kept face that used a
+///    merged vertex keeps its index, its corner moved by less than the tolerance.
 /// 2. Dropped: degenerate faces (a repeated corner or zero area); duplicate faces (same three
 ///    corners; all copies when they disagree in orientation, otherwise all but the first); the
 ///    faces of every crossing pair findSelfIntersections reports, with intersectionRings rings
@@ -70,6 +73,9 @@ struct LocalRepair {
   std::size_t facesTouched = 0;
   std::size_t facesAdded = 0;    ///< fill faces, restored ones not counted
   std::size_t holesFilled = 0;   ///< loops filled (after the last round)
+  /// Vertices merged into another at different coordinates (step 1; identical ones not
+  /// counted).
+  std::size_t verticesMerged = 0;
   int rounds = 0;                ///< fill-and-verify rounds run
 };
 

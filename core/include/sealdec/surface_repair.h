@@ -1,8 +1,8 @@
 #pragma once
 /// @file surface_repair.h
 /// @brief Turning a mesh TetGen cannot take (open, non-manifold, self-intersecting, with bad
-/// faces) into a closed, oriented, manifold, non-self-intersecting surface it can, and carrying
-/// per-face data from the input over to the rebuilt surface.
+/// faces or edges below its tolerance) into a closed, oriented, manifold, non-self-intersecting
+/// surface it can, and carrying per-face data from the input over to the rebuilt surface.
 ///
 /// In RepairMode::Auto the local repair (sealdec/local_repair.h) is tried first: it drops only
 /// the offending faces (with a ring around crossings), fills the holes from their own vertices
@@ -17,15 +17,18 @@
 /// meshed with volumeToMesh at adaptivity 0, quads split along their better diagonal and
 /// faces oriented outwards. Vertices are then moved onto the nearest point of the input
 /// surface where that keeps every face's orientation (this removes most of the meshing's
-/// volume deficit on curved parts). The result is verified with checkTopology and
-/// findSelfIntersections; when a lattice coincidence spoils it, the lattice is shifted and the
+/// volume deficit on curved parts). The result is verified with checkTopology,
+/// findSelfIntersections and TetGen's feature-size limit (two lattice vertices can fall
+/// closer than it); when a lattice coincidence spoils it, the lattice is shifted and the
 /// surface rebuilt, and when the volume moved by more than RepairOptions::maxVolumeChange the
 /// voxel size is reduced.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sealdec/decompose.h"
 #include "sealdec/local_repair.h"
 #include "sealdec/mesh.h"
 
@@ -87,6 +90,7 @@ struct RepairedSurface {
   std::size_t facesTouched = 0;
   std::size_t facesAdded = 0;  ///< "local": faces filling holes; "voxel": every output face
   std::size_t holesFilled = 0; ///< "local": boundary loops filled
+  std::size_t verticesMerged = 0;  ///< "local": LocalRepair::verticesMerged
   /// For "local" and "voxel", per input face, the output face that stands for it: a kept face's
   /// own output index, otherwise the output face whose centroid is nearest (mapFacesToNearest).
   /// Empty for "none" and "flipped", where input face f is output face f.
@@ -108,6 +112,12 @@ struct RepairedSurface {
   /// Why the input was rebuilt: the problems found, one line (empty when it was valid).
   std::string inputProblems;
   std::size_t inputIntersectingPairs = 0;  ///< crossing face pairs found in the input
+  /// For "none": the certificate that the input passed decompose()'s check, which is the
+  /// diagnosis the repair starts with; pass it on (DecomposeOptions::checked) and
+  /// decompose() does not check the mesh again. Empty for a repaired surface, which
+  /// decompose() checks in full.
+  std::optional<CheckedSurface> checked;
+  double checkSeconds = 0;  ///< wall time of the input's diagnosis (also for "none")
 };
 
 /// Checks `input` as decompose() would and, by options.mode, returns it unchanged, refuses it,

@@ -1,0 +1,53 @@
+#pragma once
+// decompose()'s check of its input, in one place: checkSurface() throws its first failure,
+// the repair reads the whole diagnosis (to decide what to repair and to report it), and
+// the local and voxel repairs hold their results to the same feature-size limit.
+
+#include <cstdint>
+#include <string>
+
+#include "sealdec/decompose.h"
+#include "sealdec/error.h"
+#include "sealdec/mesh.h"
+
+namespace sealdec::detail {
+
+/// TetGen's relative tolerance: it takes points closer than this fraction of the bounding
+/// box's diagonal for one point, and an input edge that short makes it fail, which kills
+/// the process (Debian's build exits on the error).
+inline constexpr double kTetGenTolerance = 1e-8;
+
+/// The shortest edge of a mesh against its bounding box.
+struct FeatureSize {
+  double shortestEdge = 0;
+  double diagonal = 0;
+  /// TetGen would fail on the mesh: an edge below kTetGenTolerance of the diagonal, or a
+  /// diagonal too large to scale by.
+  bool tooSmall() const { return !(diagonal < 1e300) || shortestEdge < kTetGenTolerance * diagonal; }
+};
+FeatureSize featureSize(const TriMesh& mesh);
+
+/// The outcome of decompose()'s input check, every check run (the repair reports all the
+/// problems), `code` and `message` those of the first failure in checkSurface()'s order:
+/// topology (open, non-manifold, misoriented, degenerate or duplicate faces), inside out,
+/// features below TetGen's tolerance, self-intersection. Coordinates must be finite and
+/// indices valid; a mesh without faces is the caller's case.
+struct SurfaceDiagnosis {
+  bool valid = true;
+  ErrorCode code = ErrorCode::Internal;
+  std::string message;   ///< the Error checkSurface() throws
+  std::string problems;  ///< every problem found, one line (empty when valid)
+  std::size_t intersectingPairs = 0;
+  bool onlyInsideOut = false;  ///< a valid closed solid but for its faces pointing inwards
+};
+SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh);
+
+/// 64-bit fingerprint of a mesh's points and faces (FNV-1a over the arrays).
+std::uint64_t surfaceFingerprint(const TriMesh& surface);
+
+/// Issues CheckedSurface certificates for surfaces the library has diagnosed valid.
+struct CheckedSurfaceIssuer {
+  static CheckedSurface issue(const TriMesh& surface) { return CheckedSurface(surfaceFingerprint(surface)); }
+};
+
+}  // namespace sealdec::detail
