@@ -322,6 +322,46 @@ TEST_CASE("self_intersect: disjoint-index faces and degenerate faces") {
   CHECK_THROWS_AS(findSelfIntersections(bad), Error);
 }
 
+TEST_CASE("self_intersect: near contacts are reported only below the contact tolerance") {
+  const Vec3 a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
+  SelfIntersectOptions near;
+  near.contactTolerance = 1e-6;
+  // Near contacts are looked for within one piece: two faces reaching far off to the side
+  // of negative x join twoTriangles' third corners (corner 2 of the first, 5 of the
+  // second), away from the other triangle.
+  auto count = [&](TriMesh m) {
+    if (m.numVertices() == 6) {
+      m.points.push_back({-10, -10, 10});
+      m.points.push_back({-10, -11, 10});
+      m.faces.push_back({2, 6, 7});
+      m.faces.push_back({7, 6, 5});
+    }
+    const SelfIntersectionReport r = findSelfIntersections(m, near);
+    return std::pair{r.numPairs, r.nearPairs};
+  };
+  using P = std::pair<std::size_t, std::size_t>;
+  // A corner 1e-7 above the face's interior, then 1e-5 above it; then the same distances
+  // between two skew edges (a corner-to-face test alone would miss them), and a crossing
+  // pair, which is not a near one.
+  CHECK(count(twoTriangles(a, b, c, {0.2, 0.2, 1e-7}, {0.3, 0.2, 1}, {0.2, 0.3, 1})) == P{1, 1});
+  CHECK(count(twoTriangles(a, b, c, {0.2, 0.2, 1e-5}, {0.3, 0.2, 1}, {0.2, 0.3, 1})) == P{0, 0});
+  const TriMesh skewNear = twoTriangles(a, b, c, {0.5, -0.5, 1e-7}, {0.2, 1.5, 1e-7}, {0.3, 0.5, 1});
+  CHECK(count(skewNear) == P{1, 1});
+  CHECK(findSelfIntersections(skewNear).numPairs == 0);  // without a tolerance: apart
+  CHECK(count(twoTriangles(a, b, c, {0.5, -0.5, 1e-5}, {0.2, 1.5, 1e-5}, {0.3, 0.5, 1})) == P{0, 0});
+  CHECK(count(twoTriangles(a, b, c, {0.2, 0.2, -1}, {0.2, 0.2, 1}, {2, 2, 0})) == P{1, 0});
+  // Faces sharing a vertex are not near contacts, however close their other corners.
+  TriMesh fan;
+  fan.points = {a, b, c, {1, 1e-8, 1e-8}};
+  fan.faces = {{0, 1, 2}, {0, 3, 2}};
+  CHECK(count(fan).second == 0);
+  // Separate pieces are not near contacts (each is a solid of its own to decompose()).
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.2, 0.2, 1e-7}, {0.3, 0.2, 1}, {0.2, 0.3, 1}), near)
+            .numPairs == 0);
+  // A clean closed mesh has none at a tolerance far below its edges.
+  CHECK(count(box({0, 0, 0}, {1, 1, 1})) == P{0, 0});
+}
+
 TEST_CASE("self_intersect: exact decisions where doubles are marginal") {
   // Triangle 1 lies in the plane x = y (exactly: each corner has x == y) at decimal
   // coordinates. Triangle 2 lies on the side x > y and reaches the plane at one corner

@@ -224,6 +224,35 @@ TEST_CASE("repair: an edge below TetGen's tolerance is collapsed locally; never 
   CHECK(kept.mesh.faces == small.faces);
 }
 
+TEST_CASE("repair: faces closer than TetGen's tolerance are refused by the check and repaired") {
+  // The unit cube with its top fanned around an apex pushed down to 1e-10 above the
+  // bottom: a closed solid, nothing crosses, no short edge, but TetGen would take the
+  // apex for a point of the bottom face.
+  auto dented = [](double height) {
+    TriMesh m = test::box();
+    m.faces.erase(m.faces.begin() + 2, m.faces.begin() + 4);  // the top
+    m.points.push_back({0.3, 0.4, height});
+    for (const Triangle& t : std::vector<Triangle>{{4, 5, 8}, {5, 7, 8}, {7, 6, 8}, {6, 4, 8}}) m.faces.push_back(t);
+    return m;
+  };
+  const TriMesh near = dented(1e-10);
+  REQUIRE(checkTopology(near).isClosedSolid());
+  REQUIRE(findSelfIntersections(near).numPairs == 0);
+  try {
+    checkSurface(near);
+    FAIL("checkSurface passed faces 1e-10 apart");
+  } catch (const Error& e) {
+    CHECK((e.code() == ErrorCode::DegenerateFaces));
+    CHECK(std::string(e.what()).find("too close") != std::string::npos);
+  }
+  const RepairedSurface r = repairSurface(near);
+  CHECK(r.rebuilt);
+  CHECK(r.inputProblems.find("closer than TetGen's tolerance") != std::string::npos);
+  CHECK_NOTHROW(checkSurface(r.mesh));
+  // The same dent a thousandth of the cube above the bottom is a valid solid.
+  CHECK_NOTHROW(checkSurface(dented(1e-3)));
+}
+
 TEST_CASE("repair: a kept input comes with decompose()'s certificate, for that mesh only") {
   const TriMesh box = test::box();
   const RepairedSurface kept = repairSurface(box);

@@ -297,8 +297,11 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
   LocalRepair result;
   const Index nv = input.numVertices();
   const Index nf = input.numFaces();
-  // Vertices TetGen would take for one point are one point (their edge would make it fail).
-  const std::vector<Index> rep = weldMap(input, detail::kTetGenTolerance * boundingBox(input).diagonal());
+  // Vertices TetGen would take for one point are one point (their edge would make it fail);
+  // faces it would take for touching are dropped as crossing faces are.
+  const detail::FeatureSize size = detail::featureSize(input);
+  const double contact = detail::contactTolerance(size);
+  const std::vector<Index> rep = weldMap(input, contact);
   for (Index v = 0; v < nv; ++v)
     if (input.points[rep[v]] != input.points[v]) ++result.verticesMerged;
   std::vector<Triangle> tris(nf);
@@ -349,6 +352,7 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
       if (!drop[f]) kept.faces.push_back(tris[f]), keptFace.push_back(f);
     SelfIntersectOptions si;
     si.maxPairs = 0;
+    si.contactTolerance = contact;
     for (Index g : findSelfIntersections(kept, si).faces) marked[keptFace[g]] = 1;
   }
   growRings(marked, tris, around, options.intersectionRings);
@@ -409,6 +413,7 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
     }
     SelfIntersectOptions si;
     si.maxPairs = 0;
+    si.contactTolerance = contact;
     const SelfIntersectionReport crossings = findSelfIntersections(candidate, si);
     if (crossings.intersects()) {
       if (round == options.maxRounds) {

@@ -225,6 +225,67 @@ int projectionAxis(const Vec3& a, const Vec3& b, const Vec3& c) {
   return -1;
 }
 
+// --- Near contacts ------------------------------------------------------------------
+
+/// Squared distance from p to the closed triangle abc (Ericson, Real-Time Collision
+/// Detection, 5.1.5: the Voronoi regions of the corners, then of the edges, then the face).
+double squaredDistanceToTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return squaredNorm(ap);
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return squaredNorm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squaredNorm(ap - ab * (d1 / (d1 - d3)));
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return squaredNorm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squaredNorm(ap - ac * (d2 / (d2 - d6)));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return squaredNorm(bp - (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))));
+  const double denominator = va + vb + vc;
+  if (!(denominator > 0)) return std::min({squaredNorm(ap), squaredNorm(bp), squaredNorm(cp)});
+  return squaredNorm(ap - ab * (vb / denominator) - ac * (vc / denominator));
+}
+
+/// Squared distance between the segments pq and rs (Ericson 5.1.9).
+double squaredSegmentDistance(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
+  const Vec3 d1 = q - p, d2 = s - r, w = p - r;
+  const double a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, w);
+  double t1 = 0, t2 = 0;
+  if (a <= 0 && e <= 0) return squaredNorm(w);
+  if (a <= 0) {
+    t2 = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = dot(d1, w);
+    if (e <= 0) {
+      t1 = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = dot(d1, d2), denominator = a * e - b * b;
+      t1 = denominator > 0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
+      t2 = (b * t1 + f) / e;
+      if (t2 < 0) t2 = 0, t1 = std::clamp(-c / a, 0.0, 1.0);
+      else if (t2 > 1) t2 = 1, t1 = std::clamp((b - c) / a, 0.0, 1.0);
+    }
+  }
+  return squaredNorm(p + d1 * t1 - (r + d2 * t2));
+}
+
+/// Whether two triangles that do not intersect come closer than sqrt(squared): their
+/// distance is attained at a corner of one against the other or between two edges.
+bool closerThan(const Vec3* p, const Vec3* q, double squared) {
+  for (int i = 0; i < 3; ++i)
+    if (squaredDistanceToTriangle(p[i], q[0], q[1], q[2]) < squared ||
+        squaredDistanceToTriangle(q[i], p[0], p[1], p[2]) < squared)
+      return true;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (squaredSegmentDistance(p[i], p[(i + 1) % 3], q[j], q[(j + 1) % 3]) < squared) return true;
+  return false;
+}
+
 // --- Bounding-volume hierarchy -------------------------------------------------------
 
 /// A box in single precision, rounded outwards from the double coordinates so that it
@@ -311,10 +372,28 @@ class Detector {
       const Triangle& t = slotFaces_[s] = mesh_.faces[f];
       slotDrops_[s] = drops[f];
       const Vec3 &a = mesh_.points[t[0]], &b = mesh_.points[t[1]], &c = mesh_.points[t[2]];
+      // Grown by the contact tolerance, so that faces closer than it have overlapping boxes.
+      const double grow = options_.contactTolerance > 0 ? options_.contactTolerance : 0;
       for (int k = 0; k < 3; ++k) {
-        slotBoxes_[s].lo[k] = roundDown(std::min({a[k], b[k], c[k]}));
-        slotBoxes_[s].hi[k] = roundUp(std::max({a[k], b[k], c[k]}));
+        slotBoxes_[s].lo[k] = roundDown(std::min({a[k], b[k], c[k]}) - grow);
+        slotBoxes_[s].hi[k] = roundUp(std::max({a[k], b[k], c[k]}) + grow);
       }
+    }
+    if (options_.contactTolerance > 0) {
+      // Pieces joined through shared vertices (union-find, the lowest vertex the root).
+      std::vector<Index> root(nv);
+      for (Index v = 0; v < nv; ++v) root[v] = v;
+      auto find = [&](Index v) {
+        while (root[v] != v) v = root[v] = root[root[v]];
+        return v;
+      };
+      for (const Triangle& t : mesh_.faces)
+        for (int k = 1; k < 3; ++k) {
+          const Index a = find(t[0]), b = find(t[k]);
+          if (a != b) root[std::max(a, b)] = std::min(a, b);
+        }
+      slotPiece_.resize(n);
+      for (Index s = 0; s < n; ++s) slotPiece_[s] = find(slotFaces_[s][0]);
     }
     nodes_.reserve(2 * (n / kLeafSize + 1));
     build(0, n);
@@ -323,6 +402,7 @@ class Detector {
     selfTraverse(0);
 
     report.numPairs = numPairs_;
+    report.nearPairs = nearPairs_;
     report.pairs.resize(kept_.size());
     for (std::size_t i = kept_.size(); i-- > 0;) {
       report.pairs[i] = kept_.top();
@@ -456,7 +536,10 @@ class Detector {
 
   void testSlots(Index i, Index j) {
     if (done_ || !overlaps(slotBoxes_[i], slotBoxes_[j])) return;
-    if (!facesIntersect(i, j)) return;
+    if (!facesIntersect(i, j)) {
+      if (!(options_.contactTolerance > 0) || !nearContact(i, j)) return;
+      ++nearPairs_;
+    }
     Index f = faceOf(i), g = faceOf(j);
     if (f > g) std::swap(f, g);
     ++numPairs_;
@@ -507,6 +590,21 @@ class Detector {
     return true;  // the same three vertices
   }
 
+  /// Faces of one piece, sharing no vertex, closer than the contact tolerance (they do
+  /// not intersect).
+  bool nearContact(Index i, Index j) const {
+    if (slotPiece_[i] != slotPiece_[j]) return false;
+    const Triangle& f = slotFaces_[i];
+    const Triangle& g = slotFaces_[j];
+    for (Index a : f)
+      for (Index b : g)
+        if (a == b) return false;
+    const std::vector<Vec3>& pts = mesh_.points;
+    const Vec3 p[3] = {pts[f[0]], pts[f[1]], pts[f[2]]};
+    const Vec3 q[3] = {pts[g[0]], pts[g[1]], pts[g[2]]};
+    return closerThan(p, q, options_.contactTolerance * options_.contactTolerance);
+  }
+
   const TriMesh& mesh_;
   const SelfIntersectOptions& options_;
   std::vector<std::uint64_t> keys_;  ///< Morton code << 32 | face, in slot order
@@ -514,9 +612,10 @@ class Detector {
   std::vector<Triangle> slotFaces_;
   std::vector<Aabb> slotBoxes_;
   std::vector<signed char> slotDrops_;
+  std::vector<Index> slotPiece_;  ///< with a contact tolerance: the face's vertex-connected piece
   std::vector<unsigned char> involved_;  ///< by face
   std::priority_queue<std::array<Index, 2>> kept_;  ///< the smallest pairs, largest on top
-  std::size_t numPairs_ = 0;
+  std::size_t numPairs_ = 0, nearPairs_ = 0;
   bool done_ = false;
 };
 

@@ -22,6 +22,10 @@ FeatureSize featureSize(const TriMesh& mesh) {
   return size;
 }
 
+double contactTolerance(const FeatureSize& size) {
+  return std::isfinite(size.diagonal) ? kTetGenTolerance * size.diagonal : 0;
+}
+
 SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh) {
   SurfaceDiagnosis d;
   auto fail = [&](ErrorCode code, std::string message) {
@@ -56,12 +60,18 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh) {
   }
   SelfIntersectOptions siOptions;
   siOptions.maxPairs = 0;
+  siOptions.contactTolerance = contactTolerance(size);
   const SelfIntersectionReport si = findSelfIntersections(mesh, siOptions);
   d.intersectingPairs = si.numPairs;
   if (si.intersects()) {
+    const std::size_t crossing = si.numPairs - si.nearPairs;
     std::ostringstream msg;
-    msg << si.numPairs << " pairs of faces cross, " << si.faces.size() << " faces involved";
-    fail(ErrorCode::SelfIntersecting, "the mesh intersects itself: " + msg.str());
+    if (crossing) msg << crossing << " pairs of faces cross, ";
+    if (si.nearPairs) msg << si.nearPairs << " pairs of faces closer than TetGen's tolerance, ";
+    msg << si.faces.size() << " faces involved";
+    if (crossing) fail(ErrorCode::SelfIntersecting, "the mesh intersects itself: " + msg.str());
+    else fail(ErrorCode::DegenerateFaces, "the mesh has faces too close for its size: " + msg.str() +
+                                              " (TetGen takes them for touching)");
     note(msg.str());
     d.onlyInsideOut = false;
   }

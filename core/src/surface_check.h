@@ -26,11 +26,17 @@ struct FeatureSize {
   bool tooSmall() const { return !(diagonal < 1e300) || shortestEdge < kTetGenTolerance * diagonal; }
 };
 FeatureSize featureSize(const TriMesh& mesh);
+/// The distance below which TetGen takes two faces for touching: kTetGenTolerance of the
+/// diagonal (for findSelfIntersections' contactTolerance). Measured on Hand 189 with a
+/// vertex moved next to another finger's face: TetGen moved it at 7e-9 of the diagonal
+/// and kept it at 1e-8.
+double contactTolerance(const FeatureSize& size);
 
 /// The outcome of decompose()'s input check, every check run (the repair reports all the
 /// problems), `code` and `message` those of the first failure in checkSurface()'s order:
 /// topology (open, non-manifold, misoriented, degenerate or duplicate faces), inside out,
-/// features below TetGen's tolerance, self-intersection. Coordinates must be finite and
+/// edges below TetGen's tolerance, self-intersection, faces closer than that tolerance
+/// (DegenerateFaces when nothing crosses). Coordinates must be finite and
 /// indices valid; a mesh without faces is the caller's case.
 struct SurfaceDiagnosis {
   bool valid = true;

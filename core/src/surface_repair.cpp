@@ -353,9 +353,11 @@ bool isValidSolid(const TriMesh& mesh) {
   return r.isClosedSolid() && signedVolume(mesh) > 0 && !detail::featureSize(mesh).tooSmall();
 }
 
+/// Faces that cross, or that TetGen would take for touching.
 bool selfIntersects(const TriMesh& mesh, std::vector<Index>* faces = nullptr) {
   SelfIntersectOptions o;
   o.maxPairs = 0;
+  o.contactTolerance = detail::contactTolerance(detail::featureSize(mesh));
   o.stopAtFirst = faces == nullptr;
   SelfIntersectionReport r = findSelfIntersections(mesh, o);
   if (faces) *faces = std::move(r.faces);

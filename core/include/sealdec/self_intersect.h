@@ -17,11 +17,20 @@ struct SelfIntersectOptions {
   std::size_t maxPairs = 1000;
   /// Stop at the first intersecting pair found (a yes/no answer: numPairs is then 0 or 1).
   bool stopAtFirst = false;
+  /// Also report faces that do not touch but come closer than this (vertex to face or edge
+  /// to edge, in double precision), as intersecting pairs counted in nearPairs too: faces
+  /// sharing no vertex, of one piece of the mesh (connected through shared vertices;
+  /// separate pieces are separate solids to decompose(), tetrahedralized one by one).
+  /// TetGen takes such faces for touching (its tolerance is relative to the bounding box)
+  /// and moves the points involved. Default 0: none.
+  double contactTolerance = 0;
 };
 
 struct SelfIntersectionReport {
   /// Number of intersecting face pairs (every pair, not capped by maxPairs).
   std::size_t numPairs = 0;
+  /// Of numPairs, the pairs that do not touch but are closer than contactTolerance.
+  std::size_t nearPairs = 0;
   /// Intersecting pairs {f, g} with f < g, sorted, at most SelfIntersectOptions::maxPairs.
   std::vector<std::array<Index, 2>> pairs;
   /// Every face in some intersecting pair, ascending (not capped).
