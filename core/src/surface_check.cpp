@@ -62,9 +62,9 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh) {
   siOptions.maxPairs = 0;
   siOptions.contactTolerance = contactTolerance(size);
   const SelfIntersectionReport si = findSelfIntersections(mesh, siOptions);
-  d.intersectingPairs = si.numPairs;
+  const std::size_t crossing = si.numPairs - si.nearPairs;
+  d.intersectingPairs = crossing;
   if (si.intersects()) {
-    const std::size_t crossing = si.numPairs - si.nearPairs;
     std::ostringstream msg;
     if (crossing) msg << crossing << " pairs of faces cross, ";
     if (si.nearPairs) msg << si.nearPairs << " pairs of faces closer than TetGen's tolerance, ";

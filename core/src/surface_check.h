@@ -28,8 +28,8 @@ struct FeatureSize {
 FeatureSize featureSize(const TriMesh& mesh);
 /// The distance below which TetGen takes two faces for touching: kTetGenTolerance of the
 /// diagonal (for findSelfIntersections' contactTolerance). Measured on Hand 189 with a
-/// vertex moved next to another finger's face: TetGen moved it at 7e-9 of the diagonal
-/// and kept it at 1e-8.
+/// vertex moved next to the nearest face outside its neighbourhood: TetGen moved it at
+/// 7e-9 of the diagonal and kept it at 1e-8.
 double contactTolerance(const FeatureSize& size);
 
 /// The outcome of decompose()'s input check, every check run (the repair reports all the
@@ -43,7 +43,7 @@ struct SurfaceDiagnosis {
   ErrorCode code = ErrorCode::Internal;
   std::string message;   ///< the Error checkSurface() throws
   std::string problems;  ///< every problem found, one line (empty when valid)
-  std::size_t intersectingPairs = 0;
+  std::size_t intersectingPairs = 0;  ///< crossing pairs (near contacts not counted)
   bool onlyInsideOut = false;  ///< a valid closed solid but for its faces pointing inwards
 };
 SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh);

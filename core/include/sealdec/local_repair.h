@@ -12,8 +12,8 @@
 ///    merged vertex keeps its index, its corner moved by less than the tolerance.
 /// 2. Dropped: degenerate faces (a repeated corner or zero area); duplicate faces (same three
 ///    corners; all copies when they disagree in orientation, otherwise all but the first); the
-///    faces of every crossing pair findSelfIntersections reports, with intersectionRings rings
-///    of neighbours (faces sharing a vertex). Then, until nothing changes: every face on an
+///    faces of every pair findSelfIntersections reports, crossing or closer than TetGen's
+///    tolerance, with intersectionRings rings of neighbours (faces sharing a vertex). Then, until nothing changes: every face on an
 ///    edge with three or more faces, both faces of an edge they run the same way, and every
 ///    face around a vertex whose faces form more than one fan. What remains is an oriented
 ///    manifold with holes, whose boundary half-edges form simple directed loops.
@@ -25,7 +25,8 @@
 ///    never used. Longer loops are split along their shortest chord between vertices about
 ///    half the loop apart, recursively.
 /// 4. The result is verified as decompose() verifies its input (checkTopology's closed solid,
-///    positive volume, no self-intersection). When faces still cross, the crossing input faces
+///    positive volume, no edge below TetGen's tolerance, no faces crossing or closer than
+///    it). When faces still cross or come too close, the crossing input faces
 ///    and the input faces around crossing fill faces are dropped too (with the same rings) and
 ///    steps 2–4 run again, at most maxRounds times.
 ///
