@@ -1,5 +1,6 @@
 #include "sealdec/geometry.h"
 
+#include <algorithm>
 #include <numbers>
 
 namespace sealdec {
@@ -57,6 +58,37 @@ double surfaceArea(const TriMesh& mesh) {
   double sum = 0;
   for (Index f = 0; f < mesh.numFaces(); ++f) sum += faceArea(mesh, f);
   return sum;
+}
+
+Vec3 closestPointOnTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = va + vb + vc;
+  if (!(denom > 0)) {  // degenerate: the nearest point of the three edges
+    auto onSegment = [&](Vec3 u, Vec3 v) {
+      const Vec3 uv = v - u;
+      const double l = squaredNorm(uv);
+      return u + uv * (l > 0 ? std::clamp(dot(p - u, uv) / l, 0.0, 1.0) : 0.0);
+    };
+    Vec3 best = onSegment(a, b);
+    for (const Vec3 q : {onSegment(b, c), onSegment(c, a)})
+      if (squaredNorm(p - q) < squaredNorm(p - best)) best = q;
+    return best;
+  }
+  return a + ab * (vb / denom) + ac * (vc / denom);
 }
 
 double exteriorDihedralAngle(Vec3 edgeFrom, Vec3 edgeTo, Vec3 normal0, Vec3 normal1) {

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "sealdec/error.h"
+#include "sealdec/geometry.h"
 #include "sealdec/predicates.h"
 
 namespace sealdec {
@@ -227,29 +228,6 @@ int projectionAxis(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 // --- Near contacts ------------------------------------------------------------------
 
-/// Squared distance from p to the closed triangle abc (Ericson, Real-Time Collision
-/// Detection, 5.1.5: the Voronoi regions of the corners, then of the edges, then the face).
-double squaredDistanceToTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return squaredNorm(ap);
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return squaredNorm(bp);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squaredNorm(ap - ab * (d1 / (d1 - d3)));
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return squaredNorm(cp);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squaredNorm(ap - ac * (d2 / (d2 - d6)));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return squaredNorm(bp - (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))));
-  const double denominator = va + vb + vc;
-  if (!(denominator > 0)) return std::min({squaredNorm(ap), squaredNorm(bp), squaredNorm(cp)});
-  return squaredNorm(ap - ab * (vb / denominator) - ac * (vc / denominator));
-}
-
 /// Squared distance between the segments pq and rs (Ericson 5.1.9).
 double squaredSegmentDistance(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
   const Vec3 d1 = q - p, d2 = s - r, w = p - r;
@@ -277,8 +255,8 @@ double squaredSegmentDistance(const Vec3& p, const Vec3& q, const Vec3& r, const
 /// distance is attained at a corner of one against the other or between two edges.
 bool closerThan(const Vec3* p, const Vec3* q, double squared) {
   for (int i = 0; i < 3; ++i)
-    if (squaredDistanceToTriangle(p[i], q[0], q[1], q[2]) < squared ||
-        squaredDistanceToTriangle(q[i], p[0], p[1], p[2]) < squared)
+    if (squaredNorm(p[i] - closestPointOnTriangle(p[i], q[0], q[1], q[2])) < squared ||
+        squaredNorm(q[i] - closestPointOnTriangle(q[i], p[0], p[1], p[2])) < squared)
       return true;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)

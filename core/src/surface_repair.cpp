@@ -128,29 +128,6 @@ TriMesh closeHoles(const TriMesh& mesh) {
 // ---------------------------------------------------------------------------------------------
 // A bounding-volume hierarchy over triangles for closest-point queries.
 
-Vec3 closestOnTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-  // Ericson, Real-Time Collision Detection, 5.1.5.
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const double denom = va + vb + vc;
-  if (denom == 0) return a;
-  return a + ab * (vb / denom) + ac * (vc / denom);
-}
-
 double boxDistanceSquared(const Box& box, Vec3 p) {
   double s = 0;
   for (int i = 0; i < 3; ++i) {
@@ -217,7 +194,7 @@ class TriangleTree {
     if (n.left == kInvalid) {
       for (Index i = n.begin; i < n.end; ++i) {
         const Triangle& t = mesh_.faces[order_[i]];
-        const Vec3 q = closestOnTriangle(p, mesh_.points[t[0]], mesh_.points[t[1]], mesh_.points[t[2]]);
+        const Vec3 q = closestPointOnTriangle(p, mesh_.points[t[0]], mesh_.points[t[1]], mesh_.points[t[2]]);
         const double d = squaredNorm(q - p);
         if (d < best) best = d, point = q, face = order_[i];
       }

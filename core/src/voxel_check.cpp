@@ -49,39 +49,6 @@ double volumeBelow(const GridHandle& grid, float threshold, double voxelSize) {
   return static_cast<double>(api().voxelsBelow(*grid, threshold)) * voxelSize * voxelSize * voxelSize;
 }
 
-/// Squared distance from p to the triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
-double squaredDistanceToTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return squaredNorm(ap);
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return squaredNorm(bp);
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return squaredNorm(ap - ab * (d1 / (d1 - d3)));
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return squaredNorm(cp);
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return squaredNorm(ap - ac * (d2 / (d2 - d6)));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return squaredNorm(bp - (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))));
-  }
-  const double denom = va + vb + vc;
-  if (!(denom > 0)) {  // degenerate: nearest of the three edges
-    auto seg = [&](Vec3 u, Vec3 v) {
-      const Vec3 uv = v - u;
-      const double l = squaredNorm(uv);
-      const double t = l > 0 ? std::clamp(dot(p - u, uv) / l, 0.0, 1.0) : 0.0;
-      return squaredNorm(p - (u + uv * t));
-    };
-    return std::min({seg(a, b), seg(b, c), seg(c, a)});
-  }
-  const double v = vb / denom, w = vc / denom;
-  return squaredNorm(ap - ab * v - ac * w);
-}
-
 /// Lattice points (the level sets' voxel centres) reached from outside a part by a
 /// 6-connected flood fill through points farther than h/2 from every face. A 6-step
 /// (length h) that crosses a closed surface has an end within h/2 of it, so nothing
@@ -118,7 +85,7 @@ double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, 
           const Vec3 p{origin.x + h * static_cast<double>(lo[0] + i), origin.y + h * static_cast<double>(lo[1] + j),
                        origin.z + h * static_cast<double>(lo[2] + k)};
           std::uint8_t& s = state[at(i, j, k)];
-          if (s == kFree && squaredDistanceToTriangle(p, a, b, c) <= reach2) s = kWall;
+          if (s == kFree && squaredNorm(p - closestPointOnTriangle(p, a, b, c)) <= reach2) s = kWall;
         }
       }
     }

@@ -29,6 +29,11 @@ inline double tetVolume(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return dot(cross(b - a, c - a), d - a) / 6.0;
 }
 
+/// The point of the closed triangle abc nearest to p (Ericson, Real-Time Collision
+/// Detection, 5.1.5: the Voronoi regions of the corners, then of the edges, then the
+/// face). A degenerate triangle gives the nearest point of its three edges.
+Vec3 closestPointOnTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c);
+
 /// The exterior dihedral angle at the edge shared by two consistently oriented faces,
 /// measured through the outside of the solid, in [0, 2π]: π on a flat surface, above π
 /// at a convex edge (a box's edge gives 3π/2), below π at a concave one (an L-bracket's
