@@ -60,6 +60,9 @@ struct SelfIntersectionReport {
 ///   `degenerateFaces` and tested only against non-degenerate faces sharing no vertex with
 ///   them; pairs of two degenerate faces and degenerate faces' adjacencies are not tested.
 ///   checkTopology() rejects such meshes anyway.
+/// - With SelfIntersectOptions::contactTolerance, faces of one piece sharing no vertex
+///   that come closer than it are reported too (decided in double precision: a distance
+///   against a tolerance, not a sign).
 ///
 /// Cost: a bounding-volume hierarchy over the faces' boxes, O(n log n) build and
 /// traversal for meshes of bounded local overlap; sequential, no allocation per pair.
