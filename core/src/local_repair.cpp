@@ -43,12 +43,6 @@ std::vector<Index> weldMap(const TriMesh& mesh, double tolerance) {
   // Cells are counted from the box's corner; a tolerance too small for the box (or 0)
   // falls back to identical coordinates.
   const double cell = tolerance > 0 && box.diagonal() / tolerance < 1e15 ? tolerance : 0;
-  using Key = std::array<std::int64_t, 3>;
-  auto keyOf = [&](const Vec3& p) -> Key {
-    return {static_cast<std::int64_t>(std::floor((p.x - box.lo.x) / cell)),
-            static_cast<std::int64_t>(std::floor((p.y - box.lo.y) / cell)),
-            static_cast<std::int64_t>(std::floor((p.z - box.lo.z) / cell))};
-  };
   if (cell == 0) {
     // One cell: sort by coordinates instead and join equal neighbours.
     std::vector<Index> order(nv);
@@ -63,6 +57,12 @@ std::vector<Index> weldMap(const TriMesh& mesh, double tolerance) {
     for (Index i = 1; i < nv; ++i)
       if (mesh.points[order[i]] == mesh.points[order[i - 1]]) join(order[i], order[i - 1]);
   } else {
+    using Key = std::array<std::int64_t, 3>;
+    auto keyOf = [&](const Vec3& p) -> Key {
+      return {static_cast<std::int64_t>(std::floor((p.x - box.lo.x) / cell)),
+              static_cast<std::int64_t>(std::floor((p.y - box.lo.y) / cell)),
+              static_cast<std::int64_t>(std::floor((p.z - box.lo.z) / cell))};
+    };
     std::vector<std::pair<Key, Index>> sorted(nv);
     for (Index v = 0; v < nv; ++v) sorted[v] = {keyOf(mesh.points[v]), v};
     std::sort(sorted.begin(), sorted.end());
@@ -299,8 +299,7 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
   const Index nf = input.numFaces();
   // Vertices TetGen would take for one point are one point (their edge would make it fail);
   // faces it would take for touching are dropped as crossing faces are.
-  const detail::FeatureSize size = detail::featureSize(input);
-  const double contact = detail::contactTolerance(size);
+  const double contact = detail::contactTolerance(boundingBox(input).diagonal());
   const std::vector<Index> rep = weldMap(input, contact);
   for (Index v = 0; v < nv; ++v)
     if (input.points[rep[v]] != input.points[v]) ++result.verticesMerged;

@@ -22,11 +22,9 @@ FeatureSize featureSize(const TriMesh& mesh) {
   return size;
 }
 
-double contactTolerance(const FeatureSize& size) {
-  return std::isfinite(size.diagonal) ? kTetGenTolerance * size.diagonal : 0;
-}
+double contactTolerance(double diagonal) { return std::isfinite(diagonal) ? kTetGenTolerance * diagonal : 0; }
 
-SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh) {
+SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh, bool stopAtFailure) {
   SurfaceDiagnosis d;
   auto fail = [&](ErrorCode code, std::string message) {
     if (!d.valid) return;
@@ -44,11 +42,13 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh) {
   if (r.misorientedEdges) fail(ErrorCode::BadOrientation, "the mesh is not consistently oriented: " + problems);
   if (r.degenerateFaces || r.duplicateFaces) fail(ErrorCode::DegenerateFaces, "the mesh has bad faces: " + problems);
   d.problems = problems;
+  if (stopAtFailure && !d.valid) return d;
   if (d.valid && signedVolume(mesh) <= 0) {
     fail(ErrorCode::BadOrientation, "the mesh is inside out (its faces point inwards: negative volume)");
     d.problems = "negative volume";
     d.onlyInsideOut = true;
   }
+  if (stopAtFailure && !d.valid) return d;
   const FeatureSize size = featureSize(mesh);
   if (size.tooSmall()) {
     std::ostringstream msg;
@@ -58,9 +58,10 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh) {
     note(msg.str());
     d.onlyInsideOut = false;
   }
+  if (stopAtFailure && !d.valid) return d;
   SelfIntersectOptions siOptions;
   siOptions.maxPairs = 0;
-  siOptions.contactTolerance = contactTolerance(size);
+  siOptions.contactTolerance = contactTolerance(size.diagonal);
   const SelfIntersectionReport si = findSelfIntersections(mesh, siOptions);
   const std::size_t crossing = si.numPairs - si.nearPairs;
   d.intersectingPairs = crossing;
@@ -101,7 +102,9 @@ CheckedSurface checkSurface(const TriMesh& surface) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw Error(ErrorCode::InvalidArgument, "the mesh has non-finite coordinates");
   if (surface.faces.empty()) throw Error(ErrorCode::OpenMesh, "the mesh has no faces");
-  const detail::SurfaceDiagnosis d = detail::diagnoseSurface(surface);
+  // The first failure is all checkSurface() reports: the costly self-intersection test
+  // runs only on a mesh that passed the rest.
+  const detail::SurfaceDiagnosis d = detail::diagnoseSurface(surface, true);
   if (!d.valid) throw Error(d.code, d.message);
   return detail::CheckedSurfaceIssuer::issue(surface);
 }

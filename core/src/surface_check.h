@@ -30,14 +30,15 @@ FeatureSize featureSize(const TriMesh& mesh);
 /// diagonal (for findSelfIntersections' contactTolerance). Measured on Hand 189 with a
 /// vertex moved next to the nearest face outside its neighbourhood: TetGen moved it at
 /// 7e-9 of the diagonal and kept it at 1e-8.
-double contactTolerance(const FeatureSize& size);
+double contactTolerance(double diagonal);
 
 /// The outcome of decompose()'s input check, every check run (the repair reports all the
 /// problems), `code` and `message` those of the first failure in checkSurface()'s order:
 /// topology (open, non-manifold, misoriented, degenerate or duplicate faces), inside out,
 /// edges below TetGen's tolerance, self-intersection, faces closer than that tolerance
 /// (DegenerateFaces when nothing crosses). Coordinates must be finite and
-/// indices valid; a mesh without faces is the caller's case.
+/// indices valid; a mesh without faces is the caller's case. With `stopAtFailure` the
+/// checks after the first failure are skipped (`problems` then names only what was run).
 struct SurfaceDiagnosis {
   bool valid = true;
   ErrorCode code = ErrorCode::Internal;
@@ -46,7 +47,7 @@ struct SurfaceDiagnosis {
   std::size_t intersectingPairs = 0;  ///< crossing pairs (near contacts not counted)
   bool onlyInsideOut = false;  ///< a valid closed solid but for its faces pointing inwards
 };
-SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh);
+SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh, bool stopAtFailure = false);
 
 /// 64-bit fingerprint of a mesh's points and faces (FNV-1a over the arrays).
 std::uint64_t surfaceFingerprint(const TriMesh& surface);

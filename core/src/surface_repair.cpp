@@ -334,7 +334,7 @@ bool isValidSolid(const TriMesh& mesh) {
 bool selfIntersects(const TriMesh& mesh, std::vector<Index>* faces = nullptr) {
   SelfIntersectOptions o;
   o.maxPairs = 0;
-  o.contactTolerance = detail::contactTolerance(detail::featureSize(mesh));
+  o.contactTolerance = detail::contactTolerance(boundingBox(mesh).diagonal());
   o.stopAtFirst = faces == nullptr;
   SelfIntersectionReport r = findSelfIntersections(mesh, o);
   if (faces) *faces = std::move(r.faces);
