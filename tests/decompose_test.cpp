@@ -1,7 +1,9 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <tbb/global_control.h>
 
 #include "sealdec/error.h"
@@ -10,7 +12,10 @@
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
+#include "sealdec/solid_components.h"
+#include "sealdec/tet_mesh.h"
 #include "sealdec/topology.h"
+#include "test_meshes.h"
 
 using namespace sealdec;
 
@@ -296,4 +301,67 @@ TEST_CASE("decompose: a CheckedSurface spares the check of its own mesh, and of 
   } catch (const Error& e) {
     CHECK((e.code() == ErrorCode::BadOrientation));
   }
+}
+
+namespace {
+
+/// `inner` turned inside out (a cavity's surface faces into the void) and joined to `outer`.
+TriMesh withCavity(const TriMesh& outer, TriMesh inner) {
+  for (Triangle& t : inner.faces) std::swap(t[1], t[2]);
+  return test::join(outer, inner);
+}
+
+}  // namespace
+
+TEST_CASE("tetrahedralize: a cavity's void is left without tets") {
+  // A box with a box-shaped cavity (off-centre, so that no corners line up), and the same
+  // with a small box inside the cavity: TetGen fills every enclosed space; only the
+  // solid's tets may stay.
+  const TriMesh hollow = withCavity(test::box(), test::box({0.25, 0.3, 0.35}, {0.7, 0.75, 0.8}));
+  const TriMesh island = test::join(hollow, test::box({0.4, 0.45, 0.5}, {0.55, 0.6, 0.65}));
+  for (const TriMesh* mesh : {&hollow, &island}) {
+    const TetMesh tets = tetrahedralize(*mesh);
+    double volume = 0;
+    for (Index t = 0; t < tets.numTets(); ++t) volume += tets.volume(t);
+    CHECK(volume == doctest::Approx(signedVolume(*mesh)).epsilon(1e-12));
+    // Every input face is a boundary face of one tet, facing the way the input does
+    // (tetrahedralize throws otherwise), and every tet lies in the solid.
+    std::vector<Index> all(mesh->numFaces());
+    for (Index f = 0; f < mesh->numFaces(); ++f) all[f] = f;
+    for (Index t = 0; t < tets.numTets(); ++t) CHECK(windingNumber(*mesh, all, tets.centroid(t)) == doctest::Approx(1.0));
+    // Nothing but the input's points lies in the void: no Steiner point is left unused.
+    std::vector<int> used(tets.points.size(), 0);
+    for (const Tet& tet : tets.tets)
+      for (Index v : tet) used[v] = 1;
+    CHECK(std::count(used.begin(), used.end(), 0) == 0);
+  }
+  CHECK(signedVolume(hollow) == doctest::Approx(1 - 0.45 * 0.45 * 0.45));
+}
+
+TEST_CASE("decompose: a hollow solid gives sealed parts, one of them holding the whole cavity") {
+  // The dumbbell with a spherical cavity in its left ball (centre (-2, 0, 0), radius 1).
+  const Shape dumbbell = makeShape("dumbbell");
+  ShapeOptions coarse;
+  coarse.resolution = 16;
+  TriMesh ball = makeShape("sphere", coarse).mesh;
+  for (Vec3& p : ball.points) p = Vec3{-2, 0.05, 0.1} + p * 0.4;
+  const TriMesh hollow = withCavity(dumbbell.mesh, ball);
+  const Index firstCavityFace = dumbbell.mesh.numFaces();
+  REQUIRE(signedVolume(hollow) < signedVolume(dumbbell.mesh) - 0.2);
+
+  // One part per primitive, as without the cavity: the cavity's wall, concave all over,
+  // seeds no cut (else thin skins are peeled off the void).
+  const Decomposition d = decompose(hollow, VsaOptions{});
+  CHECK(d.parts.size() == 3);
+  double volume = 0;
+  for (const Part& part : d.parts) {
+    CHECK(checkTopology(part.mesh).isClosedSolid());
+    volume += signedVolume(part.mesh);
+  }
+  CHECK(volume == doctest::Approx(signedVolume(hollow)).epsilon(1e-9));
+  // The cavity's faces all lie in one part, the left ball's, which is two shells.
+  const Index holder = d.facePart[firstCavityFace];
+  for (Index f = firstCavityFace; f < hollow.numFaces(); ++f) CHECK(d.facePart[f] == holder);
+  CHECK(checkTopology(d.parts[holder].mesh).components == 2);
+  CHECK(d.parts[holder].volume < 4.0 / 3 * std::numbers::pi - 0.2);
 }

@@ -21,6 +21,7 @@
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/shapes.h"
 #include "sealdec/verify.h"
+#include "test_meshes.h"
 
 using namespace sealdec;
 
@@ -310,3 +311,23 @@ TEST_CASE("verify: sealdec check passes a written decomposition and fails one wi
   std::filesystem::remove(input);
 }
 #endif
+
+TEST_CASE("verify: a hollow part's voxel volume leaves its cavity out") {
+  // A box with an off-centre box cavity, and with a small box inside the cavity: the
+  // level set must count neither the void nor miss the island.
+  TriMesh cavity = test::box({0.25, 0.3, 0.35}, {0.7, 0.75, 0.8});
+  for (Triangle& t : cavity.faces) std::swap(t[1], t[2]);
+  const TriMesh hollow = test::join(test::box(), cavity);
+  const TriMesh island = test::join(hollow, test::box({0.4, 0.45, 0.5}, {0.55, 0.6, 0.65}));
+  for (const TriMesh* mesh : {&hollow, &island}) {
+    const VerifyReport r = verifyDecomposition(*mesh, {*mesh});
+    INFO(allFailures(r));
+    CHECK(r.ok());
+    REQUIRE(r.parts.size() == 1);
+    CHECK(r.parts[0].voxelVolume == doctest::Approx(signedVolume(*mesh)).epsilon(0.01));
+  }
+  // The filled box as the one part of the hollow input: extra volume, the cavity's.
+  const VerifyReport filled = verifyDecomposition(hollow, {test::box()});
+  CHECK_FALSE(filled.ok());
+  CHECK(filled.extraVolume == doctest::Approx(0.45 * 0.45 * 0.45).epsilon(0.05));
+}

@@ -296,6 +296,18 @@ void setRegions(DecompositionProblem& p, std::span<const std::int32_t> labels, D
   stats.regions = static_cast<Index>(p.regionLabel.size());
   p.regionFaceCount.assign(p.regionLabel.size(), 0);
   for (Index r : p.faceRegion) ++p.regionFaceCount[r];
+  // A region is face-connected, so it lies on one shell of the surface.
+  p.regionOnCavity.assign(p.regionLabel.size(), 0);
+  Index shells = 0;
+  const std::vector<Index> shellOf = faceComponents(surface, p.edges, &shells);
+  if (shells < 2) return;
+  std::vector<double> shellVolume(shells, 0);
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = surface.faces[f];
+    shellVolume[shellOf[f]] += dot(surface.points[t[0]], cross(surface.points[t[1]], surface.points[t[2]])) / 6;
+  }
+  for (Index f = 0; f < nf; ++f)
+    if (shellVolume[shellOf[f]] < 0) p.regionOnCavity[p.faceRegion[f]] = 1;
 }
 
 SubMesh rootSubMesh(const DecompositionProblem& p) {
@@ -333,7 +345,9 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     return x.a != y.a ? x.a < y.a : x.b < y.b;
   });
   const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
-  auto mayseed = [&](Index piece) { return sub.pieces[piece].area >= p.cut.minSeedAreaFraction * p.totalArea; };
+  auto mayseed = [&](Index piece) {
+    return sub.pieces[piece].area >= p.cut.minSeedAreaFraction * p.totalArea && !p.regionOnCavity[sub.pieces[piece].region];
+  };
   auto cutBefore = [&](Index ra, Index rb) {
     const std::array<Index, 2> key{std::min(ra, rb), std::max(ra, rb)};
     return std::find(sub.cutRegionPairs.begin(), sub.cutRegionPairs.end(), key) != sub.cutRegionPairs.end();

@@ -109,6 +109,82 @@ void mapSurfaceFaces(const TriMesh& surface, TetMesh& mesh) {
   }
 }
 
+/// TetGen carves away the tets outside the outer surface only (it is given no hole
+/// points): the void of a cavity, a closed surface of the input inside the solid, comes
+/// back filled with tets. Every input face the tets hold inside has the solid behind it
+/// and the void in front (its normal points out of the solid). So the tets in front of
+/// such a face, and all tets reached from them without crossing an input face, are the
+/// voids' tets: they are removed, with the Steiner points only they used.
+void removeCavityTets(const TriMesh& surface, TetMesh& mesh) {
+  const std::size_t nt = mesh.tets.size();
+  std::size_t boundaryFaces = 0;
+  for (Index n : mesh.neighbours) boundaryFaces += n == kInvalid;
+  if (boundaryFaces >= surface.faces.size()) return;  // every input face is on the boundary
+
+  std::vector<std::pair<FaceKey, Index>> input(surface.faces.size());
+  for (Index f = 0; f < surface.numFaces(); ++f) input[f] = {sortedKey(surface.faces[f]), f};
+  std::sort(input.begin(), input.end());
+  // Interior tet faces that are input faces: a wall the flood does not cross.
+  std::vector<std::uint8_t> wall(4 * nt, 0);
+  std::vector<Index> stack;
+  std::vector<std::uint8_t> removed(nt, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 4; ++k) {
+      if (mesh.neighbours[4 * t + k] == kInvalid) continue;
+      const auto tf = mesh.faceVertices(static_cast<Index>(t), k);
+      if (tf[0] >= mesh.inputPoints || tf[1] >= mesh.inputPoints || tf[2] >= mesh.inputPoints) continue;
+      const FaceKey key = sortedKey(tf);
+      const auto it = std::lower_bound(input.begin(), input.end(), std::pair{key, Index{0}});
+      if (it == input.end() || it->first != key) continue;
+      wall[4 * t + k] = 1;
+      // The tet whose outward face runs the other way round from the input face lies in
+      // front of it, in the void.
+      const Triangle& in = surface.faces[it->second];
+      const int r = static_cast<int>(std::find(tf.begin(), tf.end(), in[0]) - tf.begin());
+      if (tf[(r + 1) % 3] != in[1] && !removed[t]) removed[t] = 1, stack.push_back(static_cast<Index>(t));
+    }
+  while (!stack.empty()) {
+    const Index t = stack.back();
+    stack.pop_back();
+    for (int k = 0; k < 4; ++k) {
+      const Index n = mesh.neighbour(t, k);
+      if (n == kInvalid || wall[4 * std::size_t{t} + k] || removed[n]) continue;
+      removed[n] = 1;
+      stack.push_back(n);
+    }
+  }
+
+  // Renumber the tets kept, and the points they use (input points keep their indices).
+  std::vector<Index> newTet(nt, kInvalid);
+  Index kept = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (!removed[t]) newTet[t] = kept++;
+  std::vector<Index> newPoint(mesh.points.size(), kInvalid);
+  for (Index v = 0; v < mesh.inputPoints; ++v) newPoint[v] = v;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (!removed[t])
+      for (Index v : mesh.tets[t])
+        if (v >= mesh.inputPoints) newPoint[v] = 0;
+  Index points = mesh.inputPoints;
+  for (std::size_t v = mesh.inputPoints; v < newPoint.size(); ++v)
+    if (newPoint[v] != kInvalid) {
+      mesh.points[points] = mesh.points[v];
+      newPoint[v] = points++;
+    }
+  mesh.points.resize(points);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (removed[t]) continue;
+    const Index to = newTet[t];
+    for (int c = 0; c < 4; ++c) {
+      mesh.tets[to][c] = newPoint[mesh.tets[t][c]];
+      const Index n = mesh.neighbours[4 * t + c];
+      mesh.neighbours[4 * std::size_t{to} + c] = n == kInvalid ? kInvalid : newTet[n];
+    }
+  }
+  mesh.tets.resize(kept);
+  mesh.neighbours.resize(4 * std::size_t{kept});
+}
+
 }  // namespace
 
 TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
@@ -185,6 +261,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
       mesh.neighbours[4 * t + opposite] = static_cast<Index>(n);
     }
   }
+  removeCavityTets(surface, mesh);
   mapSurfaceFaces(surface, mesh);
   return mesh;
 }

@@ -16,6 +16,7 @@
 #include "openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "sealdec/solid_components.h"
 #include "sealdec/timing.h"
 #include "sealdec/topology.h"
 #include "sealdec/verify.h"
@@ -39,8 +40,46 @@ constexpr float kHalfWidth = 2.0f;
 
 /// The mesh's level set on the lattice of spacing h anchored at `origin` (points are taken
 /// to index space in double precision, so meshes far from the world origin keep theirs).
-GridHandle levelSet(const TriMesh& mesh, Vec3 origin, double voxelSize) {
+GridHandle shellLevelSet(const TriMesh& mesh, Vec3 origin, double voxelSize) {
   return GridHandle(api().levelSet(mesh, origin, voxelSize, kHalfWidth));
+}
+
+/// The level set of the solid a closed mesh bounds. meshToVolume tells inside from
+/// outside by a flood fill from the grid's outside, which cannot reach the void of a
+/// cavity: a hollow solid would come out full. So a mesh of several shells has each shell
+/// voxelized on its own, facing outwards, and the shells are combined from the largest
+/// enclosed volume down: a shell facing outwards is united, a cavity (facing inwards) is
+/// subtracted. A shell always encloses more than the shells inside it, so each cavity is
+/// cut from the solid around it before anything inside the cavity is added back.
+GridHandle levelSet(const TriMesh& mesh, Vec3 origin, double voxelSize) {
+  Index count = 0;
+  const std::vector<Index> shellOf = faceComponents(mesh, buildEdgeTable(mesh), &count);
+  if (count < 2) return shellLevelSet(mesh, origin, voxelSize);
+  std::vector<std::vector<Index>> shellFaces(count);
+  for (Index f = 0; f < mesh.numFaces(); ++f) shellFaces[shellOf[f]].push_back(f);
+  struct Shell {
+    TriMesh mesh;
+    double volume;
+  };
+  std::vector<Shell> shells;
+  for (const std::vector<Index>& faces : shellFaces) {
+    TriMesh shell = extractFaces(mesh, faces);
+    const double volume = signedVolume(shell);
+    if (volume < 0)
+      for (Triangle& t : shell.faces) std::swap(t[1], t[2]);
+    shells.push_back({std::move(shell), volume});
+  }
+  std::stable_sort(shells.begin(), shells.end(),
+                   [](const Shell& a, const Shell& b) { return std::abs(a.volume) > std::abs(b.volume); });
+  // The largest shell facing inwards is no solid: its level set as it is, for the checks
+  // that follow to fail on.
+  if (!(shells.front().volume > 0)) return shellLevelSet(mesh, origin, voxelSize);
+  GridHandle solid = shellLevelSet(shells.front().mesh, origin, voxelSize);
+  for (std::size_t i = 1; i < shells.size(); ++i) {
+    const GridHandle grid = shellLevelSet(shells[i].mesh, origin, voxelSize);
+    solid = GridHandle(shells[i].volume < 0 ? api().difference(*solid, *grid) : api().unite(*solid, *grid));
+  }
+  return solid;
 }
 
 /// h³ × the number of voxels whose value is below `threshold` (active or not, tiles

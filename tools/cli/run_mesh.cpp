@@ -140,13 +140,16 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
                     "%zu faces, the other input faces kept exactly%s; volume changed by %+.3f%% (%.2f s)",
                     repaired.inputProblems.c_str(), repaired.facesTouched, input.numFaces(), repaired.holesFilled,
                     repaired.facesAdded, merged, 100 * repaired.volumeChange, repaired.seconds);
-    } else
+    } else {
+      // Under --repair always a sound input is rebuilt too: there is no problem to name.
+      const std::string why = repaired.inputProblems.empty() ? "" : " (" + repaired.inputProblems + ")";
       std::snprintf(line, sizeof line,
-                    "the surface was rebuilt as a voxel level set (%s): all %zu input faces replaced by %u, volume "
+                    "the surface was rebuilt as a voxel level set%s: all %zu input faces replaced by %u, volume "
                     "changed by %+.3f%% (%.2f s)%s%s",
-                    repaired.inputProblems.c_str(), repaired.facesTouched, repaired.mesh.numFaces(),
+                    why.c_str(), repaired.facesTouched, repaired.mesh.numFaces(),
                     100 * repaired.volumeChange, repaired.seconds,
                     repaired.localFailure.empty() ? "" : "; not locally: ", repaired.localFailure.c_str());
+    }
     info.warnings.push_back(line);
   } else if (repaired.method == RepairMethod::Flipped) {
     info.warnings.push_back("the mesh was inside out (negative volume): its faces were flipped");

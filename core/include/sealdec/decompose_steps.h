@@ -39,6 +39,10 @@ struct DecompositionProblem {
   std::vector<std::int32_t> regionLabel;  ///< input label of each region
   std::vector<double> regionArea;
   std::vector<Index> regionFaceCount;
+  /// Per region: whether it lies on a cavity's surface (a shell enclosing negative volume).
+  /// Such regions seed no cut: a cavity's wall is concave all over, and cutting along it
+  /// would only peel thin skins off the void.
+  std::vector<std::uint8_t> regionOnCavity;
   CutOptions cut;
   /// Local index of each tet in the sub-mesh that holds it (see SubMesh::contains).
   mutable std::unique_ptr<Index[]> tetLocal;
