@@ -35,10 +35,21 @@ sealdec_warnings(sealdec_openvdb)
 add_dependencies(sealdec_core sealdec_openvdb)
 target_compile_definitions(sealdec_core PRIVATE
   SEALDEC_OPENVDB_MODULE_NAME="$<TARGET_FILE_NAME:sealdec_openvdb>"
-  SEALDEC_OPENVDB_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/sealdec")
+  SEALDEC_HELPER_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/sealdec")
 target_link_options(sealdec_core INTERFACE
   "$<INSTALL_INTERFACE:LINKER:-rpath$<COMMA>$<INSTALL_PREFIX>/${CMAKE_INSTALL_LIBDIR}/sealdec>")
 install(TARGETS sealdec_openvdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sealdec)
+
+# sealdec-tetgen: TetGen in a process of its own (worker/tetgen_worker.cpp), run by
+# tetrahedralize() from the same folders as the module, so that an input TetGen crashes
+# on ends the worker, not the caller. Without it tetrahedralize() calls TetGen in-process.
+add_executable(sealdec_tetgen_worker worker/tetgen_worker.cpp)
+target_link_libraries(sealdec_tetgen_worker PRIVATE sealdec_tetgen)
+set_target_properties(sealdec_tetgen_worker PROPERTIES OUTPUT_NAME sealdec-tetgen
+  RUNTIME_OUTPUT_DIRECTORY ${SEALDEC_MODULE_OUTPUT_DIR})
+sealdec_warnings(sealdec_tetgen_worker)
+add_dependencies(sealdec_core sealdec_tetgen_worker)
+install(TARGETS sealdec_tetgen_worker RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/sealdec)
 
 # Installed as sealdec::core (parallel/CMakeLists.txt installs the export set and config).
 set_target_properties(sealdec_core PROPERTIES EXPORT_NAME core)

@@ -8,6 +8,7 @@ target_link_libraries(sealdec_tests PRIVATE sealdec_parallel sealdec_io sealdec_
 target_compile_definitions(sealdec_tests PRIVATE
   SEALDEC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   SEALDEC_OPENVDB_MODULE_FILE="$<TARGET_FILE:sealdec_openvdb>"
+  SEALDEC_TETGEN_WORKER_FILE="$<TARGET_FILE:sealdec_tetgen_worker>"
   SEALDEC_OPENVDB_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/sealdec/$<TARGET_FILE_NAME:sealdec_openvdb>")
 # CLI tests run the real executable.
 if(TARGET sealdec)

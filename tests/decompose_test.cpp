@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <numbers>
 #include <tbb/global_control.h>
@@ -364,4 +365,32 @@ TEST_CASE("decompose: a hollow solid gives sealed parts, one of them holding the
   for (Index f = firstCavityFace; f < hollow.numFaces(); ++f) CHECK(d.facePart[f] == holder);
   CHECK(checkTopology(d.parts[holder].mesh).components == 2);
   CHECK(d.parts[holder].volume < 4.0 / 3 * std::numbers::pi - 0.2);
+}
+
+TEST_CASE("tetrahedralize: TetGen runs in this build's worker, where an input it crashes on ends the worker only") {
+  const std::string worker = tetgenWorkerPath();
+  INFO(worker);
+  REQUIRE_FALSE(worker.empty());
+  CHECK(std::filesystem::equivalent(worker, SEALDEC_TETGEN_WORKER_FILE));
+
+  // Three nested boxes at decimal corners: a solid with a cavity and an island in it,
+  // which every check before TetGen passes. Debian's TetGen 1.5.0 fails an assertion in
+  // its point location on this nearly degenerate point set (the corners lie close to,
+  // not on, common planes and spheres), which in this process would end the test run.
+  const TriMesh nested = test::join(withCavity(test::box(), test::box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})),
+                                    test::box({0.4, 0.4, 0.4}, {0.6, 0.6, 0.6}));
+  CHECK_NOTHROW(checkSurface(nested));
+  try {
+    const TetMesh tets = tetrahedralize(nested);
+    // A TetGen without that fault: then the mesh must be right.
+    double volume = 0;
+    for (Index t = 0; t < tets.numTets(); ++t) volume += tets.volume(t);
+    CHECK(volume == doctest::Approx(signedVolume(nested)).epsilon(1e-12));
+    MESSAGE("TetGen meshed the nested boxes");
+  } catch (const Error& e) {
+    CHECK((e.code() == ErrorCode::TetgenFailed));
+    CHECK(std::string(e.what()).find("TetGen crashed on this input") != std::string::npos);
+  }
+  // The calls after it are not affected.
+  CHECK(tetrahedralize(test::box()).numTets() > 0);
 }

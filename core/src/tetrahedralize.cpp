@@ -4,13 +4,25 @@
 
 #include <tetgen.h>
 
+#include <signal.h>
+#include <spawn.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <mutex>
 #include <sstream>
+#include <string_view>
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "helper_folders.h"
 #include "sealdec/tet_mesh.h"
+#include "tetgen_protocol.h"
 
 namespace sealdec {
 
@@ -187,9 +199,23 @@ void removeCavityTets(const TriMesh& surface, TetMesh& mesh) {
 
 }  // namespace
 
-TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
-  if (options.quality < 0 || options.maxVolume < 0)
-    throw Error(ErrorCode::InvalidArgument, "tet quality and maximum volume must not be negative");
+namespace {
+
+/// TetGen's output as plain arrays, from whichever process ran it.
+struct TetGenOutput {
+  std::vector<Vec3> points;
+  std::vector<int> tets;        ///< `corners` per tet
+  std::vector<int> neighbours;  ///< 4 per tet, −1 for none
+  int corners = 4;
+  Index numTets() const { return corners > 0 ? static_cast<Index>(tets.size() / static_cast<std::size_t>(corners)) : 0; }
+};
+
+[[noreturn]] void tetgenThrew(int code) {
+  throw Error(ErrorCode::TetgenFailed, std::string("TetGen failed: ") + tetgenErrorText(code));
+}
+
+/// TetGen in this process: serialized, and an input it crashes on ends the process.
+TetGenOutput tetgenInProcess(const TriMesh& surface, std::string switches) {
   tetgenio in, out;
   // tetgenio frees its arrays with delete[]; we hand it arrays it owns.
   in.firstnumber = 0;
@@ -210,7 +236,6 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
     for (int c = 0; c < 3; ++c) facet.polygonlist[0].vertexlist[c] = static_cast<int>(surface.faces[f][c]);
   }
 
-  std::string switches = tetgenSwitches(options);
   std::vector<char> switchBuffer(switches.begin(), switches.end());
   switchBuffer.push_back('\0');
   {
@@ -218,28 +243,207 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
     try {
       ::tetrahedralize(switchBuffer.data(), &in, &out);
     } catch (int code) {
-      throw Error(ErrorCode::TetgenFailed, std::string("TetGen failed: ") + tetgenErrorText(code));
+      tetgenThrew(code);
     }
   }
-  if (out.numberoftetrahedra <= 0 || out.numberofcorners != 4)
+  TetGenOutput result;
+  result.corners = out.numberofcorners;
+  result.points.resize(static_cast<std::size_t>(std::max(out.numberofpoints, 0)));
+  for (std::size_t i = 0; i < result.points.size(); ++i)
+    result.points[i] = {out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]};
+  const std::size_t nt = static_cast<std::size_t>(std::max(out.numberoftetrahedra, 0));
+  if (nt > 0 && result.corners > 0) {
+    result.tets.assign(out.tetrahedronlist, out.tetrahedronlist + nt * static_cast<std::size_t>(result.corners));
+    result.neighbours.assign(out.neighborlist, out.neighborlist + 4 * nt);
+  }
+  return result;
+}
+
+/// The worker's path, found once (empty when no helper folder holds it).
+const std::string& workerPath() {
+  static const std::string path = [] {
+    for (const std::string& folder : detail::helperFolders()) {
+      const std::string candidate = folder + "/" + tetgen_protocol::kWorkerName;
+      if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    }
+    return std::string();
+  }();
+  return path;
+}
+
+/// Closes a file descriptor when it goes out of scope.
+struct FileDescriptor {
+  int fd = -1;
+  FileDescriptor() = default;
+  explicit FileDescriptor(int f) : fd(f) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor() { reset(); }
+  void reset() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+};
+
+/// The last line the worker wrote to its standard error (an assertion, say), if any.
+std::string lastLine(int fd) {
+  std::string text;
+  char buffer[4096];
+  ::lseek(fd, 0, SEEK_SET);
+  for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(n));
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  const std::size_t start = text.find_last_of('\n');
+  return start == std::string::npos ? text : text.substr(start + 1);
+}
+
+/// The caller's environment with glibc's malloc told to back its heap with transparent
+/// huge pages (GLIBC_TUNABLES glibc.malloc.hugetlb=1, added to any tunables already set).
+/// TetGen allocates its mesh in pools that a fresh process faults in page by page: on
+/// Hand 189 its run took 0.78 s in the worker without this and 0.64 s with it (medians of
+/// 5), where a warm heap in the calling process gave 0.72 s.
+struct WorkerEnvironment {
+  std::vector<std::string> entries;
+  std::vector<char*> pointers;
+  WorkerEnvironment() {
+    constexpr std::string_view key = "GLIBC_TUNABLES=", tunable = "glibc.malloc.hugetlb=1";
+    bool found = false;
+    for (char** e = environ; *e; ++e) {
+      std::string entry = *e;
+      if (entry.starts_with(key)) {
+        found = true;
+        entry += entry.size() > key.size() ? ":" : "";
+        entry += tunable;
+      }
+      entries.push_back(std::move(entry));
+    }
+    if (!found) entries.push_back(std::string(key) + std::string(tunable));
+    for (std::string& entry : entries) pointers.push_back(entry.data());
+    pointers.push_back(nullptr);
+  }
+};
+
+/// TetGen in the worker process (sealdec-tetgen, tetgen_protocol.h).
+TetGenOutput tetgenInWorker(const std::string& worker, const TriMesh& surface, const std::string& switches) {
+  using namespace tetgen_protocol;
+  auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
+  int pair[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) fail(std::string("no socket: ") + std::strerror(errno));
+  FileDescriptor ours(pair[0]), theirs(pair[1]);
+  FileDescriptor errors(::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC));
+  if (errors.fd < 0) fail(std::string("no file for its messages: ") + std::strerror(errno));
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, theirs.fd, 0);
+  posix_spawn_file_actions_adddup2(&actions, theirs.fd, 1);
+  posix_spawn_file_actions_adddup2(&actions, errors.fd, 2);
+  char* argv[] = {const_cast<char*>(worker.c_str()), nullptr};
+  // The worker starts with no signal blocked and every signal at its default, whatever
+  // the calling thread and program have set (an ignored SIGPIPE, a blocked SIGCHLD).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setsigdefault(&attributes, &all);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  const WorkerEnvironment environment;
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, worker.c_str(), &actions, &attributes, argv, environment.pointers.data());
+  posix_spawnattr_destroy(&attributes);
+  posix_spawn_file_actions_destroy(&actions);
+  // A worker that cannot be started (a sandbox that forbids it, no processes left) is
+  // no reason to refuse the input: TetGen runs here instead.
+  if (spawned != 0) return tetgenInProcess(surface, switches);
+  theirs.reset();
+
+  // The reply is read in full before the worker is waited for; a worker that ends early
+  // just ends the reply.
+  TetGenOutput result;
+  bool complete = false;
+  std::int32_t status = 0;
+  int wstatus = 0;
+  auto reap = [&] {
+    ours.reset();
+    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    }
+  };
+  try {
+    const std::uint32_t length = static_cast<std::uint32_t>(switches.size());
+    const std::uint64_t points = surface.points.size(), faces = surface.faces.size();
+    bool sent = writeAll(ours.fd, kRequestTag, sizeof kRequestTag) && writeAll(ours.fd, &length, sizeof length) &&
+                writeAll(ours.fd, switches.data(), length) && writeAll(ours.fd, &points, sizeof points) &&
+                writeAll(ours.fd, surface.points.data(), points * sizeof(Vec3)) &&
+                writeAll(ours.fd, &faces, sizeof faces);
+    static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Triangle) == 3 * sizeof(std::uint32_t));
+    sent = sent && writeAll(ours.fd, surface.faces.data(), faces * sizeof(Triangle));
+    ::shutdown(ours.fd, SHUT_WR);
+    char tag[8];
+    std::uint64_t outPoints = 0, tets = 0;
+    if (sent && readAll(ours.fd, tag, sizeof tag) && std::memcmp(tag, kReplyTag, sizeof tag) == 0 &&
+        readAll(ours.fd, &status, sizeof status)) {
+      if (status != 0) {
+        complete = true;
+      } else if (readAll(ours.fd, &outPoints, sizeof outPoints)) {
+        result.points.resize(outPoints);
+        if (readAll(ours.fd, result.points.data(), outPoints * sizeof(Vec3)) && readAll(ours.fd, &tets, sizeof tets) &&
+            readAll(ours.fd, &result.corners, sizeof result.corners)) {
+          if (tets == 0 || result.corners <= 0) {
+            complete = true;
+          } else {
+            result.tets.resize(tets * static_cast<std::uint64_t>(result.corners));
+            result.neighbours.resize(4 * tets);
+            complete = readAll(ours.fd, result.tets.data(), result.tets.size() * sizeof(int)) &&
+                       readAll(ours.fd, result.neighbours.data(), result.neighbours.size() * sizeof(int));
+          }
+        }
+      }
+    }
+  } catch (...) {
+    reap();  // no worker is left behind unwaited for (an allocation of the reply failed)
+    throw;
+  }
+  reap();
+  if (WIFSIGNALED(wstatus)) {
+    const char* signal = sigdescr_np(WTERMSIG(wstatus));
+    const std::string said = lastLine(errors.fd);
+    throw Error(ErrorCode::TetgenFailed, std::string("TetGen crashed on this input (") +
+                                             (signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus))) + ")" +
+                                             (said.empty() ? "" : ": " + said));
+  }
+  if (!complete || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("no complete reply from " + worker);
+  if (status != 0) tetgenThrew(status);
+  return result;
+}
+
+}  // namespace
+
+std::string tetgenWorkerPath() { return workerPath(); }
+
+TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
+  if (options.quality < 0 || options.maxVolume < 0)
+    throw Error(ErrorCode::InvalidArgument, "tet quality and maximum volume must not be negative");
+  const std::string switches = tetgenSwitches(options);
+  const TetGenOutput out =
+      workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorker(workerPath(), surface, switches);
+  if (out.numTets() == 0 || out.corners != 4)
     throw Error(ErrorCode::TetgenFailed, "TetGen produced no tetrahedra (is the surface closed?)");
-  if (out.numberofpoints < in.numberofpoints)
+  if (out.points.size() < surface.points.size())
     throw Error(ErrorCode::BoundaryMismatch, "TetGen dropped input points");
 
   TetMesh mesh;
   mesh.inputPoints = surface.numVertices();
-  mesh.points.resize(static_cast<std::size_t>(out.numberofpoints));
-  for (std::size_t i = 0; i < mesh.points.size(); ++i)
-    mesh.points[i] = {out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]};
+  mesh.points = out.points;
   for (Index i = 0; i < mesh.inputPoints; ++i)
     if (!(mesh.points[i] == surface.points[i]))
       throw Error(ErrorCode::BoundaryMismatch, "TetGen moved an input point");
 
-  const std::size_t nt = static_cast<std::size_t>(out.numberoftetrahedra);
+  const std::size_t nt = out.numTets();
   mesh.tets.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) {
     Tet& tet = mesh.tets[t];
-    for (int c = 0; c < 4; ++c) tet[c] = static_cast<Index>(out.tetrahedronlist[4 * t + c]);
+    for (int c = 0; c < 4; ++c) tet[c] = static_cast<Index>(out.tets[4 * t + c]);
     if (mesh.volume(static_cast<Index>(t)) < 0) std::swap(tet[2], tet[3]);
   }
   // TetGen's neighbour list does not say which face each neighbour is across; find it as
@@ -248,7 +452,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
   for (std::size_t t = 0; t < nt; ++t) {
     const Tet& tet = mesh.tets[t];
     for (int c = 0; c < 4; ++c) {
-      const int n = out.neighborlist[4 * t + c];
+      const int n = out.neighbours[4 * t + c];
       if (n < 0) continue;
       const Tet& other = mesh.tets[static_cast<std::size_t>(n)];
       int opposite = -1, shared = 0;

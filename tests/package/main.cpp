@@ -1,8 +1,8 @@
 // Uses the installed sealdec package: builds two built-in shapes, decomposes one directly
 // and both as a batch, and checks that every shape splits into one part per primitive and
 // that the parts are closed solids; with the install prefix as its argument, also that the
-// OpenVDB module the shapes needed was loaded from under that prefix. Exits non-zero on any
-// failure.
+// OpenVDB module the shapes needed was loaded from under that prefix, and that the TetGen
+// worker is found there. Exits non-zero on any failure.
 
 #include <algorithm>
 #include <cstdio>
@@ -16,6 +16,7 @@
 #include "sealdec/openvdb_module.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/shapes.h"
+#include "sealdec/tet_mesh.h"
 #include "sealdec/topology.h"
 
 namespace {
@@ -69,6 +70,13 @@ int main(int argc, char** argv) {
       const std::filesystem::path prefix = std::filesystem::canonical(argv[1]);
       const auto [end, unused] = std::mismatch(prefix.begin(), prefix.end(), module.begin(), module.end());
       expect(end == prefix.end(), "the OpenVDB module " + module.string() + " is not under " + prefix.string());
+      const std::string workerPath = sealdec::tetgenWorkerPath();
+      expect(!workerPath.empty(), "no TetGen worker found");
+      if (!workerPath.empty()) {
+        const std::filesystem::path worker = std::filesystem::canonical(workerPath);
+        const auto [last, rest] = std::mismatch(prefix.begin(), prefix.end(), worker.begin(), worker.end());
+        expect(last == prefix.end(), "the TetGen worker " + worker.string() + " is not under " + prefix.string());
+      }
     }
   } catch (const sealdec::Error& e) {
     std::fprintf(stderr, "package_example: error: %s\n", e.what());

@@ -61,8 +61,18 @@ std::string tetgenSwitches(const TetOptions& options);
 /// Tetrahedralizes the solid bounded by `surface` (a closed, oriented, manifold,
 /// non-self-intersecting mesh: the caller checks), keeping every input triangle as a
 /// surface triangle, and verifies that the tet mesh's surface is exactly the input.
-/// @throw Error TetgenFailed (no tets, TetGen's own error), BoundaryMismatch.
+/// The void of a cavity (an inner surface facing into the solid) is left without tets.
+/// TetGen runs in its worker process when there is one (tetgenWorkerPath()).
+/// @throw Error TetgenFailed (no tets, TetGen's own error, TetGen crashed), BoundaryMismatch.
 TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {});
+
+/// The TetGen worker (sealdec-tetgen) tetrahedralize() runs TetGen in: the first helper
+/// folder that holds it (the library's search path, then <libdir>/sealdec), or empty
+/// when none does. Debian's TetGen ends its process on some inputs that pass every check
+/// made before it (an assertion on nearly degenerate point sets); in the worker that ends
+/// the worker, and tetrahedralize() throws TetgenFailed. Without a worker TetGen runs in
+/// the calling process, one call at a time (its exact predicates keep static state).
+std::string tetgenWorkerPath();
 
 /// Splits every tet with two or more surface faces 1-to-4 at its centroid, so that each
 /// tet holds at most one input face. Returns the number of tets split.
