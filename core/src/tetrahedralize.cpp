@@ -22,6 +22,7 @@
 #include "sealdec/geometry.h"
 #include "helper_folders.h"
 #include "sealdec/tet_mesh.h"
+#include "tetgen_input.h"
 #include "tetgen_protocol.h"
 
 namespace sealdec {
@@ -201,6 +202,10 @@ void removeCavityTets(const TriMesh& surface, TetMesh& mesh) {
 
 namespace {
 
+// Points and triangles go to TetGen (and to its worker) as arrays of doubles and of
+// 32-bit corners.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Triangle) == 3 * sizeof(std::uint32_t));
+
 /// TetGen's output as plain arrays, from whichever process ran it.
 struct TetGenOutput {
   std::vector<Vec3> points;
@@ -217,25 +222,8 @@ struct TetGenOutput {
 /// TetGen in this process: serialized, and an input it crashes on ends the process.
 TetGenOutput tetgenInProcess(const TriMesh& surface, std::string switches) {
   tetgenio in, out;
-  // tetgenio frees its arrays with delete[]; we hand it arrays it owns.
-  in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(surface.points.size());
-  in.pointlist = new REAL[3 * surface.points.size()];
-  for (std::size_t i = 0; i < surface.points.size(); ++i)
-    for (int c = 0; c < 3; ++c) in.pointlist[3 * i + c] = surface.points[i][c];
-  in.numberoffacets = static_cast<int>(surface.faces.size());
-  in.facetlist = new tetgenio::facet[surface.faces.size()];
-  for (std::size_t f = 0; f < surface.faces.size(); ++f) {
-    tetgenio::facet& facet = in.facetlist[f];
-    tetgenio::init(&facet);
-    facet.numberofpolygons = 1;
-    facet.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&facet.polygonlist[0]);
-    facet.polygonlist[0].numberofvertices = 3;
-    facet.polygonlist[0].vertexlist = new int[3];
-    for (int c = 0; c < 3; ++c) facet.polygonlist[0].vertexlist[c] = static_cast<int>(surface.faces[f][c]);
-  }
-
+  detail::setTetgenInput(in, reinterpret_cast<const double*>(surface.points.data()), surface.points.size(),
+                         reinterpret_cast<const std::uint32_t*>(surface.faces.data()), surface.faces.size());
   std::vector<char> switchBuffer(switches.begin(), switches.end());
   switchBuffer.push_back('\0');
   {
@@ -376,7 +364,6 @@ TetGenOutput tetgenInWorker(const std::string& worker, const TriMesh& surface, c
                 writeAll(ours.fd, switches.data(), length) && writeAll(ours.fd, &points, sizeof points) &&
                 writeAll(ours.fd, surface.points.data(), points * sizeof(Vec3)) &&
                 writeAll(ours.fd, &faces, sizeof faces);
-    static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Triangle) == 3 * sizeof(std::uint32_t));
     sent = sent && writeAll(ours.fd, surface.faces.data(), faces * sizeof(Triangle));
     ::shutdown(ours.fd, SHUT_WR);
     char tag[8];

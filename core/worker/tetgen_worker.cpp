@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../src/tetgen_input.h"
 #include "../src/tetgen_protocol.h"
 
 using namespace sealdec::tetgen_protocol;
@@ -34,28 +35,16 @@ int serve() {
   std::vector<char> switches(switchLength + 1, '\0');
   if (!readAll(0, switches.data(), switchLength)) return 2;
 
-  tetgenio in, out;
-  in.firstnumber = 0;
   std::uint64_t points = 0, faces = 0;
   if (!readValue(points)) return 2;
-  in.numberofpoints = static_cast<int>(points);
-  in.pointlist = new REAL[3 * points];
-  if (!readAll(0, in.pointlist, 3 * points * sizeof(REAL))) return 2;
+  std::vector<double> coordinates(3 * points);
+  if (!readAll(0, coordinates.data(), coordinates.size() * sizeof(double))) return 2;
   if (!readValue(faces)) return 2;
   std::vector<std::uint32_t> corners(3 * faces);
   if (!readAll(0, corners.data(), corners.size() * sizeof(std::uint32_t))) return 2;
-  in.numberoffacets = static_cast<int>(faces);
-  in.facetlist = new tetgenio::facet[faces];
-  for (std::uint64_t f = 0; f < faces; ++f) {
-    tetgenio::facet& facet = in.facetlist[f];
-    tetgenio::init(&facet);
-    facet.numberofpolygons = 1;
-    facet.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&facet.polygonlist[0]);
-    facet.polygonlist[0].numberofvertices = 3;
-    facet.polygonlist[0].vertexlist = new int[3];
-    for (int c = 0; c < 3; ++c) facet.polygonlist[0].vertexlist[c] = static_cast<int>(corners[3 * f + c]);
-  }
+  tetgenio in, out;
+  sealdec::detail::setTetgenInput(in, coordinates.data(), points, corners.data(), faces);
+  coordinates = {};
   corners = {};
 
   std::int32_t status = 0;

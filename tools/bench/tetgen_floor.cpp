@@ -23,6 +23,7 @@
 #include "sealdec/tet_mesh.h"
 #include "sealdec/timing.h"
 #include "sealdec/topology.h"
+#include "../../core/src/tetgen_input.h"
 
 using namespace sealdec;
 
@@ -31,26 +32,8 @@ namespace {
 /// One TetGen run; returns its seconds and sets `tets`.
 double runTetgen(const TriMesh& surface, const std::string& switches, long& tets) {
   tetgenio in, out;
-  in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(surface.points.size());
-  in.pointlist = new REAL[3 * surface.points.size()];
-  for (std::size_t i = 0; i < surface.points.size(); ++i) {
-    in.pointlist[3 * i] = surface.points[i].x;
-    in.pointlist[3 * i + 1] = surface.points[i].y;
-    in.pointlist[3 * i + 2] = surface.points[i].z;
-  }
-  in.numberoffacets = static_cast<int>(surface.faces.size());
-  in.facetlist = new tetgenio::facet[surface.faces.size()];
-  for (std::size_t f = 0; f < surface.faces.size(); ++f) {
-    tetgenio::facet& facet = in.facetlist[f];
-    tetgenio::init(&facet);
-    facet.numberofpolygons = 1;
-    facet.polygonlist = new tetgenio::polygon[1];
-    tetgenio::init(&facet.polygonlist[0]);
-    facet.polygonlist[0].numberofvertices = 3;
-    facet.polygonlist[0].vertexlist = new int[3];
-    for (int c = 0; c < 3; ++c) facet.polygonlist[0].vertexlist[c] = static_cast<int>(surface.faces[f][c]);
-  }
+  sealdec::detail::setTetgenInput(in, reinterpret_cast<const double*>(surface.points.data()), surface.points.size(),
+                                  reinterpret_cast<const std::uint32_t*>(surface.faces.data()), surface.faces.size());
   std::vector<char> buffer(switches.begin(), switches.end());
   buffer.push_back('\0');
   const auto start = std::chrono::steady_clock::now();
