@@ -373,24 +373,35 @@ TEST_CASE("tetrahedralize: TetGen runs in this build's worker, where an input it
   REQUIRE_FALSE(worker.empty());
   CHECK(std::filesystem::equivalent(worker, SEALDEC_TETGEN_WORKER_FILE));
 
-  // Three nested boxes at decimal corners: a solid with a cavity and an island in it,
-  // which every check before TetGen passes. Debian's TetGen 1.5.0 fails an assertion in
-  // its point location on this nearly degenerate point set (the corners lie close to,
-  // not on, common planes and spheres), which in this process would end the test run.
-  const TriMesh nested = test::join(withCavity(test::box(), test::box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})),
-                                    test::box({0.4, 0.4, 0.4}, {0.6, 0.6, 0.6}));
-  CHECK_NOTHROW(checkSurface(nested));
+  // Two overlapping boxes, which decompose() refuses before TetGen: called directly,
+  // TetGen finds the intersection and crashes on its own error path (a double free).
+  // In this process that would end the test run.
+  const TriMesh overlapping = test::join(test::box(), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}));
   try {
-    const TetMesh tets = tetrahedralize(nested);
-    // A TetGen without that fault: then the mesh must be right.
-    double volume = 0;
-    for (Index t = 0; t < tets.numTets(); ++t) volume += tets.volume(t);
-    CHECK(volume == doctest::Approx(signedVolume(nested)).epsilon(1e-12));
-    MESSAGE("TetGen meshed the nested boxes");
+    tetrahedralize(overlapping);
+    FAIL("TetGen meshed two overlapping boxes");
   } catch (const Error& e) {
     CHECK((e.code() == ErrorCode::TetgenFailed));
     CHECK(std::string(e.what()).find("TetGen crashed on this input") != std::string::npos);
   }
-  // The calls after it are not affected.
-  CHECK(tetrahedralize(test::box()).numTets() > 0);
+
+  // Three nested boxes at decimal corners: a solid with a cavity and an island in it,
+  // which every check before TetGen passes. Debian's TetGen 1.5.0 fails an assertion in
+  // its point location when it inserts this nearly degenerate point set along its Hilbert
+  // curve (the corners lie close to, not on, common planes and spheres); the second try,
+  // in random order, meshes it.
+  const TriMesh nested = test::join(withCavity(test::box(), test::box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})),
+                                    test::box({0.4, 0.4, 0.4}, {0.6, 0.6, 0.6}));
+  CHECK_NOTHROW(checkSurface(nested));
+  const TetMesh tets = tetrahedralize(nested);
+  double volume = 0;
+  for (Index t = 0; t < tets.numTets(); ++t) volume += tets.volume(t);
+  CHECK(volume == doctest::Approx(signedVolume(nested)).epsilon(1e-12));
+  const Decomposition d = decompose(nested, VsaOptions{});
+  double partsVolume = 0;
+  for (const Part& part : d.parts) {
+    CHECK(checkTopology(part.mesh).isClosedSolid());
+    partsVolume += signedVolume(part.mesh);
+  }
+  CHECK(partsVolume == doctest::Approx(signedVolume(nested)).epsilon(1e-9));
 }

@@ -2,8 +2,8 @@
 // What sealdec-tetgen (core/worker/tetgen_worker.cpp) and tetrahedralize() send each
 // other over a socket: plain arrays, native byte order (both ends are this build).
 //
-//   request: kRequestTag, u32 switch length, the switches, u64 points, 3 doubles each,
-//            u64 faces, 3 u32 each.
+//   request: kRequestTag, u32 flags (kUnsortedInsertion), u32 switch length, the
+//            switches, u64 points, 3 doubles each, u64 faces, 3 u32 each.
 //   reply:   kReplyTag, i32 status (0, or the code TetGen threw), and when 0: u64 points,
 //            3 doubles each, u64 tets, i32 corners per tet, the corners, 4 i32 neighbours
 //            per tet (−1 where there is none).
@@ -18,6 +18,10 @@ namespace sealdec::tetgen_protocol {
 
 inline constexpr char kRequestTag[8] = {'S', 'D', 'T', 'G', 'R', 'Q', '0', '1'};
 inline constexpr char kReplyTag[8] = {'S', 'D', 'T', 'G', 'R', 'P', '0', '1'};
+/// Request flag: insert the points in TetGen's random order instead of along a Hilbert
+/// curve (tetgenbehavior::brio_hilbert = 0), for a second try at an input the sorted
+/// insertion crashed on.
+inline constexpr std::uint32_t kUnsortedInsertion = 1;
 /// The worker's file name, beside the OpenVDB module.
 inline constexpr const char* kWorkerName = "sealdec-tetgen";
 

@@ -15,6 +15,7 @@
 #include <cerrno>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string_view>
 
@@ -198,10 +199,6 @@ void removeCavityTets(const TriMesh& surface, TetMesh& mesh) {
   mesh.neighbours.resize(4 * std::size_t{kept});
 }
 
-}  // namespace
-
-namespace {
-
 // Points and triangles go to TetGen (and to its worker) as arrays of doubles and of
 // 32-bit corners.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Triangle) == 3 * sizeof(std::uint32_t));
@@ -310,8 +307,10 @@ struct WorkerEnvironment {
   }
 };
 
-/// TetGen in the worker process (sealdec-tetgen, tetgen_protocol.h).
-TetGenOutput tetgenInWorker(const std::string& worker, const TriMesh& surface, const std::string& switches) {
+/// TetGen in the worker process (sealdec-tetgen), with the request's flags
+/// (tetgen_protocol.h). Nothing when the worker crashed, with `crash` saying how.
+std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriMesh& surface,
+                                           const std::string& switches, std::uint32_t flags, std::string& crash) {
   using namespace tetgen_protocol;
   auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
   int pair[2];
@@ -360,7 +359,8 @@ TetGenOutput tetgenInWorker(const std::string& worker, const TriMesh& surface, c
   try {
     const std::uint32_t length = static_cast<std::uint32_t>(switches.size());
     const std::uint64_t points = surface.points.size(), faces = surface.faces.size();
-    bool sent = writeAll(ours.fd, kRequestTag, sizeof kRequestTag) && writeAll(ours.fd, &length, sizeof length) &&
+    bool sent = writeAll(ours.fd, kRequestTag, sizeof kRequestTag) && writeAll(ours.fd, &flags, sizeof flags) &&
+                writeAll(ours.fd, &length, sizeof length) &&
                 writeAll(ours.fd, switches.data(), length) && writeAll(ours.fd, &points, sizeof points) &&
                 writeAll(ours.fd, surface.points.data(), points * sizeof(Vec3)) &&
                 writeAll(ours.fd, &faces, sizeof faces);
@@ -395,13 +395,27 @@ TetGenOutput tetgenInWorker(const std::string& worker, const TriMesh& surface, c
   if (WIFSIGNALED(wstatus)) {
     const char* signal = sigdescr_np(WTERMSIG(wstatus));
     const std::string said = lastLine(errors.fd);
-    throw Error(ErrorCode::TetgenFailed, std::string("TetGen crashed on this input (") +
-                                             (signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus))) + ")" +
-                                             (said.empty() ? "" : ": " + said));
+    crash = std::string("TetGen crashed on this input (") +
+            (signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus))) + ")" + (said.empty() ? "" : ": " + said);
+    return std::nullopt;
   }
   if (!complete || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("no complete reply from " + worker);
   if (status != 0) tetgenThrew(status);
   return result;
+}
+
+/// TetGen in its worker; where it crashes, once more with the points inserted in random
+/// order. The crashes seen come from TetGen's point location along its Hilbert-sorted
+/// insertion on nearly degenerate point sets: the three nested boxes of the tests crash
+/// sorted and mesh unsorted. Unsorted insertion walks farther per point, so it is the
+/// second try only. When both crash, the first crash is what is reported.
+TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches) {
+  std::string crash, again;
+  if (std::optional<TetGenOutput> out = tetgenInWorker(workerPath(), surface, switches, 0, crash)) return *std::move(out);
+  std::optional<TetGenOutput> out =
+      tetgenInWorker(workerPath(), surface, switches, tetgen_protocol::kUnsortedInsertion, again);
+  if (!out) throw Error(ErrorCode::TetgenFailed, crash);
+  return *std::move(out);
 }
 
 }  // namespace
@@ -412,8 +426,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
   if (options.quality < 0 || options.maxVolume < 0)
     throw Error(ErrorCode::InvalidArgument, "tet quality and maximum volume must not be negative");
   const std::string switches = tetgenSwitches(options);
-  const TetGenOutput out =
-      workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorker(workerPath(), surface, switches);
+  const TetGenOutput out = workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorkers(surface, switches);
   if (out.numTets() == 0 || out.corners != 4)
     throw Error(ErrorCode::TetgenFailed, "TetGen produced no tetrahedra (is the surface closed?)");
   if (out.points.size() < surface.points.size())

@@ -30,8 +30,8 @@ bool readValue(T& value) {
 int serve() {
   char tag[8];
   if (!readAll(0, tag, sizeof tag) || std::string(tag, 8) != std::string(kRequestTag, 8)) return 2;
-  std::uint32_t switchLength = 0;
-  if (!readValue(switchLength) || switchLength > 4096) return 2;
+  std::uint32_t flags = 0, switchLength = 0;
+  if (!readValue(flags) || !readValue(switchLength) || switchLength > 4096) return 2;
   std::vector<char> switches(switchLength + 1, '\0');
   if (!readAll(0, switches.data(), switchLength)) return 2;
 
@@ -49,7 +49,10 @@ int serve() {
 
   std::int32_t status = 0;
   try {
-    ::tetrahedralize(switches.data(), &in, &out);
+    tetgenbehavior behaviour;
+    if (!behaviour.parse_commandline(switches.data())) return 2;
+    if (flags & kUnsortedInsertion) behaviour.brio_hilbert = 0;
+    ::tetrahedralize(&behaviour, &in, &out);
   } catch (int code) {
     status = code;
   }
