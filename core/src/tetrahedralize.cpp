@@ -1,6 +1,8 @@
 // TetGen behind a checked door: the input is validated by the caller (TetGen crashes the
-// process on input it rejects), the call is serialized (TetGen's exact predicates keep
-// static state), and its output is verified to have exactly the input as its surface.
+// process on input it rejects), TetGen runs in a worker process of its own where there is
+// one (an input it still crashes on ends the worker, and calls need no lock) and in this
+// process, serialized, where there is not (its exact predicates keep static state), and
+// its output is verified to have exactly the input as its surface.
 
 #include <tetgen.h>
 

@@ -4,9 +4,9 @@
 //
 // By default the meshes run in --jobs worker processes: this program again, on the same
 // command line plus --worker, each taking one mesh after another (runInWorkers).
-// TetGen keeps process-wide state, so within one process its calls take turns (it is
-// over half of a typical batch's work); in separate processes they overlap. A worker that
-// dies (a signal, a resource limit) fails its own mesh only. With --workers threads all
+// A worker that dies (a signal, a resource limit) fails its own mesh only. TetGen, over
+// half of a typical batch's work, runs in a process of its own per call either way
+// (sealdec-tetgen), so the meshes' TetGen runs overlap in both modes. With --workers threads all
 // meshes run in this process through sealdec::decomposeBatch, with reading, segmenting and
 // writing inside each mesh's task; a worker process runs each of its meshes the same way.
 
@@ -288,9 +288,8 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
                   "processes each has threads / jobs of them (at least 1)")
       ->capture_default_str();
   cmd->add_option("--workers", args->workers,
-                  "processes: the meshes in --jobs worker processes, so that their TetGen runs overlap and a "
-                  "mesh that brings its worker down fails alone; threads: all meshes in this process, one "
-                  "TetGen call at a time")
+                  "processes: the meshes in --jobs worker processes, so that a mesh that brings its worker "
+                  "down fails alone; threads: all meshes in this process")
       ->check(CLI::IsMember({"processes", "threads"}))
       ->capture_default_str();
   addMeshRunOptions(*cmd, args->run);

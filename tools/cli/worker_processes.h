@@ -1,8 +1,8 @@
 #pragma once
-// Tasks run by a pool of worker processes. `sealdec batch` runs its meshes this way:
-// TetGen keeps process-wide state and so runs one call at a time within a process, but
-// in separate processes the meshes' TetGen runs overlap; and a mesh that brings its
-// process down ends only that mesh. A worker lives for many tasks, so that starting a
+// Tasks run by a pool of worker processes. `sealdec batch` runs its meshes this way, so
+// that a mesh that brings its process down (a signal, a CPU or memory limit) ends only
+// that mesh. (TetGen itself runs in a process of its own per call, sealdec-tetgen, so
+// the meshes' TetGen runs overlap in threads of one process too.) A worker lives for many tasks, so that starting a
 // process (loading the libraries, a first arena) is paid once per worker, not per mesh.
 //
 // The protocol is a line each way: the pool writes one task line to a worker's standard
