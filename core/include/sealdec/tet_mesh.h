@@ -70,8 +70,9 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {});
 /// folder that holds it (the library's search path, then <libdir>/sealdec), or empty
 /// when none does. Debian's TetGen ends its process on some inputs that pass every check
 /// made before it (an assertion on nearly degenerate point sets); in the worker that ends
-/// the worker, and tetrahedralize() throws TetgenFailed. Without a worker TetGen runs in
-/// the calling process, one call at a time (its exact predicates keep static state).
+/// the worker, tetrahedralize() tries once more with TetGen's random insertion order, and
+/// throws TetgenFailed when that crashes too. Without a worker TetGen runs in the calling
+/// process, one call at a time (its exact predicates keep static state).
 std::string tetgenWorkerPath();
 
 /// Splits every tet with two or more surface faces 1-to-4 at its centroid, so that each
