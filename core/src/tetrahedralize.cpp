@@ -394,14 +394,21 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
     throw;
   }
   reap();
-  if (WIFSIGNALED(wstatus)) {
-    const char* signal = sigdescr_np(WTERMSIG(wstatus));
+  // A worker that ends without its whole reply died in TetGen: by a signal, or by an exit
+  // of its own (a sanitizer's report of TetGen's double free, say).
+  if (WIFSIGNALED(wstatus) || !complete) {
+    std::string how;
+    if (WIFSIGNALED(wstatus)) {
+      const char* signal = sigdescr_np(WTERMSIG(wstatus));
+      how = signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus));
+    } else {
+      how = "its worker ended with exit status " + std::to_string(WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
+    }
     const std::string said = lastLine(errors.fd);
-    crash = std::string("TetGen crashed on this input (") +
-            (signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus))) + ")" + (said.empty() ? "" : ": " + said);
+    crash = "TetGen crashed on this input (" + how + ")" + (said.empty() ? "" : ": " + said);
     return std::nullopt;
   }
-  if (!complete || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("no complete reply from " + worker);
+  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("its worker " + worker + " failed after replying");
   if (status != 0) tetgenThrew(status);
   return result;
 }
