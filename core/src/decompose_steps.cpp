@@ -301,11 +301,7 @@ void setRegions(DecompositionProblem& p, std::span<const std::int32_t> labels, D
   Index shells = 0;
   const std::vector<Index> shellOf = faceComponents(surface, p.edges, &shells);
   if (shells < 2) return;
-  std::vector<double> shellVolume(shells, 0);
-  for (Index f = 0; f < nf; ++f) {
-    const Triangle& t = surface.faces[f];
-    shellVolume[shellOf[f]] += dot(surface.points[t[0]], cross(surface.points[t[1]], surface.points[t[2]])) / 6;
-  }
+  const std::vector<double> shellVolume = signedVolumes(surface, shellOf, shells);
   for (Index f = 0; f < nf; ++f)
     if (shellVolume[shellOf[f]] < 0) p.regionOnCavity[p.faceRegion[f]] = 1;
 }

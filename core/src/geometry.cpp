@@ -34,7 +34,7 @@ Box boundingBox(std::span<const Vec3> points) {
 
 Box boundingBox(const TriMesh& mesh) { return boundingBox(mesh.points); }
 
-double signedVolume(const TriMesh& mesh) {
+std::vector<double> signedVolumes(const TriMesh& mesh, std::span<const Index> group, Index groups) {
   // The origin is the centre of the corners the faces use, not of every point: for a closed
   // surface any origin gives the same volume, but a far point no face uses would put the
   // origin far away and the terms' rounding would swamp the sum.
@@ -44,15 +44,20 @@ double signedVolume(const TriMesh& mesh) {
   const Vec3 origin = box.empty() ? Vec3{} : (box.lo + box.hi) * 0.5;
   // Pairwise-free but compensated: Neumaier summation keeps the sum of a million
   // small signed terms accurate to a few ulps.
-  double sum = 0, compensation = 0;
-  for (const Triangle& t : mesh.faces) {
+  std::vector<double> sum(groups, 0.0), compensation(groups, 0.0);
+  for (Index f = 0; f < mesh.numFaces(); ++f) {
+    const Triangle& t = mesh.faces[f];
+    const Index g = group.empty() ? 0 : group[f];
     const double term = tetVolume(origin, mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]]);
-    const double next = sum + term;
-    compensation += std::abs(sum) >= std::abs(term) ? (sum - next) + term : (term - next) + sum;
-    sum = next;
+    const double next = sum[g] + term;
+    compensation[g] += std::abs(sum[g]) >= std::abs(term) ? (sum[g] - next) + term : (term - next) + sum[g];
+    sum[g] = next;
   }
-  return sum + compensation;
+  for (Index g = 0; g < groups; ++g) sum[g] += compensation[g];
+  return sum;
 }
+
+double signedVolume(const TriMesh& mesh) { return signedVolumes(mesh, {}, 1).front(); }
 
 double surfaceArea(const TriMesh& mesh) {
   double sum = 0;

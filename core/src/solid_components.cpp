@@ -79,17 +79,13 @@ std::vector<std::vector<Index>> separateSolids(const TriMesh& mesh) {
   std::vector<std::vector<Index>> solids(count);
   for (Index f = 0; f < mesh.numFaces(); ++f) solids[component[f]].push_back(f);
   // faceComponents numbers components by their smallest face: the order promised.
-  std::vector<Box> boxes(count);
-  for (Index c = 0; c < count; ++c) {
-    double volume = 0;
-    for (Index f : solids[c]) {
-      const Triangle& t = mesh.faces[f];
-      volume += dot(mesh.points[t[0]], cross(mesh.points[t[1]], mesh.points[t[2]])) / 6;
-      for (Index v : t) boxes[c].extend(mesh.points[v]);
-    }
-    // A cavity (or an inside-out surface) belongs with the solid around it.
+  // A cavity (or an inside-out surface) belongs with the solid around it.
+  for (double volume : signedVolumes(mesh, component, count))
     if (!(volume > 0)) return whole;
-  }
+  std::vector<Box> boxes(count);
+  for (Index c = 0; c < count; ++c)
+    for (Index f : solids[c])
+      for (Index v : mesh.faces[f]) boxes[c].extend(mesh.points[v]);
   // Surfaces that do not cross are nested or apart; a vertex of one tells which. Only
   // a surface whose box lies inside another's box can lie inside it.
   for (Index inner = 0; inner < count; ++inner)

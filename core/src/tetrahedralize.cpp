@@ -219,7 +219,7 @@ struct TetGenOutput {
 }
 
 /// TetGen in this process: serialized, and an input it crashes on ends the process.
-TetGenOutput tetgenInProcess(const TriMesh& surface, std::string switches) {
+TetGenOutput tetgenInProcess(const TriMesh& surface, const std::string& switches) {
   tetgenio in, out;
   detail::setTetgenInput(in, reinterpret_cast<const double*>(surface.points.data()), surface.points.size(),
                          reinterpret_cast<const std::uint32_t*>(surface.faces.data()), surface.faces.size());
@@ -435,7 +435,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
   if (options.quality < 0 || options.maxVolume < 0)
     throw Error(ErrorCode::InvalidArgument, "tet quality and maximum volume must not be negative");
   const std::string switches = tetgenSwitches(options);
-  const TetGenOutput out = workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorkers(surface, switches);
+  TetGenOutput out = workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorkers(surface, switches);
   if (out.numTets() == 0 || out.corners != 4)
     throw Error(ErrorCode::TetgenFailed, "TetGen produced no tetrahedra (is the surface closed?)");
   if (out.points.size() < surface.points.size())
@@ -443,7 +443,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
 
   TetMesh mesh;
   mesh.inputPoints = surface.numVertices();
-  mesh.points = out.points;
+  mesh.points = std::move(out.points);
   for (Index i = 0; i < mesh.inputPoints; ++i)
     if (!(mesh.points[i] == surface.points[i]))
       throw Error(ErrorCode::BoundaryMismatch, "TetGen moved an input point");

@@ -57,17 +57,17 @@ GridHandle levelSet(const TriMesh& mesh, Vec3 origin, double voxelSize) {
   if (count < 2) return shellLevelSet(mesh, origin, voxelSize);
   std::vector<std::vector<Index>> shellFaces(count);
   for (Index f = 0; f < mesh.numFaces(); ++f) shellFaces[shellOf[f]].push_back(f);
+  const std::vector<double> volumes = signedVolumes(mesh, shellOf, count);
   struct Shell {
     TriMesh mesh;
     double volume;
   };
   std::vector<Shell> shells;
-  for (const std::vector<Index>& faces : shellFaces) {
-    TriMesh shell = extractFaces(mesh, faces);
-    const double volume = signedVolume(shell);
-    if (volume < 0)
+  for (Index c = 0; c < count; ++c) {
+    TriMesh shell = extractFaces(mesh, shellFaces[c]);
+    if (volumes[c] < 0)
       for (Triangle& t : shell.faces) std::swap(t[1], t[2]);
-    shells.push_back({std::move(shell), volume});
+    shells.push_back({std::move(shell), volumes[c]});
   }
   std::stable_sort(shells.begin(), shells.end(),
                    [](const Shell& a, const Shell& b) { return std::abs(a.volume) > std::abs(b.volume); });

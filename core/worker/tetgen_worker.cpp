@@ -12,7 +12,7 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <string>
+#include <cstring>
 #include <vector>
 
 #include "../src/tetgen_input.h"
@@ -29,7 +29,7 @@ bool readValue(T& value) {
 
 int serve() {
   char tag[8];
-  if (!readAll(0, tag, sizeof tag) || std::string(tag, 8) != std::string(kRequestTag, 8)) return 2;
+  if (!readAll(0, tag, sizeof tag) || std::memcmp(tag, kRequestTag, sizeof tag) != 0) return 2;
   std::uint32_t flags = 0, switchLength = 0;
   if (!readValue(flags) || !readValue(switchLength) || switchLength > 4096) return 2;
   std::vector<char> switches(switchLength + 1, '\0');

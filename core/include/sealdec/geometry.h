@@ -19,6 +19,9 @@ std::vector<double> faceAreas(const TriMesh& mesh);
 /// faces). Summed relative to the bounding-box centre so far-from-origin meshes keep
 /// their precision.
 double signedVolume(const TriMesh& mesh);
+/// signedVolume of each group of faces, e.g. of each shell: `group` holds one index in
+/// [0, groups) per face (faceComponents' numbering, say). The same origin and summation.
+std::vector<double> signedVolumes(const TriMesh& mesh, std::span<const Index> group, Index groups);
 double surfaceArea(const TriMesh& mesh);
 Box boundingBox(const TriMesh& mesh);
 Box boundingBox(std::span<const Vec3> points);
