@@ -103,7 +103,9 @@ TEST_CASE("batch: results are in input order and equal to lone decompositions, w
 TEST_CASE("batch: with two jobs, two solids in one mesh, a failing mesh and lone solids come out as decompose() makes them") {
   // Every mesh of a batch comes out as decompose() makes it alone, whatever kind of input
   // it is: one solid, several in one mesh (decomposed solid by solid) or one the check
-  // refuses, with meshes running concurrently.
+  // refuses (no repair), with meshes running concurrently.
+  DecomposeOptions refuse;
+  refuse.repair.mode = RepairMode::Never;
   std::vector<BatchItem> items = threeShapes();
   BatchItem two;
   two.mesh = test::join(items[0].mesh, items[1].mesh);
@@ -116,7 +118,7 @@ TEST_CASE("batch: with two jobs, two solids in one mesh, a failing mesh and lone
   std::vector<std::optional<Decomposition>> alone;
   for (const BatchItem& item : items) {
     try {
-      alone.push_back(decompose(item.mesh, item.regions));
+      alone.push_back(decompose(item.mesh, item.regions, refuse));
     } catch (const Error&) {
       alone.push_back(std::nullopt);
     }
@@ -129,6 +131,7 @@ TEST_CASE("batch: with two jobs, two solids in one mesh, a failing mesh and lone
     BatchOptions options;
     options.jobs = jobs;
     options.threads = 2;
+    options.decompose = refuse;
     const std::vector<BatchResult> results = decomposeBatch(items, options);
     REQUIRE(results.size() == items.size());
     for (std::size_t i = 0; i < items.size(); ++i) {
@@ -149,6 +152,7 @@ TEST_CASE("batch: a failing mesh is reported with its error and the others go on
   BatchOptions options;
   options.jobs = 2;
   options.threads = 2;
+  options.decompose.repair.mode = RepairMode::Never;
   const std::vector<BatchResult> results = decomposeBatch(items, options);
   REQUIRE(results.size() == 5);
   CHECK_FALSE(results[1].ok);
@@ -249,7 +253,9 @@ TEST_CASE("batch: the CLI writes a folder per mesh and batch.json, and exits 1 w
   write(dir / "in" / "dumbbell.off", makeShape("dumbbell").mesh);
   write(dir / "in" / "open.off", openBox().mesh);
   { std::ofstream(dir / "in" / "notes.txt") << "not a mesh\n"; }
-  fs::create_directories(dir / "out" / "open");  // a stale folder from an earlier run
+  // An earlier batch's output, with a stale folder of the mesh that fails this time.
+  fs::create_directories(dir / "out" / "open");
+  { std::ofstream(dir / "out" / "batch.json") << R"({"meshes": 1, "succeeded": 1, "failed": 0, "results": []})"; }
   auto run = [&](const std::string& args) {
     const std::string command = std::string(SEALDEC_CLI) + " batch " + args + " > '" + (dir / "stdout.txt").string() +
                                 "' 2> '" + (dir / "stderr.txt").string() + "'";

@@ -149,9 +149,11 @@ TEST_CASE("concurrency: errors thrown on one thread leave other threads' calls i
     }
   });
   std::thread bad([&] {
+    DecomposeOptions refuse;
+    refuse.repair.mode = RepairMode::Never;
     for (int k = 0; k < 4; ++k) {
       try {
-        (void)decompose(open, openRegions);
+        (void)decompose(open, openRegions, refuse);
       } catch (const Error& e) {
         if (e.code() == ErrorCode::OpenMesh) refusals.fetch_add(1);
       }

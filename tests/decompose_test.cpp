@@ -119,6 +119,7 @@ TEST_CASE("decompose: VSA beside TetGen gives what segmenting first gives") {
   // The check's refusal is the error reported, not whatever VSA makes of a broken mesh.
   TriMesh open = makeShape("box").mesh;
   open.faces.pop_back();
+  options.repair.mode = RepairMode::Never;
   try {
     decompose(open, VsaOptions{}, options);
     FAIL("an open mesh was decomposed");
@@ -228,8 +229,10 @@ TEST_CASE("decompose: refuses inputs that are not closed solids, with the reason
   TriMesh open = shape.mesh;
   open.faces.pop_back();
   std::vector<std::int32_t> openRegions(open.numFaces(), 0);
+  DecomposeOptions refuse;
+  refuse.repair.mode = RepairMode::Never;
   try {
-    decompose(open, openRegions);
+    decompose(open, openRegions, refuse);
     FAIL("an open mesh was accepted");
   } catch (const Error& e) {
     CHECK((e.code() == ErrorCode::OpenMesh));
@@ -243,7 +246,7 @@ TEST_CASE("decompose: refuses inputs that are not closed solids, with the reason
   TriMesh inverted = shape.mesh;
   for (Triangle& t : inverted.faces) std::swap(t[1], t[2]);
   try {
-    decompose(inverted, regions);
+    decompose(inverted, regions, refuse);
     FAIL("an inside-out mesh was accepted");
   } catch (const Error& e) {
     CHECK((e.code() == ErrorCode::BadOrientation));
@@ -257,8 +260,10 @@ TEST_CASE("decompose: features below TetGen's tolerance are refused before TetGe
   tet.points = {{0, 0, 0}, {8.9e47, 5, 1}, {0, 1, 0}, {0, 0, 1}};
   tet.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   std::vector<std::int32_t> regions(4, 0);
+  DecomposeOptions refuse;
+  refuse.repair.mode = RepairMode::Never;
   try {
-    decompose(tet, regions);
+    decompose(tet, regions, refuse);
     FAIL("the mesh reached TetGen");
   } catch (const Error& e) {
     CHECK((e.code() == ErrorCode::DegenerateFaces));
@@ -272,6 +277,7 @@ TEST_CASE("decompose: a CheckedSurface spares the check of its own mesh, and of 
   CHECK(checked.matches(shape.mesh));
   DecomposeOptions vouched;
   vouched.checked = &checked;
+  vouched.repair.mode = RepairMode::Never;  // a mesh the certificate does not vouch for is refused
   const Decomposition spared = decompose(shape.mesh, shape.labels, vouched);
   const Decomposition full = decompose(shape.mesh, shape.labels);
   CHECK_FALSE(spared.stats.surfaceChecked);

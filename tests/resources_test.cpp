@@ -40,12 +40,13 @@ TEST_CASE("resources: the estimate grows with the faces, TetGen's refinement and
 }
 
 TEST_CASE("resources: decompose refuses over the limit before checking or tetrahedralizing") {
-  // An open box: without the limit it is refused as open, so the limit's refusal shows
-  // that it comes first.
+  // An open box: without the limit it is refused as open (no repair), so the limit's
+  // refusal shows that it comes first.
   TriMesh open = test::box();
   open.faces.pop_back();
   const std::vector<std::int32_t> regions(open.numFaces(), 0);
   DecomposeOptions options;
+  options.repair.mode = RepairMode::Never;
   options.maxMemoryBytes = 1024;
   try {
     decompose(open, regions, options);

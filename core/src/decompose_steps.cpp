@@ -233,7 +233,7 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
   stats.inputFaces = surface.numFaces();
 
   start = std::chrono::steady_clock::now();
-  p.tets = tetrahedralize(surface, options.tet);
+  p.tets = tetrahedralize(surface, options.tet, options.cancel);
   stats.tetgenTets = p.tets.numTets();
   stats.splitTets = splitMultiSurfaceTets(p.tets);
   stats.tets = p.tets.numTets();

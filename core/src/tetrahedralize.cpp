@@ -6,6 +6,7 @@
 
 #include <tetgen.h>
 
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
@@ -309,10 +310,22 @@ struct WorkerEnvironment {
   }
 };
 
+/// Waits until the worker's reply starts (or it ends) while `cancel` stays false, looking
+/// every 50 ms; false when cancelled first.
+bool awaitReply(int fd, const std::atomic<bool>& cancel) {
+  pollfd reply{fd, POLLIN, 0};
+  for (;;) {
+    if (cancel.load(std::memory_order_relaxed)) return false;
+    const int ready = ::poll(&reply, 1, 50);
+    if (ready > 0 || (ready < 0 && errno != EINTR)) return true;
+  }
+}
+
 /// TetGen in the worker process (sealdec-tetgen), with the request's flags
 /// (tetgen_protocol.h). Nothing when the worker crashed, with `crash` saying how.
 std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriMesh& surface,
-                                           const std::string& switches, std::uint32_t flags, std::string& crash) {
+                                           const std::string& switches, std::uint32_t flags,
+                                           const std::atomic<bool>* cancel, std::string& crash) {
   using namespace tetgen_protocol;
   auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
   int pair[2];
@@ -336,7 +349,10 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
   sigfillset(&all);
   posix_spawnattr_setsigmask(&attributes, &none);
   posix_spawnattr_setsigdefault(&attributes, &all);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  // A process group of its own: a terminal's Ctrl-C goes to the caller, which decides
+  // (cancel), instead of killing TetGen under it, which would read as a crash.
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   const WorkerEnvironment environment;
   pid_t pid = 0;
   const int spawned = ::posix_spawn(&pid, worker.c_str(), &actions, &attributes, argv, environment.pointers.data());
@@ -368,6 +384,10 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
                 writeAll(ours.fd, &faces, sizeof faces);
     sent = sent && writeAll(ours.fd, surface.faces.data(), faces * sizeof(Triangle));
     ::shutdown(ours.fd, SHUT_WR);
+    if (sent && cancel && !awaitReply(ours.fd, *cancel)) {
+      ::kill(pid, SIGKILL);  // reaped below, as on every way out
+      throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
+    }
     char tag[8];
     std::uint64_t outPoints = 0, tets = 0;
     if (sent && readAll(ours.fd, tag, sizeof tag) && std::memcmp(tag, kReplyTag, sizeof tag) == 0 &&
@@ -418,11 +438,12 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
 /// insertion on nearly degenerate point sets: the three nested boxes of the tests crash
 /// sorted and mesh unsorted. Unsorted insertion walks farther per point, so it is the
 /// second try only. When both crash, the first crash is what is reported.
-TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches) {
+TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches, const std::atomic<bool>* cancel) {
   std::string crash, again;
-  if (std::optional<TetGenOutput> out = tetgenInWorker(workerPath(), surface, switches, 0, crash)) return *std::move(out);
+  if (std::optional<TetGenOutput> out = tetgenInWorker(workerPath(), surface, switches, 0, cancel, crash))
+    return *std::move(out);
   std::optional<TetGenOutput> out =
-      tetgenInWorker(workerPath(), surface, switches, tetgen_protocol::kUnsortedInsertion, again);
+      tetgenInWorker(workerPath(), surface, switches, tetgen_protocol::kUnsortedInsertion, cancel, again);
   if (!out) throw Error(ErrorCode::TetgenFailed, crash);
   return *std::move(out);
 }
@@ -431,11 +452,12 @@ TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches
 
 std::string tetgenWorkerPath() { return workerPath(); }
 
-TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options) {
+TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options, const std::atomic<bool>* cancel) {
   if (options.quality < 0 || options.maxVolume < 0)
     throw Error(ErrorCode::InvalidArgument, "tet quality and maximum volume must not be negative");
   const std::string switches = tetgenSwitches(options);
-  TetGenOutput out = workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorkers(surface, switches);
+  TetGenOutput out =
+      workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorkers(surface, switches, cancel);
   if (out.numTets() == 0 || out.corners != 4)
     throw Error(ErrorCode::TetgenFailed, "TetGen produced no tetrahedra (is the surface closed?)");
   if (out.points.size() < surface.points.size())

@@ -10,6 +10,9 @@
 
 #include <tetgen.h>
 
+#include <signal.h>
+#include <sys/prctl.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -72,4 +75,9 @@ int serve() {
 
 }  // namespace
 
-int main() { return serve(); }
+int main() {
+  // The worker runs in a process group of its own (no terminal signal reaches it), so it
+  // must not outlive a caller killed before it could end the worker itself.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  return serve();
+}

@@ -10,6 +10,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/timing.h"
 
@@ -107,15 +108,48 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
   return report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunInfo& info) {
+namespace {
+
+/// Moves every finished file of `staging` into `target`, which holds files sealdec did not
+/// write (--force): sealdec's own files from an earlier run (stale parts included) go
+/// first, then each new file is renamed in. Every other entry of `target` stays.
+void mergeInto(const fs::path& staging, const fs::path& target) {
+  for (const fs::directory_entry& e : fs::directory_iterator(target)) {
+    const std::string name = e.path().filename().string();
+    if (isDecompositionFileName(name) && e.is_regular_file() && !e.is_symlink()) fs::remove(e.path());
+  }
+  for (const fs::directory_entry& e : fs::directory_iterator(staging))
+    fs::rename(e.path(), target / e.path().filename());
+  fs::remove(staging);
+}
+
+/// Swaps the finished folder in for a missing, empty or earlier output: the old one moves
+/// aside first, so at every moment the target is either the old output or the complete new
+/// one.
+void swapInto(const fs::path& staging, const fs::path& target, const fs::path& old) {
+  std::error_code ec;
+  const bool replacing = fs::exists(target);
+  if (replacing) fs::rename(target, old);
+  fs::rename(staging, target, ec);
+  if (ec) {
+    if (replacing) fs::rename(old, target);
+    throw Error(ErrorCode::WriteFailed, "cannot move the output to " + target.string() + ": " + ec.message());
+  }
+  // `old` was an empty folder or an output of sealdec's (checked just before).
+  if (replacing) fs::remove_all(old, ec);
+}
+
+}  // namespace
+
+void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunInfo& info, bool force) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path target = fs::absolute(dir).lexically_normal();
+  // The same rules as before the run: the folder may have changed since.
+  checkOutputFolder(dir, OutputKind::Decomposition, {fs::path(info.input)}, force);
   const fs::path parent = target.parent_path();
   std::error_code ec;
   if (!parent.empty()) fs::create_directories(parent, ec);
   if (ec) throw Error(ErrorCode::WriteFailed, "cannot create " + parent.string() + ": " + ec.message());
-  if (fs::exists(target) && !fs::is_directory(target))
-    throw Error(ErrorCode::WriteFailed, target.string() + " exists and is not a folder");
 
   // A sibling name no other run picks: the target's name, the process and a random tag.
   std::random_device entropy;
@@ -133,16 +167,11 @@ void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunIn
     if (info.decomposedSurface) writeMesh(staging / "surface.obj", *info.decomposedSurface);
     const double seconds = secondsSince(start);
     writeFileBytes(staging / "report.json", decompositionReport(d, info, seconds));
-    // Swap the finished folder in: the old output moves aside first, so at every moment
-    // the target is either the old output or the complete new one.
-    const bool replacing = fs::exists(target);
-    if (replacing) fs::rename(target, old);
-    fs::rename(staging, target, ec);
-    if (ec) {
-      if (replacing) fs::rename(old, target);
-      throw Error(ErrorCode::WriteFailed, "cannot move the output to " + target.string() + ": " + ec.message());
-    }
-    if (replacing) fs::remove_all(old, ec);
+    const FolderState state = inspectOutputFolder(target, OutputKind::Decomposition).state;
+    if (state == FolderState::Foreign)
+      mergeInto(staging, target);
+    else
+      swapInto(staging, target, old);
   } catch (const fs::filesystem_error& e) {
     fs::remove_all(staging, ec);
     throw Error(ErrorCode::WriteFailed, std::string("cannot write the output folder: ") + e.what());

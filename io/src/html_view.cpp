@@ -379,6 +379,8 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
   html.reserve(positions.size() * 4 / 3 + indices.size() * 4 / 3 + 20000);
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  // How `sealdec view` tells its own page, which it may replace, from a user's file.
+  html += "<meta name=\"generator\" content=\"sealdec\">\n";
   html += "<title>" + htmlEscape(options.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   html += "<div id=\"view\"><canvas id=\"canvas\"></canvas><div id=\"message\"></div></div>\n";
   html += "<div id=\"side\"><h1>" + htmlEscape(options.title) + "</h1>\n";

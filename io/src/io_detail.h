@@ -13,6 +13,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/mesh.h"
+#include "sealdec/mesh_io.h"
 
 namespace sealdec::detail {
 
@@ -222,20 +223,33 @@ inline void appendFan(std::vector<Triangle>& faces, const Index* corners, std::s
   for (std::size_t k = 1; k + 1 < n; ++k) faces.push_back({corners[0], corners[k], corners[k + 1]});
 }
 
-/// Counts fan-triangulated polygons so that one warning can summarise them.
+/// Counts fan-triangulated polygons so that one warning can summarise them, and records
+/// their fans so that the reader can say which input face each triangle came from.
 struct PolygonTally {
   std::size_t count = 0;
   std::size_t first = 0;  ///< line (text formats) or face number (binary) of the first
+  /// (first triangle, end) of each polygon's fan, in file order.
+  std::vector<std::pair<std::size_t, std::size_t>> fans;
 
-  void add(std::size_t where) {
+  void add(std::size_t where, std::size_t fanBegin, std::size_t fanEnd) {
     if (count++ == 0) first = where;
+    fans.emplace_back(fanBegin, fanEnd);
   }
-  void warn(std::vector<std::string>& warnings, const std::string& name, const char* where) const {
+  /// Adds the warning and, when there were polygons, ReadResult::polygonOfTriangle.
+  void finish(ReadResult& result, const std::string& name, const char* where) const {
     if (count == 0) return;
-    warnings.push_back(name + ": " + std::to_string(count) +
-                       (count == 1 ? " polygon" : " polygons") +
-                       " with more than 3 corners fan-triangulated (first at " + where + " " +
-                       std::to_string(first) + ")");
+    result.warnings.push_back(name + ": " + std::to_string(count) + (count == 1 ? " polygon" : " polygons") +
+                              " with more than 3 corners fan-triangulated (first at " + where + " " +
+                              std::to_string(first) + ")");
+    const std::size_t triangles = result.mesh.faces.size();
+    result.polygonOfTriangle.resize(triangles);
+    Index polygon = 0;
+    auto fan = fans.begin();
+    for (std::size_t t = 0; t < triangles; ++polygon) {
+      const std::size_t end = fan != fans.end() && fan->first == t ? (fan++)->second : t + 1;
+      for (; t < end; ++t) result.polygonOfTriangle[t] = polygon;
+    }
+    result.polygons = polygon;
   }
 };
 

@@ -1,11 +1,14 @@
 // Format dispatch by extension and whole-file reads and writes.
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <string>
 
 #include "io_detail.h"
+#include "sealdec/error.h"
+#include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
 
 namespace sealdec {
@@ -128,6 +131,42 @@ void writeMesh(const fs::path& path, const TriMesh& mesh, MeshFormat format, con
 
 void writeMesh(const fs::path& path, const TriMesh& mesh, const WriteOptions& options) {
   writeMesh(path, mesh, formatOrThrow(path), options);
+}
+
+}  // namespace sealdec
+
+namespace sealdec {
+
+std::vector<Index> labelsOfFileFaces(const ReadResult& read, const std::vector<Index>& labels) {
+  if (read.polygonOfTriangle.empty()) return labels;
+  if (labels.size() != read.polygonOfTriangle.size())
+    throw Error(ErrorCode::InvalidArgument, "labelsOfFileFaces: one label per triangle expected");
+  std::vector<Index> faceLabel(read.polygons, kInvalid);
+  // A polygon's triangles are consecutive; within one, the areas of each label add up and
+  // ties keep the label met first.
+  std::vector<std::pair<Index, double>> areas;
+  for (std::size_t begin = 0, end = 0; begin < labels.size(); begin = end) {
+    const Index f = read.polygonOfTriangle[begin];
+    areas.clear();
+    for (end = begin; end < labels.size() && read.polygonOfTriangle[end] == f; ++end) {
+      const double a = faceArea(read.mesh, static_cast<Index>(end));
+      auto it = std::find_if(areas.begin(), areas.end(), [&](const auto& e) { return e.first == labels[end]; });
+      if (it == areas.end()) areas.emplace_back(labels[end], a);
+      else it->second += a;
+    }
+    auto best = areas.begin();
+    for (auto it = areas.begin(); it != areas.end(); ++it)
+      if (it->second > best->second) best = it;
+    faceLabel[f] = best->first;
+  }
+  return faceLabel;
+}
+
+std::vector<std::int32_t> labelsOfTriangles(const ReadResult& read, const std::vector<std::int32_t>& labels) {
+  if (read.polygonOfTriangle.empty() || labels.size() != read.polygons) return labels;
+  std::vector<std::int32_t> perTriangle(read.polygonOfTriangle.size());
+  for (std::size_t t = 0; t < perTriangle.size(); ++t) perTriangle[t] = labels[read.polygonOfTriangle[t]];
+  return perTriangle;
 }
 
 }  // namespace sealdec

@@ -91,8 +91,9 @@ ReadResult readObj(std::string_view data, const std::string& name) {
       if (corners.size() == 3) {
         mesh.faces.push_back({corners[0], corners[1], corners[2]});
       } else {
+        const std::size_t fanStart = mesh.faces.size();
         detail::appendFan(mesh.faces, corners.data(), corners.size());
-        polygons.add(in.line());
+        polygons.add(in.line(), fanStart, mesh.faces.size());
       }
     } else if (isQuietlyIgnored(keyword)) {
       in.skipLine();
@@ -113,7 +114,7 @@ ReadResult readObj(std::string_view data, const std::string& name) {
                    "vertex index " + std::to_string(maxIndex) + " out of range (" + std::to_string(mesh.points.size()) +
                        " vertices)");
   }
-  polygons.warn(result.warnings, name, "line");
+  polygons.finish(result, name, "line");
   if (ignored.count != 0) {
     result.warnings.push_back(name + ": " + std::to_string(ignored.count) + " statements other than v and f ignored (first " +
                               ignored.firstKeyword + " on line " + std::to_string(ignored.firstLine) + ")");

@@ -108,8 +108,9 @@ ReadResult readOff(std::string_view data, const std::string& name) {
     } else {
       corners.clear();
       for (std::int64_t k = 0; k < n; ++k) corners.push_back(readIndex());
+      const std::size_t fanStart = mesh.faces.size();
       detail::appendFan(mesh.faces, corners.data(), corners.size());
-      polygons.add(in.line());
+      polygons.add(in.line(), fanStart, mesh.faces.size());
     }
     // Values after the indices are a face colour.
     if (in.moreOnLine()) in.skipLine();
@@ -118,7 +119,7 @@ ReadResult readOff(std::string_view data, const std::string& name) {
     in.fail("unexpected " + detail::quote(in.peekToken()) + " after the " + std::to_string(nv) + " vertices and " +
             std::to_string(nf) + " faces the header declares");
   }
-  polygons.warn(result.warnings, name, "line");
+  polygons.finish(result, name, "line");
   return result;
 }
 

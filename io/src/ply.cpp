@@ -205,8 +205,9 @@ class FaceSink {
     if (corners_.size() == 3) {
       mesh_.faces.push_back({corners_[0], corners_[1], corners_[2]});
     } else {
+      const std::size_t fanStart = mesh_.faces.size();
       detail::appendFan(mesh_.faces, corners_.data(), corners_.size());
-      polygons.add(where);
+      polygons.add(where, fanStart, mesh_.faces.size());
     }
   }
   detail::PolygonTally polygons;
@@ -320,7 +321,7 @@ void readAsciiBody(std::string_view body, const Header& h, const Layout& l, Read
     }
   }
   if (in.nextToken()) in.fail("unexpected " + detail::quote(in.peekToken()) + " after the last element the header declares");
-  polygons.warn(result.warnings, name, "line");
+  polygons.finish(result, name, "line");
 }
 
 // ---------------------------------------------------------------------------------
@@ -505,7 +506,7 @@ void readBinaryBody(std::string_view body, const Header& h, const Layout& l, Rea
   if (in.remaining() != 0) {
     result.warnings.push_back(name + ": " + std::to_string(in.remaining()) + " bytes after the last element ignored");
   }
-  polygons.warn(result.warnings, name, "face");
+  polygons.finish(result, name, "face");
 }
 
 // ---------------------------------------------------------------------------------

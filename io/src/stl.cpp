@@ -191,13 +191,14 @@ ReadResult readAsciiStl(std::string_view data, const std::string& name) {
     if (corners.size() == 3) {
       mesh.faces.push_back({corners[0], corners[1], corners[2]});
     } else {
+      const std::size_t fanStart = mesh.faces.size();
       detail::appendFan(mesh.faces, corners.data(), corners.size());
-      polygons.add(line);
+      polygons.add(line, fanStart, mesh.faces.size());
     }
   }
   if (mesh.faces.empty()) detail::fail(name, "no facets");
   if (!sawEnd) result.warnings.push_back(name + ": no 'endsolid' at the end (file truncated?)");
-  polygons.warn(result.warnings, name, "line");
+  polygons.finish(result, name, "line");
   warnCollapsed(mesh, result.warnings, name);
   return result;
 }

@@ -49,7 +49,9 @@ struct Runner {
       DecomposeOptions decomposeOptions = options.decompose;
       decomposeOptions.threads = 0;  // nest in the batch's arena
       if (item.checked) decomposeOptions.checked = &*item.checked;
-      Decomposition d = decompose(item.mesh, item.regions, decomposeOptions);
+      Decomposition d = item.regions.empty() && !item.mesh.faces.empty()
+                            ? decompose(item.mesh, options.vsa, decomposeOptions)
+                            : decompose(item.mesh, item.regions, decomposeOptions);
       result.parts = d.parts.size();
       if (store) store(index, item, d);
       if (keepDecompositions) result.decomposition = std::move(d);

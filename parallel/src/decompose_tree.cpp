@@ -21,6 +21,7 @@
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/solid_components.h"
+#include "sealdec/surface_repair.h"
 #include "sealdec/timing.h"
 
 namespace sealdec {
@@ -40,9 +41,13 @@ struct TreeContext {
 
 void parallelRunBoth(const std::function<void()>& a, const std::function<void()>& b) { tbb::parallel_invoke(a, b); }
 
-void grow(TreeContext& context, SubMesh sub, TreeNode& node) {
-  if (context.options.cancel && context.options.cancel->load(std::memory_order_relaxed))
+void throwIfCancelled(const DecomposeOptions& options) {
+  if (options.cancel && options.cancel->load(std::memory_order_relaxed))
     throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
+}
+
+void grow(TreeContext& context, SubMesh sub, TreeNode& node) {
+  throwIfCancelled(context.options);
   const std::optional<CutChoice> choice = chooseCut(context.problem, sub);
   if (!choice) {
     node.leaf = std::move(sub);
@@ -195,38 +200,105 @@ Decomposition runSolids(const TriMesh& mesh, std::span<const std::int32_t> regio
   return run(mesh, regions, options);
 }
 
-}  // namespace
+/// The surface as given, segmented by VSA beside TetGen.
+Decomposition decomposeWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
+                               VsaResult& result) {
+  // Several solids are decomposed one by one (runEach), each with its share of the
+  // labels: segment the whole surface first.
+  const std::vector<std::vector<Index>> solids = separateSolids(mesh);
+  if (solids.size() > 1) {
+    const auto start = std::chrono::steady_clock::now();
+    result = segmentSurface(mesh, vsa);
+    const double seconds = secondsSince(start);
+    Decomposition d = runEach(mesh, result.labels, solids, options);
+    d.stats.seconds.segment = seconds;
+    d.stats.vsaProxies = static_cast<Index>(result.proxies);
+    return d;
+  }
+  Decomposition d = runWithVsa(mesh, vsa, options, result);
+  d.stats.vsaProxies = static_cast<Index>(result.proxies);
+  return d;
+}
 
-Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
-                        VsaResult* segmentation) {
-  checkMemoryLimit(mesh, options);
-  VsaResult own;
-  VsaResult& result = segmentation ? *segmentation : own;
-  auto body = [&] {
-    // Several solids are decomposed one by one (runEach), each with its share of the
-    // labels: segment the whole surface first.
-    const std::vector<std::vector<Index>> solids = separateSolids(mesh);
-    if (solids.size() > 1) {
-      const auto start = std::chrono::steady_clock::now();
-      result = segmentSurface(mesh, vsa);
-      const double seconds = secondsSince(start);
-      Decomposition d = runEach(mesh, result.labels, solids, options);
-      d.stats.seconds.segment = seconds;
-      return d;
-    }
-    return runWithVsa(mesh, vsa, options, result);
+/// The repair of options.repair before the decomposition: the input's diagnosis decides,
+/// and a repaired surface is decomposed in its place. `regions` (when not null) are carried
+/// over to it, and facePart is carried back to the input's faces afterwards.
+Decomposition repairThenDecompose(const TriMesh& input, const std::span<const std::int32_t>* regions,
+                                  const VsaOptions* vsa, const DecomposeOptions& options, VsaResult& segmentation) {
+  auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels,
+                              const DecomposeOptions& o) {
+    return vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
   };
+  // Nothing to repair: refused by decompose()'s own check, or vouched for by the caller.
+  const bool vouched = options.checked && options.checked->matches(input);
+  if (options.repair.mode == RepairMode::Never || vouched)
+    return decomposeSurface(input, regions ? *regions : std::span<const std::int32_t>{}, options);
+  if (regions && regions->size() != input.faces.size())
+    throw Error(ErrorCode::InvalidArgument, "the segmentation has " + std::to_string(regions->size()) +
+                                                " labels but the mesh has " + std::to_string(input.faces.size()) +
+                                                " faces");
+
+  RepairedSurface repaired = repairSurface(input, options.repair);
+  throwIfCancelled(options);
+  DecomposeOptions o = options;
+  if (repaired.checked) o.checked = &*repaired.checked;
+  std::vector<std::int32_t> carried;
+  std::span<const std::int32_t> labels = regions ? *regions : std::span<const std::int32_t>{};
+  if (regions && !repaired.surfaceToInput.empty()) {
+    // Each surface face takes the label of the input face it came from (a kept face) or of
+    // its nearest input face.
+    carried.resize(repaired.mesh.numFaces());
+    for (Index g = 0; g < repaired.mesh.numFaces(); ++g) carried[g] = (*regions)[repaired.surfaceToInput[g]];
+    labels = carried;
+  }
+  Decomposition d = decomposeSurface(repaired.rebuilt ? repaired.mesh : input, labels, o);
+  // The repair's diagnosis is decompose()'s check, run before deciding.
+  d.stats.surfaceChecked = true;
+  if (!repaired.inputToSurface.empty()) {
+    std::vector<Index> facePart(repaired.inputToSurface.size());
+    for (std::size_t f = 0; f < facePart.size(); ++f) facePart[f] = d.facePart[repaired.inputToSurface[f]];
+    d.facePart = std::move(facePart);
+    d.stats.inputFaces = input.numFaces();
+  }
+  RepairReport& r = d.repair;
+  r.method = repaired.method;
+  r.inputFaces = input.numFaces();
+  r.facesTouched = repaired.facesTouched;
+  r.facesAdded = repaired.facesAdded;
+  r.holesFilled = repaired.holesFilled;
+  r.verticesMerged = repaired.verticesMerged;
+  r.volumeChange = repaired.volumeChange;
+  r.inputProblems = std::move(repaired.inputProblems);
+  r.localFailure = std::move(repaired.localFailure);
+  r.seconds = repaired.seconds;
+  r.checkSeconds = repaired.checkSeconds;
+  if (repaired.rebuilt) d.surface = std::move(repaired.mesh);
+  return d;
+}
+
+/// Runs `body` in the caller's arena, or in one of options.threads threads.
+template <class Body>
+Decomposition inArena(const DecomposeOptions& options, Body body) {
   if (options.threads == 0) return body();
   tbb::task_arena arena(static_cast<int>(options.threads));
   return arena.execute(body);
 }
 
-Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
-  // Before TetGen, which is where a too-large run would start to grow.
+}  // namespace
+
+Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
+                        VsaResult* segmentation) {
+  // Before the repair and TetGen, which is where a too-large run would start to grow.
   checkMemoryLimit(mesh, options);
-  if (options.threads == 0) return runSolids(mesh, regions, options);
-  tbb::task_arena arena(static_cast<int>(options.threads));
-  return arena.execute([&] { return runSolids(mesh, regions, options); });
+  VsaResult own;
+  VsaResult& result = segmentation ? *segmentation : own;
+  return inArena(options, [&] { return repairThenDecompose(mesh, nullptr, &vsa, options, result); });
+}
+
+Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
+  checkMemoryLimit(mesh, options);
+  VsaResult unused;
+  return inArena(options, [&] { return repairThenDecompose(mesh, &regions, nullptr, options, unused); });
 }
 
 }  // namespace sealdec

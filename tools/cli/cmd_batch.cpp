@@ -10,7 +10,10 @@
 // meshes run in this process through sealdec::decomposeBatch, with reading, segmenting and
 // writing inside each mesh's task; a worker process runs each of its meshes the same way.
 
+#include <sys/prctl.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <chrono>
@@ -21,15 +24,18 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <set>
 #include <system_error>
 #include <thread>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "json_text.h"
 #include "run_mesh.h"
 #include "sealdec/batch.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/output_folder.h"
 #include "sealdec/timing.h"
 #include "worker_processes.h"
 
@@ -139,30 +145,30 @@ struct MeshOutcome {
 std::vector<MeshOutcome> runInThisProcess(const std::vector<fs::path>& meshes, const fs::path& outDir,
                                           const MeshRunSettings& settings, unsigned jobs, unsigned threads,
                                           const std::function<void()>& finishedOne) {
-  // Per mesh, written only by that mesh's task: the report's account of its input and,
-  // when its surface was rebuilt, the face map. The surface itself moves into the
-  // BatchItem, which store() receives.
+  // Per mesh, written only by that mesh's task: the report's account of its input. The
+  // mesh itself moves into the BatchItem.
   std::vector<PreparedMesh> prepared(meshes.size());
   BatchStages stages;
   stages.cost = [&](std::size_t i) { return fileBytes(meshes[i]); };
   stages.load = [&](std::size_t i) {
     prepareMesh(meshes[i], "", settings, prepared[i]);
-    return BatchItem{std::move(prepared[i].surface), std::move(prepared[i].regions), prepared[i].checked};
+    // The triangles stay behind only where labelFileFaces needs them (a file of polygons).
+    TriMesh& read = prepared[i].read.mesh;
+    return BatchItem{prepared[i].read.polygonOfTriangle.empty() ? std::move(read) : read, {}};
   };
-  stages.store = [&](std::size_t i, const BatchItem& item, const Decomposition& d) {
+  stages.store = [&](std::size_t i, const BatchItem&, const Decomposition& d) {
+    recordRun(d, prepared[i]);
     const fs::path out = outDir / meshes[i].stem();
-    if (prepared[i].inputToSurface.empty()) {
-      writeMeshOutput(out, d, prepared[i], item.mesh);
-      return;
-    }
+    if (prepared[i].read.polygonOfTriangle.empty()) return writeMeshOutput(out, d, prepared[i], settings.force);
     Decomposition labelled = d;
-    labelInputFaces(labelled, prepared[i]);
-    writeMeshOutput(out, labelled, prepared[i], item.mesh);
+    labelFileFaces(labelled, prepared[i]);
+    writeMeshOutput(out, labelled, prepared[i], settings.force);
   };
   BatchOptions batch;
   batch.jobs = jobs;
   batch.threads = threads;
   batch.decompose = settings.decompose;
+  batch.vsa = settings.vsa;
   std::mutex finishing;
   if (finishedOne)
     batch.finished = [&](std::size_t, const BatchResult&) {
@@ -232,6 +238,11 @@ MeshOutcome fromWorker(const TaskOutcome& task) {
       return o;
     }
   }
+  if (task.workerEnd.empty()) {  // never handed out: the batch was stopped first
+    o.result.error = ErrorCode::Cancelled;
+    o.result.message = "the batch was cancelled before this mesh started";
+    return o;
+  }
   o.result.error = ErrorCode::Internal;
   o.result.message = "the worker process for this mesh " + task.workerEnd + " before it was done";
   o.result.seconds = task.seconds;
@@ -242,7 +253,8 @@ MeshOutcome fromWorker(const TaskOutcome& task) {
 /// this program run again on the same command line with --worker, which reads mesh
 /// paths on its standard input and answers each with a line of JSON (the MeshOutcome).
 std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const std::vector<std::string>& commandLine,
-                                      unsigned jobs, unsigned threadsEach, const std::function<void()>& finishedOne) {
+                                      unsigned jobs, unsigned threadsEach, const std::function<void()>& finishedOne,
+                                      const std::atomic<bool>& stop) {
   std::vector<std::size_t> order(meshes.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::vector<double> bytes(meshes.size());
@@ -255,12 +267,119 @@ std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const
   std::vector<std::string> tasks;
   tasks.reserve(meshes.size());
   for (const std::size_t i : order) tasks.push_back(pathToTask(meshes[i]));
-  const std::vector<TaskOutcome> done = runInWorkerProcesses(program, tasks, jobs, [&](std::size_t, const TaskOutcome&) {
-    if (finishedOne) finishedOne();
-  });
+  const std::vector<TaskOutcome> done = runInWorkerProcesses(
+      program, tasks, jobs, [&](std::size_t, const TaskOutcome&) {
+        if (finishedOne) finishedOne();
+      },
+      &stop);
   std::vector<MeshOutcome> outcomes(meshes.size());
   for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = fromWorker(done[k]);
   return outcomes;
+}
+
+
+/// The batch's own checks before any work: OUTDIR and every mesh's folder in it must be
+/// folders sealdec may write (output_folder.h). Returns whether OUTDIR is an earlier batch
+/// output, which this batch then replaces as a whole.
+bool checkBatchTargets(const fs::path& outDir, const fs::path& source, const std::vector<fs::path>& meshes,
+                       bool force) {
+  std::vector<fs::path> inputs = meshes;
+  inputs.push_back(source);
+  checkOutputFolder(outDir, OutputKind::Batch, inputs, force);
+  for (const fs::path& mesh : meshes) checkOutputFolder(outDir / mesh.stem(), OutputKind::Decomposition, inputs, force);
+  return inspectOutputFolder(outDir, OutputKind::Batch).state == FolderState::SealdecOutput;
+}
+
+/// Removes a mesh's folder that holds no output of this batch: a failed mesh's earlier
+/// output, or (when an earlier batch output is replaced) a folder of a mesh no longer in
+/// it. Only an empty folder or a decomposition folder of sealdec's is removed.
+void removeStaleOutput(const fs::path& dir) {
+  const FolderState state = inspectOutputFolder(dir, OutputKind::Decomposition).state;
+  std::error_code ec;
+  if (state == FolderState::SealdecOutput || state == FolderState::Empty) fs::remove_all(dir, ec);
+}
+
+/// batch.json: the run and every mesh's outcome.
+nlohmann::json batchSummary(const std::string& source, const fs::path& outDir, const std::string& workers,
+                            unsigned jobs, unsigned threads, const std::vector<fs::path>& meshes,
+                            const std::vector<MeshOutcome>& outcomes, double wall) {
+  nlohmann::json list = nlohmann::json::array();
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const BatchResult& r = outcomes[i].result;
+    const bool cancelled = !r.ok && r.error == ErrorCode::Cancelled;
+    nlohmann::json entry = {{"mesh", meshes[i].string()},
+                            {"status", r.ok ? "ok" : cancelled ? "cancelled" : "failed"},
+                            {"faces", r.faces},
+                            {"parts", r.parts},
+                            {"seconds", r.seconds}};
+    if (r.ok) {
+      entry["output"] = (outDir / meshes[i].stem()).string();
+    } else {
+      failed += !cancelled;
+      entry["error"] = r.outOfMemory ? "out_of_memory" : toString(r.error);
+      entry["exit_status"] = r.outOfMemory ? int(kExitOutOfMemory) : exitStatusFor(r.error);
+      entry["message"] = r.message;
+    }
+    entry["warnings"] = outcomes[i].warnings;
+    list.push_back(std::move(entry));
+  }
+  std::size_t succeeded = 0;
+  for (const MeshOutcome& o : outcomes) succeeded += o.result.ok;
+  return {{"source", source},
+          {"output", outDir.string()},
+          {"workers", workers},
+          {"jobs", jobs},
+          {"threads", threads},
+          {"meshes", outcomes.size()},
+          {"succeeded", succeeded},
+          {"failed", failed},
+          {"cancelled", outcomes.size() - succeeded - failed},
+          {"seconds", wall},
+          {"results", std::move(list)}};
+}
+
+/// A mesh's error message, with the mesh named once: the library's messages often start
+/// with the file's path already ("a.off:12: ...").
+std::string namedOnce(const fs::path& mesh, const std::string& message) {
+  const std::string name = mesh.string();
+  return message.starts_with(name) ? message : name + ": " + message;
+}
+
+void printBatchTable(const std::vector<fs::path>& meshes, const std::vector<MeshOutcome>& outcomes,
+                     const nlohmann::json& summary, const fs::path& outDir) {
+  std::size_t width = 4;
+  for (const fs::path& m : meshes) width = std::max(width, m.filename().string().size());
+  std::printf("%-*s %9s %6s %9s  %s\n", int(width), "mesh", "faces", "parts", "seconds", "status");
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const BatchResult& r = outcomes[i].result;
+    const std::string statusText = r.ok                               ? "ok"
+                                   : r.error == ErrorCode::Cancelled ? "cancelled"
+                                   : std::string("failed: ") + (r.outOfMemory ? "out_of_memory" : toString(r.error));
+    std::printf("%-*s %9u %6zu %9.3f  %s\n", int(width), meshes[i].filename().string().c_str(), r.faces, r.parts,
+                r.seconds, statusText.c_str());
+  }
+  std::printf("%zu meshes, %zu ok, %zu failed, %zu cancelled, %.3f s -> %s\n", outcomes.size(),
+              summary["succeeded"].get<std::size_t>(), summary["failed"].get<std::size_t>(),
+              summary["cancelled"].get<std::size_t>(), summary["seconds"].get<double>(),
+              (outDir / "batch.json").string().c_str());
+}
+
+/// A worker process of `--workers processes`: mesh paths on standard input, one answer
+/// line each on its own output (see runInWorkers). It stops with its caller: a SIGTERM
+/// ends the mesh at hand as cancelled, and the worker dies with the process that runs it.
+void serveAsWorker(const fs::path& outDir, MeshRunSettings settings, unsigned threads) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  settings.decompose.cancel = &cancelOnInterrupt();
+  std::FILE* answers = takeStandardOutputForAnswers();
+  std::string task;
+  while (!interrupted() && std::getline(std::cin, task)) {
+    const std::vector<fs::path> one{pathFromTask(task)};
+    const std::vector<MeshOutcome> outcome = runInThisProcess(one, outDir, settings, 1, std::max(threads, 1u), {});
+    const std::string answer = jsonText(toJson(outcome[0]));
+    if (std::fprintf(answers, "%s\n", answer.c_str()) < 0 || std::fflush(answers) != 0)
+      throw Error(ErrorCode::WriteFailed, "a worker cannot answer: its output is closed");
+  }
 }
 
 }  // namespace
@@ -280,7 +399,9 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
   cmd->add_option("list_or_dir", args->source,
                   "A folder of meshes (.off .obj .ply .stl) or a text file of mesh paths, one a line")
       ->required();
-  cmd->add_option("-o,--output", args->out, "Output folder: OUTDIR/<mesh stem>/ per mesh, and OUTDIR/batch.json")
+  cmd->add_option("-o,--output", args->out,
+                  "Output folder: OUTDIR/<mesh stem>/ per mesh, and OUTDIR/batch.json; new, empty or an earlier "
+                  "batch output of sealdec's (replaced as a whole)")
       ->required();
   cmd->add_option("--jobs", args->jobs, "Meshes decomposed at once (0 = all cores)")->capture_default_str();
   cmd->add_option("--threads", args->threads,
@@ -298,31 +419,20 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
   cmd->add_flag("--worker", args->worker)->group("");
   cmd->add_option("--worker-threads", args->workerThreads)->group("");
   cmd->callback([&status, args, commandLine] {
-    const MeshRunSettings settings = resolveMeshRun(args->run);
+    MeshRunSettings settings = resolveMeshRun(args->run);
     const fs::path outDir(args->out);
-
-    if (args->worker) {
-      std::FILE* answers = takeStandardOutputForAnswers();
-      std::string task;
-      while (std::getline(std::cin, task)) {
-        const std::vector<fs::path> one{pathFromTask(task)};
-        const std::vector<MeshOutcome> outcome =
-            runInThisProcess(one, outDir, settings, 1, std::max(args->workerThreads, 1u), {});
-        const std::string answer = jsonText(toJson(outcome[0]));
-        if (std::fprintf(answers, "%s\n", answer.c_str()) < 0 || std::fflush(answers) != 0)
-          throw Error(ErrorCode::WriteFailed, "a worker cannot answer: its output is closed");
-      }
-      return;
-    }
+    if (args->worker) return serveAsWorker(outDir, settings, args->workerThreads);
 
     const std::vector<fs::path> meshes = batchInputs(args->source);
     checkDistinctStems(meshes);
+    const bool replacing = checkBatchTargets(outDir, args->source, meshes, settings.force);
     std::error_code ec;
     fs::create_directories(outDir, ec);
     if (ec || !fs::is_directory(outDir))
       throw Error(ErrorCode::WriteFailed, outDir.string() + ": cannot create the folder" +
                                               (ec ? ": " + ec.message() : std::string()));
-    auto outputOf = [&](std::size_t i) { return outDir / meshes[i].stem(); };
+    const std::atomic<bool>& cancel = cancelOnInterrupt();
+    settings.decompose.cancel = &cancel;
 
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const unsigned jobs = std::min<std::size_t>(args->jobs ? args->jobs : cores, meshes.size());
@@ -340,70 +450,39 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
 
     const auto start = std::chrono::steady_clock::now();
     const std::vector<MeshOutcome> outcomes =
-        inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs), finishedOne)
+        inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs),
+                                 finishedOne, cancel)
                   : runInThisProcess(meshes, outDir, settings, jobs, threads, finishedOne);
     const double wall = secondsSince(start);
     if (showProgress) std::fprintf(stderr, "\n");
 
-    // A failed mesh leaves no output folder, not even one from an earlier run.
-    std::size_t failed = 0;
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-      if (outcomes[i].result.ok) continue;
-      ++failed;
-      std::error_code removeError;
-      fs::remove_all(outputOf(i), removeError);
-    }
+    // A mesh without output leaves no folder, not even one from an earlier run; an earlier
+    // batch output keeps none of its other meshes' folders.
+    std::set<fs::path> written;
+    for (std::size_t i = 0; i < outcomes.size(); ++i)
+      if (outcomes[i].result.ok) written.insert(meshes[i].stem());
+    for (std::size_t i = 0; i < outcomes.size(); ++i)
+      if (!outcomes[i].result.ok) removeStaleOutput(outDir / meshes[i].stem());
+    if (replacing)
+      for (const fs::directory_entry& e : fs::directory_iterator(outDir, ec))
+        if (e.is_directory() && !written.count(e.path().filename())) removeStaleOutput(e.path());
 
-    nlohmann::json list = nlohmann::json::array();
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-      const BatchResult& r = outcomes[i].result;
-      nlohmann::json entry = {{"mesh", meshes[i].string()},
-                              {"status", r.ok ? "ok" : "failed"},
-                              {"faces", r.faces},
-                              {"parts", r.parts},
-                              {"seconds", r.seconds}};
-      if (r.ok) {
-        entry["output"] = outputOf(i).string();
-      } else {
-        entry["error"] = r.outOfMemory ? "out_of_memory" : toString(r.error);
-        entry["exit_status"] = r.outOfMemory ? int(kExitOutOfMemory) : exitStatusFor(r.error);
-        entry["message"] = r.message;
-      }
-      entry["warnings"] = outcomes[i].warnings;
-      list.push_back(std::move(entry));
-    }
-    const nlohmann::json summary = {{"source", args->source},
-                                    {"output", outDir.string()},
-                                    {"workers", args->workers},
-                                    {"jobs", jobs},
-                                    {"threads", threads ? threads : cores},
-                                    {"meshes", outcomes.size()},
-                                    {"succeeded", outcomes.size() - failed},
-                                    {"failed", failed},
-                                    {"seconds", wall},
-                                    {"results", std::move(list)}};
+    const nlohmann::json summary = batchSummary(args->source, outDir, args->workers, jobs, threads ? threads : cores,
+                                                meshes, outcomes, wall);
     writeTextAtomically(outDir / "batch.json", jsonText(summary, 2) + "\n");
 
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       for (const std::string& w : outcomes[i].warnings) std::cerr << "sealdec: warning: " << w << '\n';
-      if (!outcomes[i].result.ok)
-        std::cerr << "sealdec: error: " << meshes[i].string() << ": " << outcomes[i].result.message << '\n';
+      const BatchResult& r = outcomes[i].result;
+      if (!r.ok && r.error != ErrorCode::Cancelled)
+        std::cerr << "sealdec: error: " << namedOnce(meshes[i], r.message) << '\n';
     }
-    if (!args->quiet) {
-      std::size_t width = 4;
-      for (const fs::path& m : meshes) width = std::max(width, m.filename().string().size());
-      std::printf("%-*s %9s %6s %9s  %s\n", int(width), "mesh", "faces", "parts", "seconds", "status");
-      for (std::size_t i = 0; i < outcomes.size(); ++i) {
-        const BatchResult& r = outcomes[i].result;
-        const std::string statusText =
-            r.ok ? "ok" : std::string("failed: ") + (r.outOfMemory ? "out_of_memory" : toString(r.error));
-        std::printf("%-*s %9u %6zu %9.3f  %s\n", int(width), meshes[i].filename().string().c_str(), r.faces, r.parts,
-                    r.seconds, statusText.c_str());
-      }
-      std::printf("%zu meshes, %zu ok, %zu failed, %.3f s -> %s\n", outcomes.size(), outcomes.size() - failed, failed,
-                  wall, (outDir / "batch.json").string().c_str());
-    }
-    if (failed) status = kExitVerdictNegative;
+    if (!args->quiet) printBatchTable(meshes, outcomes, summary, outDir);
+    if (interrupted())
+      throw Error(ErrorCode::Cancelled, std::to_string(summary["succeeded"].get<std::size_t>()) + " of " +
+                                            std::to_string(meshes.size()) + " meshes finished (see " +
+                                            (outDir / "batch.json").string() + ")");
+    if (summary["failed"].get<std::size_t>()) status = kExitVerdictNegative;
   });
 }
 

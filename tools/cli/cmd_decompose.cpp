@@ -6,8 +6,10 @@
 #include <mutex>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "run_mesh.h"
 #include "sealdec/decomposition_io.h"
+#include "sealdec/output_folder.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/png_io.h"
 
@@ -23,7 +25,9 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("mesh", args->mesh, "Closed triangle mesh (OFF, OBJ, PLY, STL)")->required();
-  cmd->add_option("-o,--output", args->out, "Output folder (replaced atomically)")->required();
+  cmd->add_option("-o,--output", args->out,
+                  "Output folder: new, empty or an earlier output of sealdec's (replaced as a whole, atomically)")
+      ->required();
   cmd->add_option("--seg", args->seg, "Surface segmentation R, one label per face (.seg); default: VSA");
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
   addMeshRunOptions(*cmd, args->run);
@@ -33,9 +37,13 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     const MeshRunSettings settings = resolveMeshRun(args->run);
     DecomposeOptions options = settings.decompose;
     options.threads = args->threads;
+    options.cancel = &cancelOnInterrupt();
+    // Before any work: the output folder must be one sealdec may write (output_folder.h).
+    checkOutputFolder(args->out, OutputKind::Decomposition, {args->mesh, args->seg}, settings.force);
     PreparedMesh prepared;
-    prepareMesh(args->mesh, args->seg, settings, prepared, /*deferSegmentation=*/true);
+    prepareMesh(args->mesh, args->seg, settings, prepared);
     printWarnings(prepared.info.warnings);
+    const std::size_t warned = prepared.info.warnings.size();
 
     // A progress line when a person is watching.
     std::mutex printing;
@@ -48,10 +56,13 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     prepared.info.options = options;
     Decomposition d = decomposePrepared(prepared, settings, options);
     if (options.progress) std::fprintf(stderr, "\n");
-    labelInputFaces(d, prepared);  // faces.seg speaks of the input's faces
-    writeMeshOutput(args->out, d, prepared, prepared.surface);
+    // The repair's account, which only the decomposition knows.
+    printWarnings({prepared.info.warnings.begin() + static_cast<std::ptrdiff_t>(warned), prepared.info.warnings.end()});
+    if (interrupted()) throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
+    writeMeshOutput(args->out, d, prepared, settings.force);
     if (args->preview) {
-      const auto png = writeDecompositionPreview(args->out, d, prepared.surface);
+      const TriMesh& surface = d.surface.faces.empty() ? prepared.read.mesh : d.surface;
+      const auto png = writeDecompositionPreview(args->out, d, surface);
       if (!args->quiet) std::printf("preview: %s\n", png.string().c_str());
     }
     if (args->quiet) return;

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/output_folder.h"
 #include "sealdec/png_io.h"
 #include "sealdec/render.h"
 
@@ -28,7 +29,7 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
   struct Args {
     std::string dir, out, views = "iso", size = "1200x900", input, shading = "smooth";
     double explode = 0.5;
-    bool noEdges = false, noLabels = false;
+    bool noEdges = false, noLabels = false, force = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("dir", args->dir, "Output folder of sealdec decompose (part-000.obj, ...)")->required();
@@ -44,7 +45,9 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
       ->capture_default_str();
   cmd->add_flag("--no-edges", args->noEdges, "No lines along the cut boundaries");
   cmd->add_flag("--no-labels", args->noLabels, "No view names and part counts");
+  cmd->add_flag("--force", args->force, "Replace OUT.png even when it is not a PNG image");
   cmd->callback([args] {
+    checkOutputFile(args->out, OutputFileKind::Png, {args->input}, args->force);
     RenderOptions o;
     std::tie(o.width, o.height) = parseSize(args->size);
     o.views = parseRenderViews(args->views);

@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/timing.h"
@@ -32,6 +33,7 @@ struct SegmentArgs {
   std::string proxies = "auto";
   std::string metric = "l21";
   int maxIterations = VsaOptions{}.maxIterations;
+  bool force = false;
 };
 
 /// "auto" → 0, a positive integer → itself; anything else is a usage error.
@@ -54,6 +56,7 @@ void runSegment(const SegmentArgs& args) {
   options.proxies = parseProxies(args.proxies);
   options.metric = args.metric == "l2" ? VsaMetric::L2 : VsaMetric::L21;
   options.maxIterations = args.maxIterations;
+  checkOutputFile(args.output, OutputFileKind::Labels, {args.mesh}, args.force);
   const TriMesh mesh = readMesh(args.mesh);
   const auto start = std::chrono::steady_clock::now();
   const VsaResult result = segmentSurface(mesh, options);
@@ -84,6 +87,7 @@ void addSegmentCommand(CLI::App& app, int& /*status*/) {
   cmd->add_option("--max-iterations", args->maxIterations, "Cap on Lloyd iterations after the last insertion")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_flag("--force", args->force, "Replace OUT.seg even when it is not a label file");
   cmd->callback([args] { runSegment(*args); });
 }
 

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/shapes.h"
 
@@ -18,6 +19,7 @@ void addShapeCommand(CLI::App& app, int& /*status*/) {
     std::string name, out, labels, regions;
     int resolution = ShapeOptions{}.resolution;
     int patches = 4;
+    bool force = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("name", args->name, "Shape name")->required();
@@ -27,7 +29,12 @@ void addShapeCommand(CLI::App& app, int& /*status*/) {
                   "Also write an over-segmentation of the labels (several patches per primitive, .seg)");
   cmd->add_option("--patches", args->patches, "Patches per primitive for --regions")->capture_default_str();
   cmd->add_option("--resolution", args->resolution, "Voxels across the shape's largest extent")->capture_default_str();
+  cmd->add_flag("--force", args->force, "Replace existing files even when they are not of the kind written");
   cmd->callback([args] {
+    checkOutputFile(args->out, OutputFileKind::Mesh, {}, args->force);
+    if (!args->labels.empty()) checkOutputFile(args->labels, OutputFileKind::Labels, {args->out}, args->force);
+    if (!args->regions.empty())
+      checkOutputFile(args->regions, OutputFileKind::Labels, {args->out, args->labels}, args->force);
     ShapeOptions options;
     options.resolution = args->resolution;
     const Shape shape = makeShape(args->name, options);

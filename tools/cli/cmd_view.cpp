@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "sealdec/html_view.h"
+#include "sealdec/output_folder.h"
 
 namespace sealdec::cli {
 
@@ -11,6 +12,7 @@ void addViewCommand(CLI::App& app, int& /*status*/) {
   struct Args {
     std::string dir, out, title;
     double explode = 0.5;
+    bool force = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("dir", args->dir, "Output folder of sealdec decompose (part-000.obj, ..., report.json)")->required();
@@ -19,7 +21,9 @@ void addViewCommand(CLI::App& app, int& /*status*/) {
       ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
   cmd->add_option("--title", args->title, "Page title (default: the folder's name)");
+  cmd->add_flag("--force", args->force, "Replace OUT.html even when it is not a page sealdec wrote");
   cmd->callback([args] {
+    checkOutputFile(args->out, OutputFileKind::Html, {}, args->force);
     HtmlViewOptions o;
     o.explode = args->explode;
     if (!args->title.empty()) o.title = args->title;

@@ -72,6 +72,9 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
             return parseMemorySize(text) ? std::string() : "must be a size like 512M or 8G, a byte count, or 'none'";
           },
           "SIZE"));
+  cmd.add_flag("--force", args.force,
+               "Write into an output folder that holds files sealdec did not write: sealdec's own files are "
+               "replaced, every other file is left alone");
 }
 
 MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
@@ -91,118 +94,81 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   s.vsa.metric = args.metric == "l2" ? VsaMetric::L2 : VsaMetric::L21;
   s.segmentationSource = "vsa " + args.metric + ", proxies " + args.proxies;
 
-  s.repair.mode = args.repair == "never"    ? RepairMode::Never
-                  : args.repair == "always" ? RepairMode::Always
-                                            : RepairMode::Auto;
-  s.repair.tryLocal = args.repair != "voxel";
+  RepairOptions& repair = s.decompose.repair;
+  repair.mode = args.repair == "never"    ? RepairMode::Never
+                : args.repair == "always" ? RepairMode::Always
+                                          : RepairMode::Auto;
+  repair.tryLocal = args.repair != "voxel";
+  s.force = args.force;
   return s;
 }
 
 void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPath, const MeshRunSettings& settings,
-                 PreparedMesh& prepared, bool deferSegmentation) {
+                 PreparedMesh& prepared) {
   RunInfo& info = prepared.info;
   info.options = settings.decompose;
   info.input = meshPath.string();
-  auto start = std::chrono::steady_clock::now();
-  ReadResult read = readMeshWithWarnings(meshPath);
-  const TriMesh& input = read.mesh;
-  info.warnings = std::move(read.warnings);
+  const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  if (std::filesystem::is_directory(meshPath, ec))
+    throw Error(ErrorCode::InvalidArgument,
+                meshPath.string() + " is a folder: decompose takes one mesh file; `sealdec batch` takes a folder");
+  prepared.read = readMeshWithWarnings(meshPath);
+  const TriMesh& input = prepared.read.mesh;
+  info.warnings = prepared.read.warnings;
   info.inputVertices = input.numVertices();
   info.inputVolume = signedVolume(input);
   info.inputArea = surfaceArea(input);
-  // Before repair and segmentation, which take long on a large mesh; decompose() checks
-  // again on the surface it is given.
+  // Before the repair and the segmentation, which take long on a large mesh; decompose()
+  // checks again on the surface it is given.
   checkMemoryLimit(input, settings.decompose);
 
-  // The surface decomposed: the input itself, or a repaired one where TetGen could not
-  // take the input (input faces then map to the output face that stands for them: themselves
-  // where the local repair kept them, the nearest output face otherwise). The repair starts
-  // with decompose()'s own check of the input; when the input passes, its certificate spares
-  // decompose() the same check.
-  RepairedSurface repaired = repairSurface(input, settings.repair);
-  info.checkSeconds = repaired.checkSeconds;
-  prepared.checked = std::move(repaired.checked);
-  info.repair = toString(repaired.method);
-  info.repairFacesTouched = repaired.facesTouched;
-  info.repairVolumeChange = repaired.volumeChange;
-  std::vector<Index> surfaceToInput;
-  if (repaired.method == RepairMethod::Voxel || repaired.method == RepairMethod::Local) {
-    prepared.inputToSurface = std::move(repaired.inputToSurface);
-    surfaceToInput = std::move(repaired.surfaceToInput);
-    char line[768];
-    if (repaired.method == RepairMethod::Local) {
-      char merged[128] = "";
-      if (repaired.verticesMerged)
-        std::snprintf(merged, sizeof merged, " (vertices merged into a neighbour within TetGen's tolerance: %zu)",
-                      repaired.verticesMerged);
-      std::snprintf(line, sizeof line,
-                    "the surface was repaired locally (%s): %zu of %u input faces dropped, %zu holes filled with "
-                    "%zu faces, the other input faces kept exactly%s; volume changed by %+.3f%% (%.2f s)",
-                    repaired.inputProblems.c_str(), repaired.facesTouched, input.numFaces(), repaired.holesFilled,
-                    repaired.facesAdded, merged, 100 * repaired.volumeChange, repaired.seconds);
-    } else {
-      // Under --repair always a sound input is rebuilt too: there is no problem to name.
-      const std::string why = repaired.inputProblems.empty() ? "" : " (" + repaired.inputProblems + ")";
-      std::snprintf(line, sizeof line,
-                    "the surface was rebuilt as a voxel level set%s: all %zu input faces replaced by %u, volume "
-                    "changed by %+.3f%% (%.2f s)%s%s",
-                    why.c_str(), repaired.facesTouched, repaired.mesh.numFaces(),
-                    100 * repaired.volumeChange, repaired.seconds,
-                    repaired.localFailure.empty() ? "" : "; not locally: ", repaired.localFailure.c_str());
-    }
-    info.warnings.push_back(line);
-  } else if (repaired.method == RepairMethod::Flipped) {
-    info.warnings.push_back("the mesh was inside out (negative volume): its faces were flipped");
-  }
-
   if (!segPath.empty()) {
-    std::vector<std::int32_t> regions = readSeg(segPath);
-    checkSegMatches(regions, input.numFaces(), segPath);
-    if (!prepared.inputToSurface.empty()) {
-      // Carry the labels over to the repaired surface: each output face takes the label of
-      // the input face it came from (a kept face) or of its nearest input face.
-      std::vector<std::int32_t> carried(repaired.mesh.numFaces());
-      for (Index g = 0; g < repaired.mesh.numFaces(); ++g) carried[g] = regions[surfaceToInput[g]];
-      regions = std::move(carried);
-    }
-    prepared.regions = std::move(regions);
+    const std::vector<std::int32_t> labels = readSeg(segPath);
+    // A .seg numbers the file's faces; one that numbers the triangles is taken too.
+    if (labels.size() != input.numFaces())
+      checkSegMatches(labels, prepared.read.polygons ? prepared.read.polygons : input.numFaces(), segPath);
+    prepared.regions = labelsOfTriangles(prepared.read, labels);
     info.segmentation = "file";
     info.segmentationSource = segPath;
+  } else {
+    info.segmentation = "vsa";
+    info.segmentationSource = settings.segmentationSource;
   }
-  info.readSeconds = secondsSince(start) - info.checkSeconds;
-  prepared.surface = repaired.rebuilt ? std::move(repaired.mesh) : std::move(read.mesh);
+  info.readSeconds = secondsSince(start);
+}
 
-  if (segPath.empty() && deferSegmentation) {
-    info.segmentation = "vsa";
-    info.segmentationSource = settings.segmentationSource;
-    return;
-  }
-  if (segPath.empty()) {
-    start = std::chrono::steady_clock::now();
-    VsaResult segmentation = segmentSurface(prepared.surface, settings.vsa);
-    info.segmentationSeconds = secondsSince(start);
-    prepared.regions = std::move(segmentation.labels);
-    info.segmentation = "vsa";
-    info.segmentationSource = settings.segmentationSource;
-    info.proxies = segmentation.proxies;
-  }
-  if (info.proxies == 0) {
+void recordRun(const Decomposition& d, PreparedMesh& prepared) {
+  RunInfo& info = prepared.info;
+  const RepairReport& r = d.repair;
+  info.checkSeconds = r.checkSeconds;
+  info.repair = toString(r.method);
+  info.repairFacesTouched = r.facesTouched;
+  info.repairVolumeChange = r.volumeChange;
+  if (const std::string line = describeRepair(r); !line.empty()) info.warnings.push_back(line);
+  if (prepared.regions.empty()) {
+    info.segmentationSeconds = d.stats.seconds.segment;
+    info.proxies = static_cast<int>(d.stats.vsaProxies);
+  } else {
     std::vector<std::int32_t> sorted(prepared.regions);
     std::sort(sorted.begin(), sorted.end());
     info.proxies = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
   }
 }
 
+void labelFileFaces(Decomposition& d, const PreparedMesh& prepared) {
+  if (prepared.read.polygonOfTriangle.empty()) return;
+  d.facePart = labelsOfFileFaces(prepared.read, d.facePart);
+  d.stats.inputFaces = prepared.read.polygons;
+}
+
 Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings,
-                                const DecomposeOptions& givenOptions) {
-  DecomposeOptions options = givenOptions;
-  if (prepared.checked) options.checked = &*prepared.checked;
-  if (!prepared.regions.empty() || prepared.surface.faces.empty()) return decompose(prepared.surface, prepared.regions, options);
-  VsaResult segmentation;
-  Decomposition d = decompose(prepared.surface, settings.vsa, options, &segmentation);
-  prepared.info.segmentationSeconds = d.stats.seconds.segment;
-  prepared.info.proxies = segmentation.proxies;
-  prepared.regions = std::move(segmentation.labels);
+                                const DecomposeOptions& options) {
+  const TriMesh& input = prepared.read.mesh;
+  Decomposition d = !prepared.regions.empty() || input.faces.empty() ? decompose(input, prepared.regions, options)
+                                                                     : decompose(input, settings.vsa, options);
+  recordRun(d, prepared);
+  labelFileFaces(d, prepared);
   return d;
 }
 
@@ -210,21 +176,13 @@ void printWarnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::cerr << "sealdec: warning: " << w << '\n';
 }
 
-void labelInputFaces(Decomposition& d, const PreparedMesh& prepared) {
-  const std::vector<Index>& map = prepared.inputToSurface;
-  if (map.empty()) return;
-  std::vector<Index> facePart(map.size());
-  for (std::size_t f = 0; f < map.size(); ++f) facePart[f] = d.facePart[map[f]];
-  d.facePart = std::move(facePart);
-  d.stats.inputFaces = static_cast<Index>(map.size());
-}
-
 void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& d, const PreparedMesh& prepared,
-                     const TriMesh& surface) {
+                     bool force) {
   RunInfo info = prepared.info;
   // `sealdec check` verifies the parts against the surface they were made from.
-  if (!prepared.inputToSurface.empty()) info.decomposedSurface = &surface;
-  writeDecomposition(dir, d, info);
+  if (d.repair.method == RepairMethod::Local || d.repair.method == RepairMethod::Voxel)
+    info.decomposedSurface = &d.surface;
+  writeDecomposition(dir, d, info, force);
 }
 
 }  // namespace sealdec::cli

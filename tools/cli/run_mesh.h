@@ -1,7 +1,8 @@
 #pragma once
 // What `decompose` and `batch` share: the options that say how one mesh is decomposed,
-// and the run of one mesh around decompose() — read, refuse if too large, repair if
-// needed, segment, and afterwards label the input's faces with their parts.
+// and the run of one mesh around decompose() — read, refuse if too large, decompose
+// (which repairs and segments as the options say), and afterwards label the input file's
+// faces with their parts.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -12,6 +13,7 @@
 
 #include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
+#include "sealdec/mesh_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/surface_repair.h"
 
@@ -23,68 +25,68 @@ struct MeshRunArgs {
   /// --max-memory as written; empty = the machine's memory (see machineMemoryBytes).
   std::string maxMemory;
   bool noSmooth = false;
+  bool force = false;  ///< --force: write into a folder that holds files sealdec did not write
   /// The options registered directly (λ, concavity, TetGen's switches).
   DecomposeOptions options;
 };
 
 /// Registers --proxies, --metric, --surface-boundary, --lambda, --concavity,
-/// --tet-quality, --max-tet-volume, --no-smooth, --repair and --max-memory on `cmd`.
+/// --tet-quality, --max-tet-volume, --no-smooth, --repair, --max-memory and --force on `cmd`.
 /// `args` must outlive the parse.
 void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args);
 
 /// The shared options resolved into the library's.
 struct MeshRunSettings {
-  DecomposeOptions decompose;  ///< with smoothing, the surface rule and the memory limit set
+  /// With smoothing, the surface rule, the repair and the memory limit set.
+  DecomposeOptions decompose;
   VsaOptions vsa;              ///< used when a mesh has no --seg
-  RepairOptions repair;
   std::string segmentationSource;  ///< how VSA was run, for the report
+  bool force = false;
 };
 /// @throw Error(InvalidArgument) for values the parser's checks cannot catch.
 MeshRunSettings resolveMeshRun(const MeshRunArgs& args);
 
-/// One mesh read and ready for decompose().
+/// One mesh read and ready for decompose(), which repairs it where it needs it.
 struct PreparedMesh {
-  /// The surface to decompose: the input, or the input flipped or rebuilt (see repair).
-  TriMesh surface;
-  std::vector<std::int32_t> regions;  ///< one label per face of `surface`
-  /// Set when the input passed decompose()'s check as it was read (no repair): spares
-  /// decompose() that check. Its fingerprint is of `surface`'s content, so it survives a move.
-  std::optional<CheckedSurface> checked;
-  /// Per input face, its nearest face of `surface` when the surface was rebuilt; empty
-  /// when the surface's faces are the input's.
-  std::vector<Index> inputToSurface;
+  /// The input as read: its triangles, and which of the file's faces each came from.
+  ReadResult read;
+  /// From --seg: one label per triangle of read.mesh; empty: VSA beside TetGen.
+  std::vector<std::int32_t> regions;
   /// The report's account of the input, repair and segmentation, with warnings (not yet
-  /// printed). Its decomposedSurface is left null (writeMeshOutput sets it), so that
-  /// `surface` may move.
+  /// printed). Its decomposedSurface is left null (writeMeshOutput sets it).
   RunInfo info;
 };
 
 /// Reads `meshPath`, refuses it when the run would need more than the memory limit (before
-/// any repair or segmentation), repairs it as settings.repair says, and takes its regions
-/// from `segPath` (carried over to a rebuilt surface) or, when that is empty, from VSA.
-/// Fills `prepared` (a new one) as it goes, so that after an exception its info still holds what was
-/// learnt before (the reader's warnings).
-/// With `deferSegmentation`, no VSA is run here: `regions` stays empty and
-/// decomposePrepared() segments the surface while TetGen runs.
+/// any repair or segmentation), and takes its regions from `segPath` (one label per face of
+/// the file, or per triangle), or leaves them to VSA when that is empty. Fills `prepared`
+/// (a new one) as it goes, so that after an exception its info still holds what was learnt
+/// before (the reader's warnings).
 void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPath, const MeshRunSettings& settings,
-                 PreparedMesh& prepared, bool deferSegmentation = false);
+                 PreparedMesh& prepared);
 
-/// decompose() on a prepared mesh: along its regions, or, where prepareMesh deferred the
-/// segmentation, from the bare surface with VSA beside TetGen (the report's segmentation
-/// figures are filled in then).
+/// decompose() on a prepared mesh, with the repair settings.repair says (the library's own
+/// repair path), along its regions or from the bare surface with VSA beside TetGen. Fills
+/// in the report's repair and segmentation figures and the repair's warning, and makes
+/// facePart label the faces of the input file (a polygon takes the part holding most of
+/// its area).
 Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings, const DecomposeOptions& options);
+
+/// The account of a finished decomposition in `prepared.info`: repair (with its warning)
+/// and segmentation. decomposePrepared calls it; a batch's store stage calls it on the
+/// decomposition decomposeBatch made.
+void recordRun(const Decomposition& decomposition, PreparedMesh& prepared);
+
+/// Makes facePart label the faces of the input file where it had polygons (each takes the
+/// part holding most of its area); does nothing for a file of triangles.
+void labelFileFaces(Decomposition& decomposition, const PreparedMesh& prepared);
 
 /// Prints each warning as a `sealdec: warning: ...` line on stderr.
 void printWarnings(const std::vector<std::string>& warnings);
 
-/// Makes facePart speak of the input's faces when the surface was rebuilt (each input face
-/// takes the part of its nearest rebuilt face); does nothing otherwise.
-void labelInputFaces(Decomposition& decomposition, const PreparedMesh& prepared);
-
-/// Writes the output folder of one mesh whose facePart already labels the input's faces
-/// (see labelInputFaces). `surface` is the surface decomposed (prepared.surface, unless
-/// the caller moved it elsewhere); it is saved beside the parts when it was rebuilt.
+/// Writes the output folder of one mesh (see writeDecomposition for the rules on `dir` and
+/// `force`); the surface decomposed is saved beside the parts when the repair rebuilt it.
 void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& decomposition,
-                     const PreparedMesh& prepared, const TriMesh& surface);
+                     const PreparedMesh& prepared, bool force);
 
 }  // namespace sealdec::cli

@@ -77,7 +77,11 @@ bool start(const std::vector<std::string>& program, Worker& worker, std::string&
   sigemptyset(&defaults);
   sigaddset(&defaults, SIGPIPE);
   posix_spawnattr_setsigdefault(&attributes, &defaults);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF);
+  // A process group of its own: a terminal's Ctrl-C reaches the pool's owner alone, which
+  // stops the workers with one SIGTERM each (see `stop`), so that a worker does not take
+  // the terminal's signal and the owner's for two interrupts.
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   std::vector<char*> argv;
   argv.reserve(program.size() + 1);
   for (const std::string& a : program) argv.push_back(const_cast<char*>(a.c_str()));
@@ -135,7 +139,8 @@ std::string reap(Worker& worker) {
 
 std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& program,
                                               const std::vector<std::string>& tasks, std::size_t workers,
-                                              const std::function<void(std::size_t, const TaskOutcome&)>& finished) {
+                                              const std::function<void(std::size_t, const TaskOutcome&)>& finished,
+                                              const std::atomic<bool>* stop) {
   const IgnoreSigpipe ignoreSigpipe;
   workers = std::max<std::size_t>(workers, 1);
   std::vector<TaskOutcome> outcomes(tasks.size());
@@ -148,8 +153,10 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
   std::size_t next = 0;
   // Hands the next task to an idle worker, or closes its input when none is left (it
   // then exits). A worker that cannot take it is dying; its end-of-file shows that.
+  auto stopping = [&] { return stop && stop->load(std::memory_order_relaxed); };
+  bool told = false;  // the workers were sent SIGTERM
   auto feed = [&](Worker& worker) {
-    if (next < tasks.size() && send(worker, tasks[next])) {
+    if (!stopping() && next < tasks.size() && send(worker, tasks[next])) {
       worker.task = next++;
       worker.taskStart = std::chrono::steady_clock::now();
     } else {
@@ -158,9 +165,16 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
   };
 
   for (;;) {
+    if (stopping() && !told) {
+      for (Worker& worker : pool) {
+        closeInput(worker);
+        kill(worker.pid, SIGTERM);
+      }
+      told = true;
+    }
     for (Worker& worker : pool)
       if (worker.task == kNoTask && worker.input >= 0) feed(worker);
-    while (next < tasks.size() && pool.size() < workers) {
+    while (!stopping() && next < tasks.size() && pool.size() < workers) {
       Worker worker;
       std::string failure;
       if (!start(program, worker, failure)) {
@@ -177,7 +191,8 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
 
     std::vector<pollfd> watched(pool.size());
     for (std::size_t k = 0; k < pool.size(); ++k) watched[k] = {pool[k].output, POLLIN, 0};
-    if (poll(watched.data(), watched.size(), -1) < 0) {
+    // A signal interrupts the wait; the timeout covers one delivered to another thread.
+    if (poll(watched.data(), watched.size(), stop ? 200 : -1) < 0) {
       if (errno == EINTR) continue;
       throw Error(ErrorCode::Internal, std::string("poll: ") + std::strerror(errno));
     }

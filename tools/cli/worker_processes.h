@@ -10,6 +10,7 @@
 // end of its input. (A worker should keep its standard output for its answers alone; see
 // takeStandardOutputForAnswers.)
 
+#include <atomic>
 #include <cstddef>
 #include <cstdio>
 #include <functional>
@@ -35,9 +36,13 @@ struct TaskOutcome {
 /// Standard error is the caller's. `finished` (may be empty) is called in this thread as
 /// each task ends. Returns the outcomes in the order of `tasks`.
 /// While it runs, SIGPIPE is ignored (a worker that died must not kill the caller).
+/// When `stop` (may be null) becomes true, no task is handed out any more and each running
+/// worker is sent SIGTERM once (it then ends its task as cancelled, answers and exits); the
+/// tasks never handed out stay unanswered, with an empty workerEnd.
 std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& program,
                                               const std::vector<std::string>& tasks, std::size_t workers,
-                                              const std::function<void(std::size_t, const TaskOutcome&)>& finished = {});
+                                              const std::function<void(std::size_t, const TaskOutcome&)>& finished = {},
+                                              const std::atomic<bool>* stop = nullptr);
 
 /// For the worker's side: moves the process's standard output to a new stream for the
 /// answers and points file descriptor 1 at standard error, so that anything else printed

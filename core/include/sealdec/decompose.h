@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "sealdec/checked_surface.h"
 #include "sealdec/mesh.h"
+#include "sealdec/surface_repair.h"
 #include "sealdec/tet_mesh.h"
 
 namespace sealdec {
@@ -33,7 +35,9 @@ struct CutOptions {
   /// A region boundary is concave when its mean exterior dihedral angle α is below
   /// this, in units of π. Paper: 0.98. Must lie in (0, 2).
   double concavity = 0.98;
-  SurfaceBoundary surfaceBoundary = SurfaceBoundary::Regions;
+  /// Free by default: on bare meshes its cuts follow the creases VSA's region boundaries
+  /// only approximate (see the README's Method).
+  SurfaceBoundary surfaceBoundary = SurfaceBoundary::Free;
   /// Free rule: weight μ of the surface-edge term (0 = none).
   double surfaceEdgeWeight = 4;
   /// Free rule: c0 of f(ψ) = clip((ψ − π(1 − c0)) / (π c0), ε, 1).
@@ -64,39 +68,11 @@ struct Progress {
   Index partsSoFar = 0;
 };
 
-namespace detail {
-struct CheckedSurfaceIssuer;
-}
-
-/// Proof that a surface passed decompose()'s input check, for a caller who checks the
-/// input itself first (to decide whether to repair it) and would otherwise pay for the
-/// check twice: about 1.6 s at a million faces, most of it the self-intersection test.
-/// Only checkSurface() and repairSurface() (for an input it keeps as it is) make one. It
-/// holds a fingerprint of the surface's points and faces (64 bits, one pass over the
-/// arrays to compare), so decompose() takes it only for the surface it was made from and
-/// checks any other in full.
-class CheckedSurface {
- public:
-  /// Whether `surface` has the points and faces of the surface that passed.
-  bool matches(const TriMesh& surface) const;
-
- private:
-  // The library's own check (checkSurface, and repairSurface's diagnosis of a valid input)
-  // is the only issuer.
-  friend struct detail::CheckedSurfaceIssuer;
-  explicit CheckedSurface(std::uint64_t fingerprint) : fingerprint_(fingerprint) {}
-  std::uint64_t fingerprint_;
-};
-
-/// decompose()'s check of its input: a closed, manifold, outward, consistently oriented
-/// surface with finite coordinates, no degenerate or duplicate faces, no feature below
-/// TetGen's tolerance (1e-8 of the bounding box) and no self-intersection. TetGen would
-/// mesh some other inputs wrongly and crash the process on the rest.
-/// @throw Error(OpenMesh | NonManifold | BadOrientation | DegenerateFaces |
-///              SelfIntersecting | InvalidArgument) with the counts, for the first failure.
-CheckedSurface checkSurface(const TriMesh& surface);
-
 struct DecomposeOptions {
+  /// What to do with an input TetGen cannot take (sealdec/surface_repair.h): by default it
+  /// is repaired when it needs it (RepairMode::Auto), as `sealdec decompose` does; with
+  /// RepairMode::Never it is refused with the check's error.
+  RepairOptions repair;
   TetOptions tet;
   CutOptions cut;
   SmoothOptions smooth;
@@ -150,22 +126,50 @@ struct DecomposeStats {
   Index tets = 0;            ///< after the splits
   Index regions = 0;         ///< connected input regions, after merging small ones
   Index mergedRegions = 0;   ///< regions below CutOptions::minSeedAreaFraction merged into a neighbour
+  /// VSA's proxy count, when decompose() segmented the surface itself (VsaResult::proxies); 0 otherwise.
+  Index vsaProxies = 0;
   Index repairMoves = 0;     ///< tets moved to make every part a solid
   Index repairRounds = 0;    ///< passes of the repair (1 when nothing was wrong); after the first, each looks only around the tets moved since
   Index repairMerges = 0;    ///< parts merged whole because moves did not make them solids
   Index smoothIterations = 0;
   Index invertedTets = 0;    ///< after smoothing: always 0
-  /// Whether decompose() ran its own input check; false when DecomposeOptions::checked
-  /// vouched for the mesh.
+  /// Whether decompose() checked its input (its own check, or the repair's diagnosis, which
+  /// is the same); false when DecomposeOptions::checked vouched for the mesh.
   bool surfaceChecked = true;
   StageSeconds seconds;
 };
 
+/// What the repair before the decomposition did (DecomposeOptions::repair).
+struct RepairReport {
+  RepairMethod method = RepairMethod::None;
+  std::size_t inputFaces = 0;      ///< of the mesh given to decompose()
+  std::size_t facesTouched = 0;    ///< RepairedSurface::facesTouched
+  std::size_t facesAdded = 0;
+  std::size_t holesFilled = 0;
+  std::size_t verticesMerged = 0;
+  double volumeChange = 0;         ///< relative, RepairedSurface::volumeChange
+  std::string inputProblems;       ///< why the input was repaired (empty when it was valid)
+  std::string localFailure;        ///< why the local repair was not taken, when it was tried
+  double seconds = 0;              ///< the repair, its diagnosis included
+  double checkSeconds = 0;         ///< the diagnosis of the input alone
+};
+
+/// The one-line account of a repair a person reads as a warning ("the surface was repaired
+/// locally (...): ..."); empty when nothing was done.
+std::string describeRepair(const RepairReport& repair);
+
 struct Decomposition {
   std::vector<Part> parts;          ///< numbered by the smallest input face each holds
-  std::vector<Index> facePart;      ///< per input face
+  /// Per face of the mesh given to decompose() (also when the repair rebuilt it: each input
+  /// face then takes the part of the face standing for it, see RepairedSurface::inputToSurface).
+  std::vector<Index> facePart;
   std::vector<CutRecord> cuts;
   DecomposeStats stats;
+  RepairReport repair;
+  /// The surface decomposed when the repair changed the input (flipped, repaired locally or
+  /// rebuilt); empty when the input was decomposed as given. Part::inputFaces index the
+  /// faces of the surface decomposed.
+  TriMesh surface;
 };
 
 }  // namespace sealdec

@@ -44,9 +44,10 @@ enum class VsaMetric {
 const char* toString(VsaMetric metric);  ///< "l21", "l2"
 
 struct VsaOptions {
-  /// Number of proxies (regions) K; 0 chooses autoProxyCount(faces). Raised to the number
-  /// of connected components (each needs one) and capped at the number of faces.
-  int proxies = 50;
+  /// Number of proxies (regions) K; 0 (the default, the CLI's "auto") chooses
+  /// autoProxyCount(faces). Raised to the number of connected components (each needs one)
+  /// and capped at the number of faces.
+  int proxies = 0;
   VsaMetric metric = VsaMetric::L21;
   /// Cap on the Lloyd iterations after the last insertion (each: seed, flood, refit);
   /// they stop earlier when the labels stop changing. 0 keeps the partition the

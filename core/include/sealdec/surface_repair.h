@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "sealdec/decompose.h"
+#include "sealdec/checked_surface.h"
 #include "sealdec/local_repair.h"
 #include "sealdec/mesh.h"
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 /// @file tet_mesh.h
 /// @brief The tetrahedral mesh of a solid, with the adjacency the cuts walk over.
 
@@ -62,9 +63,13 @@ std::string tetgenSwitches(const TetOptions& options);
 /// non-self-intersecting mesh: the caller checks), keeping every input triangle as a
 /// surface triangle, and verifies that the tet mesh's surface is exactly the input.
 /// The void of a cavity (an inner surface facing into the solid) is left without tets.
-/// TetGen runs in its worker process when there is one (tetgenWorkerPath()).
-/// @throw Error TetgenFailed (no tets, TetGen's own error, TetGen crashed), BoundaryMismatch.
-TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {});
+/// TetGen runs in its worker process when there is one (tetgenWorkerPath()); when `cancel`
+/// becomes true while it runs there, the worker is killed and the call ends with
+/// ErrorCode::Cancelled (TetGen in this process cannot be stopped).
+/// @throw Error TetgenFailed (no tets, TetGen's own error, TetGen crashed), BoundaryMismatch,
+///        Cancelled.
+TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {},
+                       const std::atomic<bool>* cancel = nullptr);
 
 /// The TetGen worker (sealdec-tetgen) tetrahedralize() runs TetGen in: the first helper
 /// folder that holds it (the library's search path, then <libdir>/sealdec), or empty

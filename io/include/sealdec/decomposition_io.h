@@ -45,8 +45,14 @@ std::string decompositionReport(const Decomposition& decomposition, const RunInf
 /// the surface decomposed was rebuilt from the input). The files go into a
 /// temporary folder beside DIR first, which replaces DIR only once everything is written,
 /// so a failed run leaves DIR as it was (and no half-written output).
-/// @throw Error WriteFailed naming the path that could not be written, as it would have
-///        been inside DIR (the temporary folder is gone by then).
-void writeDecomposition(const std::filesystem::path& dir, const Decomposition& decomposition, const RunInfo& info);
+///
+/// DIR must be missing, empty or an earlier decomposition folder (which is replaced as a
+/// whole), and may not be or hold the input (`info.input`), the working folder, the home
+/// folder or the root (sealdec/output_folder.h). With `force`, a folder holding other files
+/// is taken too: sealdec's own files in it are replaced and every other entry stays.
+/// @throw Error WriteFailed for a refused target, or naming the path that could not be
+///        written, as it would have been inside DIR (the temporary folder is gone by then).
+void writeDecomposition(const std::filesystem::path& dir, const Decomposition& decomposition, const RunInfo& info,
+                        bool force = false);
 
 }  // namespace sealdec

@@ -51,7 +51,22 @@ std::optional<MeshFormat> meshFormatFromPath(const std::filesystem::path& path);
 struct ReadResult {
   TriMesh mesh;
   std::vector<std::string> warnings;
+  /// When the file had polygons with more than three corners: per triangle of `mesh`, the
+  /// file's face it is part of (faces in file order, from 0). Empty when every face of the
+  /// file was a triangle (triangle t is then face t).
+  std::vector<Index> polygonOfTriangle;
+  Index polygons = 0;  ///< the file's face count when polygonOfTriangle is set, else 0
 };
+
+/// Per face of the file, the label of the triangle holding most of its area, given one
+/// label per triangle of read.mesh (ties: the first triangle); `labels` itself when every
+/// face was a triangle.
+std::vector<Index> labelsOfFileFaces(const ReadResult& read, const std::vector<Index>& labels);
+
+/// Labels of the file's faces spread to its triangles (a .seg that numbers the file's
+/// faces); `labels` itself when they already number the triangles or there were no
+/// polygons.
+std::vector<std::int32_t> labelsOfTriangles(const ReadResult& read, const std::vector<std::int32_t>& labels);
 
 /// Reads a mesh in the format given by the path's extension.
 /// @throw Error FileNotFound if the file cannot be opened, InvalidArgument if the

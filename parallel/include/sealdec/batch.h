@@ -20,12 +20,15 @@
 
 #include "sealdec/decompose.h"
 #include "sealdec/error.h"
+#include "sealdec/segment.h"
 
 namespace sealdec {
 
 /// One mesh of a batch and its surface segmentation (one label per face).
 struct BatchItem {
   TriMesh mesh;
+  /// One label per face; empty: the mesh is segmented by VSA (BatchOptions::vsa) beside
+  /// TetGen, after any repair.
   std::vector<std::int32_t> regions;
   /// Optional: checkSurface(mesh), when the caller has checked the mesh already; decompose()
   /// then skips its own check (see DecomposeOptions::checked).
@@ -60,6 +63,8 @@ struct BatchOptions {
   /// in the batch's arena. Its `cancel` also stops the batch: meshes not yet started end
   /// with ErrorCode::Cancelled. Its `progress`, if set, is called from every mesh.
   DecomposeOptions decompose;
+  /// The segmentation of items without regions.
+  VsaOptions vsa;
   /// Optional; called once per mesh as it finishes, from worker threads, possibly
   /// concurrently (it must be thread-safe). `index` is the mesh's position in the input.
   std::function<void(std::size_t index, const BatchResult& result)> finished;
