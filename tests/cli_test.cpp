@@ -21,47 +21,18 @@
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/topology.h"
+#include "cli_run.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;
 using namespace sealdec;
+using test::hiddenSiblings;
+using test::Run;
+using test::Scratch;
+using test::sealdecCli;
+using test::slurpFile;
 
 namespace {
-
-struct Run {
-  int status = -1;
-  std::string out, err;
-};
-
-/// Runs the CLI with `args` (shell words), capturing stdout and stderr. `shellPrefix`
-/// runs first in the same shell (e.g. a ulimit), which then execs the CLI.
-Run sealdecCli(const std::string& args, const fs::path& scratch, const std::string& shellPrefix = "") {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = shellPrefix + "exec " + std::string(SEALDEC_CLI) + " " + args + " > '" + out.string() +
-                              "' 2> '" + err.string() + "'";
-  const int raw = std::system(command.c_str());
-  Run run;
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
-}
-
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    dir = fs::temp_directory_path() / ("sealdec-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(std::rand()));
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return std::string(1, '\'').append((dir / name).string()).append(1, '\''); }
-};
 
 /// Runs the CLI with `args` as a child of this process, its output discarded, and returns
 /// its exit status and peak resident memory in bytes (from wait4's rusage: the child's
@@ -84,23 +55,6 @@ std::pair<int, std::uint64_t> sealdecCliMeasured(std::vector<std::string> args) 
   struct rusage usage {};
   if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return {-1, 0};
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, static_cast<std::uint64_t>(usage.ru_maxrss) * 1024};
-}
-
-/// Names in `dir` that start with '.' and `stem`: staging or set-aside folders of an output.
-std::vector<std::string> hiddenSiblings(const fs::path& dir, const std::string& stem) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("." + stem, 0) == 0) names.push_back(name);
-  }
-  return names;
-}
-
-std::string slurpFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace
