@@ -1,6 +1,9 @@
 #pragma once
 // Small hand-made meshes shared by the tests.
 
+#include <cmath>
+#include <functional>
+
 #include "sealdec/mesh.h"
 
 namespace sealdec::test {
@@ -51,6 +54,56 @@ inline TriMesh splitEdge(TriMesh mesh, double fraction) {
         return mesh;
       }
   return mesh;
+}
+
+/// A grid of nu × nv quads, each split into two triangles, on the parametric surface
+/// `at(u, v)` for u, v in [0, 1]: an open sheet (one side only).
+inline TriMesh sheet(int nu, int nv, const std::function<Vec3(double, double)>& at) {
+  TriMesh m;
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i <= nu; ++i) m.points.push_back(at(double(i) / nu, double(j) / nv));
+  auto id = [nu](int i, int j) { return static_cast<Index>(j * (nu + 1) + i); };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+/// A terrain-like height field over the unit square: 11 × 11 quads, 242 faces.
+inline TriMesh heightField() {
+  return sheet(11, 11, [](double u, double v) {
+    return Vec3{u, v, 0.15 * std::sin(6 * u) * std::cos(5 * v) + 0.1 * u * v};
+  });
+}
+
+/// A strip of 6 × 1 quads (12 triangles), 3 long and 0.5 wide, folded by 90° in its middle.
+inline TriMesh foldedStrip() {
+  return sheet(6, 1, [](double u, double v) {
+    const double s = 3 * u;
+    return s <= 1.5 ? Vec3{s, 0.5 * v, 0} : Vec3{1.5, 0.5 * v, s - 1.5};
+  });
+}
+
+/// A sheet-metal part as CAD exports it, one side only: a U-channel (two walls 0.4 high on a
+/// base 0.6 wide, 2 long), 45 × 70 quads: 6,300 faces, 230 boundary edges.
+inline TriMesh channelShell() {
+  return sheet(45, 70, [](double u, double v) {
+    const double s = 1.4 * u;  // along the profile: wall, base, wall
+    const double y = 2 * v;
+    if (s < 0.4) return Vec3{0, y, 0.4 - s};
+    if (s < 1.0) return Vec3{s - 0.4, y, 0};
+    return Vec3{0.6, y, s - 1.0};
+  });
+}
+
+/// `mesh` with a copy of every face taken the other way round: a zero-thickness surface
+/// with both sides present, as game assets often are.
+inline TriMesh doubleSided(const TriMesh& mesh) {
+  TriMesh m = mesh;
+  for (const Triangle& t : mesh.faces) m.faces.push_back({t[0], t[2], t[1]});
+  return m;
 }
 
 }  // namespace sealdec::test

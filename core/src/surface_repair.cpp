@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -124,6 +125,59 @@ TriMesh closeHoles(const TriMesh& mesh) {
   }
   return closed;
 }
+
+/// Faces whose corners, welded by exact coordinates, are those of another face taken the
+/// other way round (a cyclic order reversed): the two sides of a zero-thickness sheet.
+std::size_t facesWithReversedTwin(const TriMesh& mesh) {
+  std::map<std::array<double, 3>, Index> weld;
+  std::vector<Index> id(mesh.numVertices());
+  for (Index v = 0; v < mesh.numVertices(); ++v) {
+    const Vec3 p = mesh.points[v];
+    id[v] = weld.emplace(std::array<double, 3>{p.x, p.y, p.z}, static_cast<Index>(weld.size())).first->second;
+  }
+  // Each face as its corners rotated to start at the smallest, and its orientation's twin
+  // (the same with the last two swapped).
+  auto canonical = [](std::array<Index, 3> t) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::map<std::array<Index, 3>, std::size_t> count;
+  std::vector<std::array<Index, 3>> keys(mesh.numFaces());
+  for (Index f = 0; f < mesh.numFaces(); ++f) {
+    const Triangle& t = mesh.faces[f];
+    keys[f] = canonical({id[t[0]], id[t[1]], id[t[2]]});
+    ++count[keys[f]];
+  }
+  std::size_t twinned = 0;
+  for (const auto& k : keys) {
+    if (k[0] == k[1] || k[1] == k[2] || k[0] == k[2]) continue;
+    if (count.count(canonical({k[0], k[2], k[1]}))) ++twinned;
+  }
+  return twinned;
+}
+
+}  // namespace
+
+SurfaceOpenness measureOpenness(const TriMesh& mesh) {
+  validateIndices(mesh, "the mesh");
+  SurfaceOpenness o;
+  o.surfaceArea = surfaceArea(mesh);
+  const EdgeTable edges = buildEdgeTable(mesh);
+  for (Index e = 0; e < edges.numEdges(); ++e)
+    if (edges.faceCount(e) % 2 == 1) {
+      ++o.boundaryEdges;
+      o.boundaryLength += norm(mesh.points[edges.vertices[e][0]] - mesh.points[edges.vertices[e][1]]);
+    }
+  const TriMesh closed = closeHoles(mesh);
+  o.holes = closed.numVertices() - mesh.numVertices();  // one fan centre per hole
+  for (Index f = mesh.numFaces(); f < closed.numFaces(); ++f) o.holeArea += 0.5 * norm(faceCross(closed, f));
+  o.closedVolume = std::abs(signedVolume(closed));
+  o.twinnedFaces = facesWithReversedTwin(mesh);
+  o.faces = mesh.numFaces();
+  return o;
+}
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------
 // A bounding-volume hierarchy over triangles for closest-point queries.

@@ -130,6 +130,33 @@ struct RepairedSurface {
 ///        shift or refinement gave a valid surface.
 RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options = {});
 
+/// How far a surface is from bounding a solid: its holes (loops of edges used by an odd
+/// number of faces), the fans of triangles around each loop's centroid that the voxel
+/// rebuild closes them with, and the faces that are one side of a zero-thickness sheet.
+struct SurfaceOpenness {
+  std::size_t faces = 0;
+  std::size_t boundaryEdges = 0;  ///< edges with an odd number of faces
+  std::size_t holes = 0;          ///< loops (and open chains) of such edges
+  double boundaryLength = 0;      ///< of those edges
+  double surfaceArea = 0;         ///< of the input's faces
+  double holeArea = 0;            ///< of the fans closing the holes
+  double closedVolume = 0;        ///< |signed volume| of the input with the fans added
+  /// Faces whose corners (welded by exact coordinates) are those of another face taken the
+  /// other way round: both sides of a zero-thickness sheet.
+  std::size_t twinnedFaces = 0;
+  /// holeArea / (surfaceArea + holeArea): the share of the closed surface that would be
+  /// invented; 0 for a closed surface, 1 for a bare hole.
+  double holeAreaFraction() const {
+    const double total = surfaceArea + holeArea;
+    return total > 0 ? holeArea / total : (boundaryEdges ? 1.0 : 0.0);
+  }
+  double twinnedFraction() const { return faces ? static_cast<double>(twinnedFaces) / faces : 0.0; }
+};
+
+/// Measures `mesh` as above. O(n log n); no printing.
+/// @throw Error(InvalidArgument) for non-finite coordinates or a face with a missing vertex.
+SurfaceOpenness measureOpenness(const TriMesh& mesh);
+
 /// For every face of `input`, the face of `rebuilt` whose centroid is nearest to its centroid
 /// (ties to the lower index): a k-d tree over the rebuilt centroids, O((n + m) log m).
 /// @throw Error(InvalidArgument) when `rebuilt` has no faces or a face refers to a missing
