@@ -489,6 +489,38 @@ void fillNearest(const TriMesh& from, const TriMesh& to, std::vector<Index>& map
     if (map[f] == kInvalid) map[f] = tree.nearest(faceCentroid(from, f));
 }
 
+/// Refuses what no repair should turn into a solid: a double-sided (zero-thickness) surface
+/// and a surface whose holes would make up more of the closed surface than the limit.
+void refuseNonSolid(const SurfaceOpenness& o, const RepairOptions& options) {
+  std::ostringstream msg;
+  msg.precision(3);
+  if (o.twinnedFraction() > options.maxTwinnedFraction) {
+    msg << "the mesh is a double-sided (zero-thickness) surface, not a solid: " << o.twinnedFaces << " of " << o.faces
+        << " faces (" << 100 * o.twinnedFraction() << "%, above the limit of " << 100 * options.maxTwinnedFraction
+        << "%) have a twin on the same corners facing the other way, so it encloses no volume; "
+           "repair mode 'thicken' (--repair thicken) rebuilds it as a thin solid";
+    throw Error(ErrorCode::DegenerateFaces, msg.str());
+  }
+  if (o.holeAreaFraction() > options.maxHoleAreaFraction) {
+    msg << "the mesh is an open surface, not a solid: closing its " << o.holes << (o.holes == 1 ? " hole" : " holes")
+        << " (" << o.boundaryEdges << " boundary edges) would invent " << 100 * o.holeAreaFraction()
+        << "% of the closed surface's area, above the limit of " << 100 * options.maxHoleAreaFraction << "%";
+    throw Error(ErrorCode::OpenMesh, msg.str());
+  }
+}
+
+/// A self-intersecting input's signed volume counts overlaps as often as they are covered, so
+/// its union may lie well below it: down to this share below (every point covered twice).
+constexpr double kMaxOverlapShare = 0.5;
+
+/// Whether a rebuilt volume moved too far from the input's: beyond maxVolumeChange either way
+/// when the input's volume is a reference, otherwise above it or more than kMaxOverlapShare below.
+bool volumeOutOfLimits(double change, bool volumeIsReference, const RepairOptions& options) {
+  if (!std::isfinite(change)) return true;
+  if (volumeIsReference) return std::abs(change) > options.maxVolumeChange;
+  return change > options.maxVolumeChange || change < -kMaxOverlapShare;
+}
+
 }  // namespace
 
 const char* toString(RepairMode mode) {
@@ -544,8 +576,13 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     return result;
   }
 
+  refuseNonSolid(measureOpenness(input), options);
   const TriMesh closed = closeHoles(input);
   result.inputVolume = std::abs(signedVolume(closed));
+  if (!(result.inputVolume > 0))
+    throw Error(diagnosis.valid ? ErrorCode::OpenMesh : diagnosis.code,
+                (diagnosis.valid ? std::string("the mesh") : diagnosis.message + "; it") +
+                    " encloses no volume (its signed volume, holes closed, is 0) and cannot be repaired");
   if (options.mode == RepairMode::Auto && options.tryLocal) {
     LocalRepair local = repairLocally(input, options.local);
     if (local.ok) {
@@ -595,7 +632,11 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
 
   const TriangleTree tree(closed);
   constexpr int kShifts = 4;
-  const bool volumeIsReference = diagnosis.intersectingPairs == 0 && result.inputVolume > 0;
+  // The closed input's signed volume is the solid's only where nothing overlaps: not where
+  // the input crosses itself, nor where a fan closing a hole crosses the input (a piece that
+  // reaches into the hole, which then counts twice).
+  const bool volumeIsReference = diagnosis.intersectingPairs == 0 && result.inputVolume > 0 &&
+                                 (closed.numFaces() == input.numFaces() || !selfIntersects(closed));
   bool found = false;
   for (int refinement = 0; refinement <= options.maxRefinements; ++refinement) {
     const double h = voxel / std::pow(1.5, refinement);
@@ -618,9 +659,20 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     }
     if (!volumeIsReference || std::abs(change) <= options.maxVolumeChange) break;
   }
+  // The input's own problem is what the caller is told when its repair fails: a sound input
+  // (rebuilt under RepairMode::Always) that no lattice can mesh is the rebuild's failure.
+  const ErrorCode failure = diagnosis.valid ? ErrorCode::Internal : diagnosis.code;
+  const std::string what = diagnosis.valid ? "repair: " : diagnosis.message + "; it cannot be repaired: ";
   if (!found)
-    throw Error(ErrorCode::Internal, "repair: no lattice gave a closed, manifold, non-self-intersecting surface (" +
-                                         std::to_string(result.attempts) + " attempts)");
+    throw Error(failure, what + "no lattice gave a closed, manifold, non-self-intersecting surface (" +
+                             std::to_string(result.attempts) + " attempts)");
+  if (volumeOutOfLimits(result.volumeChange, volumeIsReference, options)) {
+    std::ostringstream msg;
+    msg << what << "the voxel rebuild changed the volume by " << std::showpos << 100 * result.volumeChange
+        << std::noshowpos << "%, beyond the limit of " << 100 * options.maxVolumeChange << "%";
+    if (!volumeIsReference) msg << " (above, or " << 100 * kMaxOverlapShare << "% below, as the input intersects itself)";
+    throw Error(failure, msg.str());
+  }
   result.rebuilt = true;
   result.method = RepairMethod::Voxel;
   result.facesTouched = input.numFaces();

@@ -22,6 +22,7 @@
 #include "sealdec/resources.h"
 #include "sealdec/solid_components.h"
 #include "sealdec/timing.h"
+#include "sealdec/verify.h"
 
 namespace sealdec {
 namespace {
@@ -216,17 +217,29 @@ Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const Decomp
     }
     return runWithVsa(mesh, vsa, options, result);
   };
-  if (options.threads == 0) return body();
-  tbb::task_arena arena(static_cast<int>(options.threads));
-  return arena.execute(body);
+  Decomposition d;
+  if (options.threads == 0) {
+    d = body();
+  } else {
+    tbb::task_arena arena(static_cast<int>(options.threads));
+    d = arena.execute(body);
+  }
+  verifyParts(mesh, d);
+  return d;
 }
 
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
   // Before TetGen, which is where a too-large run would start to grow.
   checkMemoryLimit(mesh, options);
-  if (options.threads == 0) return runSolids(mesh, regions, options);
-  tbb::task_arena arena(static_cast<int>(options.threads));
-  return arena.execute([&] { return runSolids(mesh, regions, options); });
+  Decomposition d;
+  if (options.threads == 0) {
+    d = runSolids(mesh, regions, options);
+  } else {
+    tbb::task_arena arena(static_cast<int>(options.threads));
+    d = arena.execute([&] { return runSolids(mesh, regions, options); });
+  }
+  verifyParts(mesh, d);
+  return d;
 }
 
 }  // namespace sealdec

@@ -58,13 +58,31 @@ struct RepairOptions {
   double voxelSize = 0;
   double facesPerInputFace = 1.0;
   int minVoxelsAcross = 32;
-  /// When the rebuilt volume differs from the input's by more than this fraction, the voxel
-  /// size is divided by 1.5 and the surface rebuilt, at most maxRefinements times. Only
-  /// applied when the input does not intersect itself (otherwise the input's signed volume
-  /// counts overlaps twice and is no reference). A local repair that moves the volume by more
-  /// than this is not taken, whatever the input. Default 0.01.
+  /// The most a repair may move the volume, as a fraction of the input's (holes closed by
+  /// fans). A local repair beyond it is not taken. When the rebuilt volume is beyond it, the
+  /// voxel size is divided by 1.5 and the surface rebuilt, at most maxRefinements times, and
+  /// when the best rebuild is still beyond it the input is refused (Error with the input's
+  /// code), never passed on. For an input that intersects itself, whose signed volume counts
+  /// an overlap as often as it is covered, the rebuilt union may lie below it: such a rebuild
+  /// is refused only above +maxVolumeChange or more than 50% below (every point covered
+  /// twice). Default 0.01: the local repairs of the built-in shapes and the Princeton meshes
+  /// with holes move it by at most 0.9%, their voxel rebuilds by at most 0.72%.
   double maxVolumeChange = 0.01;
   int maxRefinements = 2;
+  /// The most of the closed surface's area that the closing of holes may add
+  /// (SurfaceOpenness::holeAreaFraction): a surface with more hole than this is an open sheet,
+  /// not a solid with holes, and is refused with ErrorCode::OpenMesh in Auto and Always modes.
+  /// Default 0.3, from measurement: holes cut into the built-in shapes and the Princeton
+  /// meshes (a face, 39 random faces, patches of up to 10% of the faces, a sphere's cap of a
+  /// quarter of its area) make up at most 0.241 of the closed surface, open sheets (a
+  /// height field, a folded strip, a sheet-metal channel, a hemisphere, an open tube, a single
+  /// triangle) at least 0.400.
+  double maxHoleAreaFraction = 0.3;
+  /// A surface where more than this share of the faces have an oppositely oriented twin
+  /// (SurfaceOpenness::twinnedFraction) is double-sided, of zero thickness, and is refused with
+  /// ErrorCode::DegenerateFaces in Auto and Always modes: a level set of it is empty or
+  /// specks. Default 0.5 ("most faces").
+  double maxTwinnedFraction = 0.5;
   /// Move rebuilt vertices onto the nearest point of the input (guarded, see the file
   /// comment); false keeps volumeToMesh's positions.
   bool projectToInput = true;
@@ -124,10 +142,14 @@ struct RepairedSurface {
 /// or repairs it, locally or by the voxel rebuild (see the file comment). No printing, no global state besides OpenVDB's
 /// one-time initialisation; may use oneTBB threads (OpenVDB's conversions are parallel).
 /// @throw Error(InvalidArgument) for non-finite coordinates, a face with a missing vertex or
-///        bad options; Error(OpenMesh) for a mesh without faces or one that encloses no volume;
-///        with RepairMode::Never, the Error decompose() would throw (OpenMesh, NonManifold,
-///        BadOrientation, DegenerateFaces, SelfIntersecting); Error(Internal) when no lattice
-///        shift or refinement gave a valid surface.
+///        bad options; Error(OpenMesh) for a mesh without faces, one that encloses no volume
+///        or an open sheet (maxHoleAreaFraction); Error(DegenerateFaces) for a double-sided
+///        surface (maxTwinnedFraction); with RepairMode::Never, the Error decompose() would
+///        throw (OpenMesh, NonManifold, BadOrientation, DegenerateFaces, SelfIntersecting).
+///        A repair that fails (no lattice gives a valid surface, or the volume moves beyond
+///        maxVolumeChange) throws the input's own code (the first problem decompose() would
+///        report) with a message saying it cannot be repaired; Error(Internal) only when a
+///        sound input rebuilt under RepairMode::Always fails so.
 RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options = {});
 
 /// How far a surface is from bounding a solid: its holes (loops of edges used by an odd

@@ -51,6 +51,7 @@
 #include <string>
 #include <vector>
 
+#include "sealdec/decompose.h"
 #include "sealdec/mesh.h"
 
 namespace sealdec {
@@ -142,5 +143,28 @@ struct VerifyReport {
 /// @throw Error(InvalidArgument) for a non-positive voxel size, or an input that is empty.
 VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh>& parts,
                                  const VerifyOptions& options = {});
+
+/// decompose()'s check of its own result, cheap next to verifyDecomposition (no voxels):
+/// every part closed, manifold, oriented, without degenerate or duplicate faces, of positive
+/// volume, and the parts' signed volumes adding up to `surface`'s within `tolerance`. Input
+/// faces keep their coordinates and every cut face is shared, reversed, by two parts, so in
+/// exact arithmetic the sum is exact; the tolerance is the rounding alone: 16 ulps of
+/// Σ |a − o| |b − o| |c − o| / 6 over the faces of the surface and of every part (o each
+/// mesh's centre, the origin signedVolume takes), which bounds every face's term. On the
+/// built-in shapes and Princeton meshes it is 3e-12 to 6e-11 of the volume (the errors
+/// found: 0 to 5e-16), below the 1e-9 users are promised.
+struct PartsVerdict {
+  double surfaceVolume = 0, partsVolume = 0;
+  double volumeError = 0;  ///< |Σ parts − surface|
+  double tolerance = 0;
+  bool ok = false;
+  std::string failure;     ///< the first failure, naming the part (empty when ok)
+};
+PartsVerdict checkParts(const TriMesh& surface, const Decomposition& d);
+
+/// checkParts, throwing its first failure: decompose() calls it before returning, so no
+/// caller is handed parts that fail it. A correct input can fail it only through a bug.
+/// @throw Error(Internal) naming the failure.
+void verifyParts(const TriMesh& surface, const Decomposition& d);
 
 }  // namespace sealdec

@@ -21,7 +21,9 @@ namespace sealdec {
 /// @throw Error with a code saying what is wrong with the input or options,
 ///        ErrorCode::ResourceLimit (before any work) when the estimated peak memory is
 ///        above `options.maxMemoryBytes`, or ErrorCode::Cancelled when `options.cancel`
-///        was set.
+///        was set. Before returning, the result is held to verifyParts (sealdec/verify.h):
+///        parts that are not closed solids or whose volumes do not add up to the input's
+///        are never returned (ErrorCode::Internal, a bug).
 Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions,
                         const DecomposeOptions& options = {});
 
