@@ -50,7 +50,14 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh, bool stopAtFailure) {
   }
   if (stopAtFailure && !d.valid) return d;
   const FeatureSize size = featureSize(mesh);
-  if (size.tooSmall()) {
+  if (size.tooLarge()) {
+    std::ostringstream msg;
+    msg << "bounding-box diagonal " << size.diagonal;
+    fail(ErrorCode::DegenerateFaces, "the mesh is too large for double precision: " + msg.str() +
+                                         " (its volume and intersection tests need a diagonal below 1e75; scale it down)");
+    note(msg.str());
+    d.onlyInsideOut = false;
+  } else if (size.tooSmall()) {
     std::ostringstream msg;
     msg << "shortest edge " << size.shortestEdge << ", bounding-box diagonal " << size.diagonal;
     fail(ErrorCode::DegenerateFaces,

@@ -22,8 +22,12 @@ struct FeatureSize {
   double shortestEdge = 0;
   double diagonal = 0;
   /// TetGen would fail on the mesh: an edge below kTetGenTolerance of the diagonal, or a
-  /// diagonal too large to scale by.
-  bool tooSmall() const { return !(diagonal < 1e300) || shortestEdge < kTetGenTolerance * diagonal; }
+  /// diagonal too large (tooLarge).
+  bool tooSmall() const { return tooLarge() || shortestEdge < kTetGenTolerance * diagonal; }
+  /// A diagonal of kMaxDiagonal or more: the volume and intersection tests multiply up to
+  /// four coordinate differences, which overflow double precision past about 1e77.
+  bool tooLarge() const { return !(diagonal < kMaxDiagonal); }
+  static constexpr double kMaxDiagonal = 1e75;
 };
 FeatureSize featureSize(const TriMesh& mesh);
 /// The distance below which TetGen takes two faces for touching: kTetGenTolerance of the

@@ -156,6 +156,65 @@ std::size_t facesWithReversedTwin(const TriMesh& mesh) {
   return twinned;
 }
 
+/// `mesh` with exact duplicate faces dropped (the same corners, welded by coordinates, in
+/// the same cyclic order; the first is kept) and every face-connected piece (across edges
+/// of two faces) oriented consistently, the way most of its faces already face (a piece
+/// that already is, an inward cavity's included, is left as it is). Neither changes the solid the faces bound; both make the signed volume of
+/// the closed result that solid's volume, the reference a rebuild is held to.
+TriMesh withoutDuplicatesOriented(const TriMesh& mesh) {
+  std::map<std::array<double, 3>, Index> weld;
+  std::vector<Index> id(mesh.numVertices());
+  for (Index v = 0; v < mesh.numVertices(); ++v) {
+    const Vec3 p = mesh.points[v];
+    id[v] = weld.emplace(std::array<double, 3>{p.x, p.y, p.z}, static_cast<Index>(weld.size())).first->second;
+  }
+  TriMesh out;
+  out.points = mesh.points;
+  std::map<std::array<Index, 3>, char> seen;
+  for (const Triangle& t : mesh.faces) {
+    std::array<Index, 3> k{id[t[0]], id[t[1]], id[t[2]]};
+    std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+    if (seen.emplace(k, 1).second) out.faces.push_back(t);
+  }
+  const EdgeTable edges = buildEdgeTable(out);
+  // +1 when face f runs its edge k from edges.vertices[e][0] to [1].
+  auto direction = [&](Index f, Index e) {
+    const Triangle& t = out.faces[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == edges.vertices[e][0] && t[(k + 1) % 3] == edges.vertices[e][1]) return 1;
+    return -1;
+  };
+  std::vector<int> sign(out.numFaces(), 0);
+  std::vector<Index> queue, piece;
+  for (Index seed = 0; seed < out.numFaces(); ++seed) {
+    if (sign[seed]) continue;
+    sign[seed] = 1;
+    queue = {seed};
+    piece.clear();
+    std::size_t flipped = 0;
+    while (!queue.empty()) {
+      const Index f = queue.back();
+      queue.pop_back();
+      piece.push_back(f);
+      flipped += sign[f] < 0;
+      for (int k = 0; k < 3; ++k) {
+        const Index e = edges.faceEdges[3 * std::size_t{f} + k];
+        if (edges.faceCount(e) != 2) continue;
+        const Index a = edges.edgeFaces[edges.faceOffsets[e]], b = edges.edgeFaces[edges.faceOffsets[e] + 1];
+        const Index g = a == f ? b : a;
+        if (sign[g]) continue;
+        // Consistent neighbours run their shared edge opposite ways.
+        sign[g] = -sign[f] * direction(f, e) * direction(g, e);
+        queue.push_back(g);
+      }
+    }
+    const int keep = 2 * flipped > piece.size() ? -1 : 1;  // the majority's way
+    for (Index f : piece)
+      if (sign[f] * keep < 0) std::swap(out.faces[f][1], out.faces[f][2]);
+  }
+  return out;
+}
+
 }  // namespace
 
 SurfaceOpenness measureOpenness(const TriMesh& mesh) {
@@ -509,16 +568,18 @@ void refuseNonSolid(const SurfaceOpenness& o, const RepairOptions& options) {
   }
 }
 
-/// A self-intersecting input's signed volume counts overlaps as often as they are covered, so
-/// its union may lie well below it: down to this share below (every point covered twice).
-constexpr double kMaxOverlapShare = 0.5;
+/// A self-intersecting input's signed volume (the integral of its winding number) counts an
+/// overlap as often as it is covered and a lobe turned inside out negatively, so the union
+/// the rebuild makes may lie on either side of it: within a factor of two (every point covered
+/// twice, or a lobe as large as the rest inverted) it is taken.
+constexpr double kOverlapFactor = 2.0;
 
 /// Whether a rebuilt volume moved too far from the input's: beyond maxVolumeChange either way
-/// when the input's volume is a reference, otherwise above it or more than kMaxOverlapShare below.
+/// when the input's volume is a reference, otherwise beyond a factor of kOverlapFactor.
 bool volumeOutOfLimits(double change, bool volumeIsReference, const RepairOptions& options) {
   if (!std::isfinite(change)) return true;
   if (volumeIsReference) return std::abs(change) > options.maxVolumeChange;
-  return change > options.maxVolumeChange || change < -kMaxOverlapShare;
+  return 1 + change > kOverlapFactor || 1 + change < 1 / kOverlapFactor;
 }
 
 }  // namespace
@@ -576,8 +637,15 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     return result;
   }
 
+  if (detail::featureSize(input).tooLarge())
+    throw Error(ErrorCode::DegenerateFaces, "the mesh is too large for double precision (bounding-box diagonal " +
+                                                std::to_string(boundingBox(input).diagonal()) +
+                                                ", the limit 1e75) and cannot be repaired; scale it down");
   refuseNonSolid(measureOpenness(input), options);
-  const TriMesh closed = closeHoles(input);
+  // Duplicates and misoriented faces are dropped by the local repair but would make the fans'
+  // volume count some of the solid twice or with the wrong sign: the rebuild starts from the
+  // input without them.
+  const TriMesh closed = closeHoles(withoutDuplicatesOriented(input));
   result.inputVolume = std::abs(signedVolume(closed));
   if (!(result.inputVolume > 0))
     throw Error(diagnosis.valid ? ErrorCode::OpenMesh : diagnosis.code,
@@ -635,8 +703,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
   // The closed input's signed volume is the solid's only where nothing overlaps: not where
   // the input crosses itself, nor where a fan closing a hole crosses the input (a piece that
   // reaches into the hole, which then counts twice).
-  const bool volumeIsReference = diagnosis.intersectingPairs == 0 && result.inputVolume > 0 &&
-                                 (closed.numFaces() == input.numFaces() || !selfIntersects(closed));
+  const bool volumeIsReference = result.inputVolume > 0 && !selfIntersects(closed);
   bool found = false;
   for (int refinement = 0; refinement <= options.maxRefinements; ++refinement) {
     const double h = voxel / std::pow(1.5, refinement);
@@ -644,7 +711,15 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     TriMesh mesh;
     for (int shift = 0; shift < kShifts && !valid; ++shift) {
       ++result.attempts;
-      mesh = rebuildOnLattice(closed, centre, h, latticeShift(shift, h));
+      try {
+        mesh = rebuildOnLattice(closed, centre, h, latticeShift(shift, h));
+      } catch (const Error&) {
+        throw;  // the module missing, or a cancellation: not the lattice's fault
+      } catch (const std::bad_alloc&) {
+        throw;
+      } catch (const std::exception&) {
+        continue;  // OpenVDB refusing the lattice (a voxel too small for single precision)
+      }
       if (!isValidSolid(mesh)) continue;
       valid = projectAndVerify(mesh, tree, closed, h, options.projectToInput) && isValidSolid(mesh);
     }
@@ -670,7 +745,9 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     std::ostringstream msg;
     msg << what << "the voxel rebuild changed the volume by " << std::showpos << 100 * result.volumeChange
         << std::noshowpos << "%, beyond the limit of " << 100 * options.maxVolumeChange << "%";
-    if (!volumeIsReference) msg << " (above, or " << 100 * kMaxOverlapShare << "% below, as the input intersects itself)";
+    if (!volumeIsReference)
+      msg.str(what + "the voxel rebuild changed the volume by a factor of " + std::to_string(1 + result.volumeChange) +
+              ", beyond the factor of 2 allowed where the input or its hole fills intersect themselves");
     throw Error(failure, msg.str());
   }
   result.rebuilt = true;

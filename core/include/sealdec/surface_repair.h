@@ -63,9 +63,9 @@ struct RepairOptions {
   /// voxel size is divided by 1.5 and the surface rebuilt, at most maxRefinements times, and
   /// when the best rebuild is still beyond it the input is refused (Error with the input's
   /// code), never passed on. For an input that intersects itself, whose signed volume counts
-  /// an overlap as often as it is covered, the rebuilt union may lie below it: such a rebuild
-  /// is refused only above +maxVolumeChange or more than 50% below (every point covered
-  /// twice). Default 0.01: the local repairs of the built-in shapes and the Princeton meshes
+  /// an overlap as often as it is covered and an inverted lobe negatively, the rebuilt union
+  /// may lie on either side of it: such a rebuild (and one where a fan closing a hole crosses
+  /// the input) is refused only when the volume changes by more than a factor of 2. Default 0.01: the local repairs of the built-in shapes and the Princeton meshes
   /// with holes move it by at most 0.9%, their voxel rebuilds by at most 0.72%.
   double maxVolumeChange = 0.01;
   int maxRefinements = 2;
