@@ -641,4 +641,30 @@ std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::
   return patch;
 }
 
+TriMesh makeDoubleSidedCup(int segments) {
+  if (segments < 3) throw Error(ErrorCode::InvalidArgument, "makeDoubleSidedCup: at least 3 segments");
+  constexpr double kRadius = 0.5, kHeight = 0.8;
+  const int rings = segments / 4 + 1;
+  TriMesh m;
+  m.points.push_back({0, 0, 0});  // the bottom's centre
+  for (int r = 0; r <= rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2 * std::numbers::pi * s / segments;
+      m.points.push_back({kRadius * std::cos(a), kRadius * std::sin(a), kHeight * r / rings});
+    }
+  auto id = [segments](int r, int s) { return static_cast<Index>(1 + r * segments + (s % segments)); };
+  for (int s = 0; s < segments; ++s) m.faces.push_back({0, id(0, s + 1), id(0, s)});  // bottom, facing down
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {  // wall, facing out
+      m.faces.push_back({id(r, s), id(r, s + 1), id(r + 1, s + 1)});
+      m.faces.push_back({id(r, s), id(r + 1, s + 1), id(r + 1, s)});
+    }
+  const std::size_t oneSide = m.faces.size();
+  for (std::size_t f = 0; f < oneSide; ++f) {
+    const Triangle t = m.faces[f];
+    m.faces.push_back({t[0], t[2], t[1]});
+  }
+  return m;
+}
+
 }  // namespace sealdec

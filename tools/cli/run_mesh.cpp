@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -25,6 +26,23 @@ std::optional<int> parseProxies(const std::string& text) {
     const int k = std::stoi(text, &used);
     if (used != text.size() || k < 1) return std::nullopt;
     return k;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+/// --repair's value: the mode, and the thickness of thicken=T (0 for the default).
+std::optional<std::pair<RepairMode, double>> parseRepair(const std::string& text) {
+  if (text == "never") return std::pair{RepairMode::Never, 0.0};
+  if (text == "auto" || text == "voxel") return std::pair{RepairMode::Auto, 0.0};
+  if (text == "always") return std::pair{RepairMode::Always, 0.0};
+  if (text == "thicken") return std::pair{RepairMode::Thicken, 0.0};
+  if (text.rfind("thicken=", 0) != 0) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const double t = std::stod(text.substr(8), &used);
+    if (used != text.size() - 8 || !(t > 0) || !std::isfinite(t)) return std::nullopt;
+    return std::pair{RepairMode::Thicken, t};
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -61,8 +79,14 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
                  "Repair a surface TetGen cannot take (open, non-manifold, self-intersecting): never (refuse "
                  "with the reason), auto (only when needed: locally around the offending faces where that "
                  "suffices, else as a voxel level set), voxel (as auto, but always the voxel rebuild), always "
-                 "(rebuild every mesh as a voxel level set)")
-      ->check(CLI::IsMember({"never", "auto", "voxel", "always"}))
+                 "(rebuild every mesh as a voxel level set), thicken[=T] (rebuild an open or double-sided surface "
+                 "as a shell T thick, default 2% of the bounding box's diagonal). Open sheets and double-sided "
+                 "surfaces are refused unless thickened")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return parseRepair(text) ? std::string() : "must be never, auto, voxel, always, thicken or thicken=T (T > 0)";
+          },
+          "MODE"))
       ->capture_default_str();
   cmd.add_option("--max-memory", args.maxMemory,
                  "Refuse a mesh whose estimated peak memory is above this, before tetrahedralizing: bytes or "
@@ -91,9 +115,9 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   s.vsa.metric = args.metric == "l2" ? VsaMetric::L2 : VsaMetric::L21;
   s.segmentationSource = "vsa " + args.metric + ", proxies " + args.proxies;
 
-  s.repair.mode = args.repair == "never"    ? RepairMode::Never
-                  : args.repair == "always" ? RepairMode::Always
-                                            : RepairMode::Auto;
+  const auto [mode, thickness] = parseRepair(args.repair).value();
+  s.repair.mode = mode;
+  s.repair.thickness = thickness;
   s.repair.tryLocal = args.repair != "voxel";
   return s;
 }
@@ -126,7 +150,8 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
   info.repairFacesTouched = repaired.facesTouched;
   info.repairVolumeChange = repaired.volumeChange;
   std::vector<Index> surfaceToInput;
-  if (repaired.method == RepairMethod::Voxel || repaired.method == RepairMethod::Local) {
+  if (repaired.method == RepairMethod::Voxel || repaired.method == RepairMethod::Local ||
+      repaired.method == RepairMethod::Thickened) {
     prepared.inputToSurface = std::move(repaired.inputToSurface);
     surfaceToInput = std::move(repaired.surfaceToInput);
     char line[768];
@@ -140,6 +165,13 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
                     "%zu faces, the other input faces kept exactly%s; volume changed by %+.3f%% (%.2f s)",
                     repaired.inputProblems.c_str(), repaired.facesTouched, input.numFaces(), repaired.holesFilled,
                     repaired.facesAdded, merged, 100 * repaired.volumeChange, repaired.seconds);
+    } else if (repaired.method == RepairMethod::Thickened) {
+      std::snprintf(line, sizeof line,
+                    "the surface was rebuilt as a shell %g thick (%s): all %zu input faces replaced by %u, volume "
+                    "%.6g, %.3f times its area times the thickness (%.2f s)",
+                    repaired.thickness, repaired.inputProblems.c_str(), repaired.facesTouched,
+                    repaired.mesh.numFaces(), signedVolume(repaired.mesh), 1 + repaired.volumeChange,
+                    repaired.seconds);
     } else {
       // Under --repair always a sound input is rebuilt too: there is no problem to name.
       const std::string why = repaired.inputProblems.empty() ? "" : " (" + repaired.inputProblems + ")";

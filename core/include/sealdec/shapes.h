@@ -105,4 +105,12 @@ inline std::vector<std::int32_t> overSegment(const Shape& shape, int patchesPerP
   return overSegment(shape.mesh, shape.labels, patchesPerPrimitive);
 }
 
+/// Not a solid, for the tests of what the repair refuses or thickens: an open cup (a
+/// cylinder of radius 0.5 and height 0.8 on a flat bottom, no lid) with every face present
+/// twice, once facing each way, as game assets often are: a zero-thickness surface.
+/// `segments` around (at least 3) and segments / 4 + 1 rings up the wall, welded:
+/// 2 · segments · (2 · rings + 1) faces. Built directly, without OpenVDB.
+/// @throw Error(InvalidArgument) for fewer than 3 segments.
+TriMesh makeDoubleSidedCup(int segments = 32);
+
 }  // namespace sealdec

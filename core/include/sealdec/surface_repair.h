@@ -22,6 +22,17 @@
 /// closer than it); when a lattice coincidence spoils it, the lattice is shifted and the
 /// surface rebuilt, and when the volume moved by more than RepairOptions::maxVolumeChange the
 /// voxel size is reduced.
+///
+/// What no repair should turn into a solid is refused before any: a double-sided surface
+/// (most faces have a twin on the same corners facing the other way: it has zero thickness,
+/// and a level set of it is empty or specks) and an open sheet (its holes would be more than
+/// RepairOptions::maxHoleAreaFraction of the closed surface). A repair that moves the volume
+/// beyond RepairOptions::maxVolumeChange is refused too. RepairMode::Thicken makes a solid of
+/// such surfaces instead: the points within half the thickness of a face, sampled as an
+/// unsigned distance on a narrow band (exact point–triangle distances from a bounding-volume
+/// hierarchy) and meshed by volumeToMesh; its volume is held to the surface's area (each side
+/// of a double-sided surface once) times the thickness, within a factor of 2. A closed
+/// double-sided surface so becomes a hollow shell.
 
 #include <cstddef>
 #include <optional>
@@ -38,8 +49,15 @@ enum class RepairMode {
   Never,   ///< refuse a mesh that is not a valid closed solid (Error with the check's code)
   Auto,    ///< keep a valid closed solid as it is, rebuild anything else
   Always,  ///< rebuild every mesh
+  /// keep a valid closed solid as it is (flip one that is inside out); rebuild anything else
+  /// as the solid of the points within half of RepairOptions::thickness of its faces, the
+  /// thin solid a viewer sees in a zero-thickness or open surface (see the file comment)
+  Thicken,
 };
-const char* toString(RepairMode mode);  ///< "never", "auto", "always"
+const char* toString(RepairMode mode);  ///< "never", "auto", "always", "thicken"
+
+/// RepairOptions::thickness when it is 0: this fraction of the bounding box's diagonal.
+inline constexpr double kDefaultThicknessFraction = 0.02;
 
 struct RepairOptions {
   /// Auto also flips a mesh whose only problem is that it is inside out (method "flipped").
@@ -83,6 +101,11 @@ struct RepairOptions {
   /// ErrorCode::DegenerateFaces in Auto and Always modes: a level set of it is empty or
   /// specks. Default 0.5 ("most faces").
   double maxTwinnedFraction = 0.5;
+  /// RepairMode::Thicken: the thickness of the shell, in mesh units; 0 chooses
+  /// kDefaultThicknessFraction of the bounding box's diagonal. The voxel is thickness / 2.5
+  /// (or voxelSize when given), but not below diagonal / 1024; a thickness below two voxels
+  /// is refused (InvalidArgument).
+  double thickness = 0;
   /// Move rebuilt vertices onto the nearest point of the input (guarded, see the file
   /// comment); false keeps volumeToMesh's positions.
   bool projectToInput = true;
@@ -94,8 +117,9 @@ enum class RepairMethod {
   Flipped,  ///< every face reversed (same points, same face order)
   Local,    ///< the input's faces but the offending ones, in input order, then hole fills
   Voxel,    ///< rebuilt from a level set
+  Thickened,  ///< RepairMode::Thicken: rebuilt from the unsigned distance less half the thickness
 };
-const char* toString(RepairMethod method);  ///< "none", "flipped", "local", "voxel"
+const char* toString(RepairMethod method);  ///< "none", "flipped", "local", "voxel", "thickened"
 
 struct RepairedSurface {
   /// Closed, manifold, outward, without degenerate or duplicate faces or self-intersections:
@@ -109,11 +133,11 @@ struct RepairedSurface {
   std::size_t facesAdded = 0;  ///< "local": faces filling holes; "voxel": every output face
   std::size_t holesFilled = 0; ///< "local": boundary loops filled
   std::size_t verticesMerged = 0;  ///< "local": LocalRepair::verticesMerged
-  /// For "local" and "voxel", per input face, the output face that stands for it: a kept face's
+  /// For "local", "voxel" and "thickened", per input face, the output face that stands for it: a kept face's
   /// own output index, otherwise the output face whose centroid is nearest (mapFacesToNearest).
   /// Empty for "none" and "flipped", where input face f is output face f.
   std::vector<Index> inputToSurface;
-  /// For "local" and "voxel", per output face, the input face it came from: a kept face's input
+  /// For "local", "voxel" and "thickened", per output face, the input face it came from: a kept face's input
   /// index, otherwise the input face whose centroid is nearest. Empty as above.
   std::vector<Index> surfaceToInput;
   /// Why the local repair was not taken when it was tried (empty when it was, or not tried).
@@ -121,11 +145,13 @@ struct RepairedSurface {
   /// (V_out − V_in) / |V_in|, V_in the signed volume of the input with its holes closed by
   /// fans (the integral of its winding number: overlapping solids count twice), so for input
   /// whose pieces overlap this is negative by about the overlap; 0 unless method is "voxel" or
-  /// "local".
+  /// "local". For "thickened", V_in is the surface's area (each side of a double-sided
+  /// surface once) times the thickness.
   double volumeChange = 0;
   double inputVolume = 0;        ///< V_in as above (0 for "none")
   double seconds = 0;            ///< wall time of the repair (0 for "none")
   double voxelSize = 0;          ///< of the final rebuild; 0 if not rebuilt
+  double thickness = 0;          ///< "thickened": the shell's thickness
   int attempts = 0;              ///< level sets built (shifts and refinements)
   /// Why the input was rebuilt: the problems found, one line (empty when it was valid).
   std::string inputProblems;
