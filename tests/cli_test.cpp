@@ -20,6 +20,7 @@
 #include "sealdec/mesh_io.h"
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
+#include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
 
@@ -202,6 +203,69 @@ TEST_CASE("cli: bad inputs and options end in one line and their own exit status
   // An output path below a file cannot be created.
   r = sealdecCli("decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " -o " + s.path("box.off/sub"), s.dir);
   CHECK(r.status == 5);
+}
+
+TEST_CASE("cli: bad input never ends in status 70: each kind gets the status of what is wrong with it") {
+  Scratch s;
+  TriMesh triangle, quad;
+  triangle.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  triangle.faces = {{0, 1, 2}};
+  quad.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  quad.faces = {{0, 1, 2}, {0, 2, 3}};
+  TriMesh flat = test::box();  // every face of zero area
+  for (Vec3& p : flat.points) p.z = 0;
+  TriMesh tiny = test::box(), huge = test::box();
+  for (Vec3& p : tiny.points) p = p * 1e-105;
+  for (Vec3& p : huge.points) p = p * 1e100;
+  TriMesh flipped = test::box();  // misoriented and duplicated faces: repaired, not refused
+  for (Index f : {0u, 5u, 10u}) std::swap(flipped.faces[f][1], flipped.faces[f][2]);
+  flipped.faces.push_back(flipped.faces[3]);
+  struct Case {
+    const char* name;
+    TriMesh mesh;
+    int status;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"triangle", triangle, 10, "open surface, not a solid"},
+      {"quad", quad, 10, "open surface, not a solid"},
+      {"height-field", test::heightField(), 10, "open surface, not a solid"},
+      {"folded-strip", test::foldedStrip(), 10, "open surface, not a solid"},
+      {"cup", makeDoubleSidedCup(16), 13, "double-sided (zero-thickness)"},
+      {"flat", flat, 13, "encloses no volume"},
+      {"tiny", tiny, 13, "bad faces"},
+      {"huge", huge, 13, "too large for double precision"},
+      {"flipped", flipped, 0, "the surface was rebuilt as a voxel level set"},
+  };
+  for (const Case& c : cases) {
+    writeOff(s.dir / (std::string(c.name) + ".off"), c.mesh);
+    const Run r = sealdecCli("decompose " + s.path(std::string(c.name) + ".off") + " -q -o " + s.path("out"), s.dir);
+    INFO(std::string(c.name) << ": " << r.err);
+    CHECK(r.status == c.status);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    if (c.status) CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  // Files that are not meshes at all: the reader's status.
+  std::ofstream(s.dir / "empty.off").flush();
+  std::ofstream(s.dir / "nan.off") << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\nnan 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  std::ofstream(s.dir / "index.off") << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 9\n";
+  std::ofstream(s.dir / "nofaces.off") << "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n";
+  for (const char* name : {"empty.off", "nan.off", "index.off", "nofaces.off"}) {
+    const Run r = sealdecCli("decompose " + s.path(name) + " -q -o " + s.path("out"), s.dir);
+    INFO(name << ": " << r.err);
+    CHECK(r.status == 4);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  // The double-sided cup thickened: a sealed decomposition of the shell.
+  const Run thick =
+      sealdecCli("decompose " + s.path("cup.off") + " --repair thicken=0.05 -q -o " + s.path("cup-parts"), s.dir);
+  INFO(thick.err);
+  REQUIRE(thick.status == 0);
+  CHECK(thick.err.find("rebuilt as a shell 0.05 thick") != std::string::npos);
+  const Run check = sealdecCli("check " + s.path("cup-parts") + " --input " + s.path("cup.off"), s.dir);
+  INFO(check.out);
+  CHECK(check.status == 0);
+  CHECK(sealdecCli("decompose " + s.path("cup.off") + " --repair thicken=-1 -o " + s.path("x"), s.dir).status == 2);
 }
 
 TEST_CASE("cli: by default an open or self-intersecting mesh is rebuilt, decomposed and every face labelled") {

@@ -226,3 +226,24 @@ TEST_CASE("shapes: over-segmentation rejects bad input") {
   const std::vector<std::int32_t> one = overSegment(shape, 1);
   CHECK(std::all_of(one.begin(), one.end(), [](std::int32_t p) { return p == 0; }));
 }
+
+TEST_CASE("shapes: the double-sided cup has every face twice, facing both ways, and encloses nothing") {
+  const TriMesh cup = makeDoubleSidedCup(16);
+  const int rings = 16 / 4 + 1;
+  CHECK(cup.numFaces() == 2 * 16 * (2 * rings + 1));
+  const TopologyReport r = checkTopology(cup);
+  CHECK(r.boundaryEdges == 0);  // the rim's edges have two faces, one per side
+  CHECK(r.nonManifoldEdges > 0);
+  CHECK(std::abs(signedVolume(cup)) < 1e-12);
+  const std::size_t half = cup.numFaces() / 2;
+  for (std::size_t f = 0; f < half; ++f) {
+    const Triangle a = cup.faces[f], b = cup.faces[f + half];
+    CHECK((b == Triangle{a[0], a[2], a[1]}));
+  }
+  // One side alone is the open cup: its area is the wall's and the bottom's.
+  TriMesh side = cup;
+  side.faces.resize(half);
+  CHECK(checkTopology(side).boundaryEdges == 16);
+  CHECK(surfaceArea(side) == doctest::Approx(2 * 3.14159265 * 0.5 * 0.8 + 3.14159265 * 0.25).epsilon(0.03));
+  CHECK_THROWS_AS(makeDoubleSidedCup(2), Error);
+}

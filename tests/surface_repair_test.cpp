@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -516,4 +517,174 @@ TEST_CASE("repair: the local repair is deterministic") {
   CHECK((a.mesh.points == b.mesh.points));
   CHECK((a.inputToSurface == b.inputToSurface));
   CHECK((a.surfaceToInput == b.surfaceToInput));
+}
+
+namespace {
+
+/// The Error repairSurface throws for `mesh`, with its code and message (Internal when it
+/// throws none, which no case below expects).
+Error repairError(const TriMesh& mesh, const RepairOptions& options = {}) {
+  try {
+    repairSurface(mesh, options);
+  } catch (const Error& e) {
+    return e;
+  }
+  return Error(ErrorCode::Internal, "no error");
+}
+
+/// The code by name, which doctest can print.
+std::string code(ErrorCode c) { return toString(c); }
+
+bool has(const Error& e, const std::string& text) { return std::string(e.what()).find(text) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("repair: the hole measure is the share of the closed surface the fans add") {
+  // A unit box without one side: a 1 × 1 hole on 5 faces of area 1.
+  TriMesh tray = test::box();
+  tray.faces.erase(tray.faces.begin() + 2, tray.faces.begin() + 4);
+  const SurfaceOpenness o = measureOpenness(tray);
+  CHECK(o.holes == 1);
+  CHECK(o.boundaryEdges == 4);
+  CHECK(o.boundaryLength == doctest::Approx(4));
+  CHECK(o.holeArea == doctest::Approx(1));
+  CHECK(o.holeAreaFraction() == doctest::Approx(1.0 / 6));
+  CHECK(o.closedVolume == doctest::Approx(1));
+  CHECK(o.twinnedFaces == 0);
+  const SurfaceOpenness closed = measureOpenness(test::box());
+  CHECK(closed.holes == 0);
+  CHECK(closed.holeAreaFraction() == 0);
+  // A flat sheet: the fan covers it again, half of the closed surface.
+  CHECK(measureOpenness(test::sheet(4, 4, [](double u, double v) { return Vec3{u, v, 0}; })).holeAreaFraction() ==
+        doctest::Approx(0.5));
+  // Every face of a double-sided surface has its twin, welded by coordinates or not.
+  const TriMesh cup = makeDoubleSidedCup(16);
+  CHECK(measureOpenness(cup).twinnedFraction() == 1.0);
+  TriMesh soup;  // the box's faces each on corners of their own
+  const TriMesh both = test::doubleSided(test::box());
+  for (const Triangle& t : both.faces) {
+    for (Index v : t) soup.points.push_back(both.points[v]);
+    const Index n = soup.numVertices();
+    soup.faces.push_back({n - 3, n - 2, n - 1});
+  }
+  CHECK(measureOpenness(soup).twinnedFaces == 24);
+  CHECK(measureOpenness(test::box()).twinnedFaces == 0);
+}
+
+TEST_CASE("repair: open sheets are refused as open surfaces, not rebuilt into invented solids") {
+  TriMesh triangle, quad;
+  triangle.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  triangle.faces = {{0, 1, 2}};
+  quad.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  quad.faces = {{0, 1, 2}, {0, 2, 3}};
+  const std::vector<std::pair<const char*, TriMesh>> sheets = {
+      {"one triangle", triangle},     {"one quad", quad},
+      {"height field", test::heightField()}, {"folded strip", test::foldedStrip()},
+      {"channel shell", test::channelShell()}};
+  RepairOptions always;
+  always.mode = RepairMode::Always;
+  for (const auto& [name, mesh] : sheets) {
+    INFO(name);
+    const double fraction = measureOpenness(mesh).holeAreaFraction();
+    CHECK(fraction > RepairOptions{}.maxHoleAreaFraction);
+    for (const RepairOptions& options : {RepairOptions{}, always}) {
+      const Error e = repairError(mesh, options);
+      INFO(e.what());
+      CHECK(code(e.code()) == code(ErrorCode::OpenMesh));
+      CHECK(has(e, "open surface, not a solid"));
+      CHECK(has(e, "above the limit of 30%"));
+    }
+  }
+  // The holes solids have, below the limit, are closed (see the cases above): a box without
+  // one side, a sphere without a quarter of its surface.
+  TriMesh tray = test::box();
+  tray.faces.erase(tray.faces.begin() + 2, tray.faces.begin() + 4);
+  CHECK(method(repairSurface(tray)) == "local");
+  const TriMesh full = sphere();
+  const TriMesh capless = withoutFaces(full, facesNear(full, {0, 0, 1}, 1.0));
+  CHECK(measureOpenness(capless).holeAreaFraction() > 0.2);
+  checkValid(repairSurface(capless));
+}
+
+TEST_CASE("repair: a double-sided surface is refused by default, and thickened when asked") {
+  const TriMesh cup = makeDoubleSidedCup(24);
+  for (const TriMesh& mesh : {cup, test::doubleSided(test::box()), test::doubleSided(test::heightField())}) {
+    const Error e = repairError(mesh);
+    INFO(e.what());
+    CHECK(code(e.code()) == code(ErrorCode::DegenerateFaces));
+    CHECK(has(e, "double-sided (zero-thickness) surface"));
+    CHECK(has(e, "--repair thicken"));
+  }
+  RepairOptions thicken;
+  thicken.mode = RepairMode::Thicken;
+  thicken.thickness = 0.05;
+  const RepairedSurface r = repairSurface(cup, thicken);
+  checkValid(r);
+  CHECK(method(r) == "thickened");
+  CHECK(r.thickness == 0.05);
+  checkMapping(cup, r);
+  // The cup's walls and bottom (one side each) times the thickness, plus a little at the rim.
+  const double area = 2 * std::numbers::pi * 0.5 * 0.8 + std::numbers::pi * 0.25;
+  const double volume = signedVolume(r.mesh);
+  MESSAGE("thickened cup: " << r.mesh.numFaces() << " faces, volume " << volume << " against " << area * 0.05);
+  CHECK(volume == doctest::Approx(area * 0.05).epsilon(0.05));
+  CHECK(volume / r.inputVolume - 1 == doctest::Approx(r.volumeChange));
+  // Every point of the shell lies within half the thickness (and a voxel) of the cup.
+  for (const Vec3& p : r.mesh.points) {
+    const double radial = std::hypot(p.x, p.y);
+    const double wall = p.z > 0.8 ? std::hypot(radial - 0.5, p.z - 0.8) : std::abs(radial - 0.5);
+    const double bottom = radial < 0.5 ? std::abs(p.z) : std::hypot(radial - 0.5, p.z);
+    CHECK(std::min(wall, bottom) < 0.025 + r.voxelSize);
+  }
+  // Thicken keeps a sound solid as it is, and an open sheet becomes a shell too.
+  CHECK(method(repairSurface(test::box(), thicken)) == "none");
+  checkValid(repairSurface(test::heightField(), thicken));
+  thicken.thickness = 1e-6;  // below two voxels of the finest lattice
+  CHECK(code(repairError(cup, thicken).code()) == code(ErrorCode::InvalidArgument));
+}
+
+TEST_CASE("repair: a rebuild that moves the volume beyond the limit is refused with the input's code") {
+  TriMesh open = test::box();
+  open.faces.pop_back();
+  RepairOptions strict;
+  strict.tryLocal = false;
+  strict.maxVolumeChange = 1e-6;  // no voxel rebuild of a box stays this close
+  strict.maxRefinements = 0;
+  const Error e = repairError(open, strict);
+  INFO(e.what());
+  CHECK(code(e.code()) == code(ErrorCode::OpenMesh));
+  CHECK(has(e, "cannot be repaired"));
+  CHECK(has(e, "beyond the limit of 0.0001%"));
+  // Within the default limit it is taken.
+  strict.maxVolumeChange = RepairOptions{}.maxVolumeChange;
+  CHECK(method(repairSurface(open, strict)) == "voxel");
+}
+
+TEST_CASE("repair: flipped and duplicated faces do not spoil the rebuild's reference volume") {
+  // A box with four faces flipped and three duplicated: the rebuild gives the box, and the
+  // reference it is held to is the box's volume, not the inconsistent faces' signed sum.
+  TriMesh bad = test::box();
+  for (Index f : {0u, 3u, 6u, 9u}) std::swap(bad.faces[f][1], bad.faces[f][2]);
+  for (Index f : {1u, 4u, 7u}) bad.faces.push_back(bad.faces[f]);
+  RepairOptions voxel;
+  voxel.tryLocal = false;
+  const RepairedSurface r = repairSurface(bad, voxel);
+  checkRebuilt(r);
+  CHECK(r.inputVolume == doctest::Approx(1));
+  CHECK(std::abs(r.volumeChange) < 0.01);
+  CHECK(signedVolume(r.mesh) == doctest::Approx(1).epsilon(0.01));
+  // And by default.
+  const RepairedSurface d = repairSurface(bad);
+  checkValid(d);
+  CHECK(signedVolume(d.mesh) == doctest::Approx(1).epsilon(0.01));
+}
+
+TEST_CASE("repair: meshes too small or too large for double precision get their own code, never Internal") {
+  for (const double scale : {1e-105, 1e-200, 1e100, 1e250}) {
+    TriMesh box = test::box();
+    for (Vec3& p : box.points) p = p * scale;
+    const Error e = repairError(box);
+    INFO(scale << ": " << e.what());
+    CHECK(code(e.code()) == code(ErrorCode::DegenerateFaces));
+  }
 }

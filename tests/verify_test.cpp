@@ -20,6 +20,7 @@
 #include "sealdec/openvdb_module.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/shapes.h"
+#include "sealdec/topology.h"
 #include "sealdec/verify.h"
 #include "test_meshes.h"
 
@@ -330,4 +331,42 @@ TEST_CASE("verify: a hollow part's voxel volume leaves its cavity out") {
   const VerifyReport filled = verifyDecomposition(hollow, {test::box()});
   CHECK_FALSE(filled.ok());
   CHECK(filled.extraVolume == doctest::Approx(0.45 * 0.45 * 0.45).epsilon(0.05));
+}
+
+TEST_CASE("verify: decompose()'s own check passes its results and fails a part broken after the fact") {
+  const Fixture& f = dumbbell();
+  REQUIRE(f.d.parts.size() >= 2);
+  const PartsVerdict good = checkParts(f.shape.mesh, f.d);
+  INFO(good.failure);
+  CHECK(good.ok);
+  CHECK(good.volumeError <= good.tolerance);
+  CHECK(good.tolerance < 1e-9 * good.surfaceVolume);
+  CHECK_NOTHROW(verifyParts(f.shape.mesh, f.d));
+
+  auto failure = [&](const Decomposition& d) {
+    try {
+      verifyParts(f.shape.mesh, d);
+    } catch (const Error& e) {
+      CHECK(std::string(toString(e.code())) == toString(ErrorCode::Internal));
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // A face removed: the part is open (and the volumes no longer add up).
+  Decomposition holed = f.d;
+  holed.parts[1].mesh.faces.pop_back();
+  CHECK(failure(holed).find("part 1 is not a closed solid") != std::string::npos);
+  // A part's points moved out by one part in a hundred million: still a closed solid, but the
+  // volume is off by far more than rounding.
+  Decomposition grown = f.d;
+  const Vec3 c = boundingBox(grown.parts[0].mesh).lo;
+  for (Vec3& p : grown.parts[0].mesh.points) p = c + (p - c) * (1 + 1e-8);
+  CHECK(checkTopology(grown.parts[0].mesh).isClosedSolid());
+  CHECK(failure(grown).find("volumes add up to") != std::string::npos);
+  // A part turned inside out.
+  Decomposition flipped = f.d;
+  for (Triangle& t : flipped.parts[0].mesh.faces) std::swap(t[1], t[2]);
+  CHECK_FALSE(failure(flipped).empty());
+  // No parts at all.
+  CHECK(failure(Decomposition{}).find("no parts") != std::string::npos);
 }
