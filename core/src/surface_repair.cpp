@@ -704,6 +704,88 @@ const char* toString(RepairMethod method) {
   return "?";
 }
 
+namespace {
+
+/// The voxel rebuild of `closed` (the input, cleaned and with its holes closed): the lattice
+/// shifts and refinements of the file comment, into result.mesh, volumeChange, voxelSize and
+/// attempts. Throws the input's code (Internal for a sound input) when no lattice gives a
+/// valid surface or the volume moves beyond the limit.
+void rebuildByVoxels(const TriMesh& input, const TriMesh& closed, const detail::SurfaceDiagnosis& diagnosis,
+                     const RepairOptions& options, RepairedSurface& result) {
+  const Box bounds = boundingBox(closed);
+  const Vec3 size = bounds.size();
+  const double extent = std::max({size.x, size.y, size.z});
+  if (!(extent > 0)) throw Error(ErrorCode::OpenMesh, "the mesh encloses no volume (it is flat)");
+  const Vec3 centre = (bounds.lo + bounds.hi) * 0.5;
+
+  double voxel = options.voxelSize;
+  if (voxel == 0) {
+    const double area = surfaceArea(input);
+    // A surface crosses about (|n_x| + |n_y| + |n_z|) · area / h² voxel faces, 1.5 · area / h²
+    // on average over orientations, and each crossed voxel face gives two triangles.
+    voxel = std::sqrt(3 * area / (options.facesPerInputFace * input.numFaces()));
+    voxel = std::min(voxel, extent / options.minVoxelsAcross);
+    voxel = std::max(voxel, extent / 2048);  // a hard cap on the lattice
+  }
+
+  const TriangleTree tree(closed);
+  constexpr int kShifts = 4;
+  // The closed input's signed volume is the solid's only where nothing overlaps: not where
+  // the input crosses itself, nor where a fan closing a hole crosses the input (a piece that
+  // reaches into the hole, which then counts twice).
+  const bool volumeIsReference = result.inputVolume > 0 && !selfIntersects(closed);
+  bool found = false;
+  for (int refinement = 0; refinement <= options.maxRefinements; ++refinement) {
+    const double h = voxel / std::pow(1.5, refinement);
+    bool valid = false;
+    TriMesh mesh;
+    for (int shift = 0; shift < kShifts && !valid; ++shift) {
+      ++result.attempts;
+      try {
+        mesh = rebuildOnLattice(closed, centre, h, latticeShift(shift, h));
+      } catch (const Error&) {
+        throw;  // the module missing, or a cancellation: not the lattice's fault
+      } catch (const std::bad_alloc&) {
+        throw;
+      } catch (const std::exception&) {
+        continue;  // OpenVDB refusing the lattice (a voxel too small for single precision)
+      }
+      if (!isValidSolid(mesh)) continue;
+      valid = projectAndVerify(mesh, tree, closed, h, options.projectToInput) && isValidSolid(mesh);
+    }
+    if (!valid) continue;
+    const double volume = signedVolume(mesh);
+    const double change = result.inputVolume > 0 ? (volume - result.inputVolume) / result.inputVolume : 0;
+    if (!found || std::abs(change) < std::abs(result.volumeChange) || !volumeIsReference) {
+      result.mesh = std::move(mesh);
+      result.volumeChange = change;
+      result.voxelSize = h;
+      found = true;
+    }
+    if (!volumeIsReference || std::abs(change) <= options.maxVolumeChange) break;
+  }
+  // The input's own problem is what the caller is told when its repair fails: a sound input
+  // (rebuilt under RepairMode::Always) that no lattice can mesh is the rebuild's failure.
+  const ErrorCode failure = diagnosis.valid ? ErrorCode::Internal : diagnosis.code;
+  const std::string what = diagnosis.valid ? "repair: " : diagnosis.message + "; it cannot be repaired: ";
+  if (!found)
+    throw Error(failure, what + "no lattice gave a closed, manifold, non-self-intersecting surface (" +
+                             std::to_string(result.attempts) + " attempts)");
+  if (volumeOutOfLimits(result.volumeChange, volumeIsReference, options)) {
+    std::ostringstream msg;
+    if (volumeIsReference)
+      msg << what << "the voxel rebuild changed the volume by " << std::showpos << 100 * result.volumeChange
+          << std::noshowpos << "%, beyond the limit of " << 100 * options.maxVolumeChange << "%";
+    else
+      msg << what << "the voxel rebuild changed the volume by a factor of " << 1 + result.volumeChange
+          << ", beyond the factor of " << kOverlapFactor
+          << " allowed where the input or its hole fills intersect themselves";
+    throw Error(failure, msg.str());
+  }
+}
+
+}  // namespace
+
 RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options) {
   if (!(options.voxelSize >= 0) || !std::isfinite(options.voxelSize))
     throw Error(ErrorCode::InvalidArgument, "repair: the voxel size must be positive (or 0 to choose it)");
@@ -790,74 +872,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     result.localFailure = std::move(local.failure);
   }
 
-  const Box bounds = boundingBox(closed);
-  const Vec3 size = bounds.size();
-  const double extent = std::max({size.x, size.y, size.z});
-  if (!(extent > 0)) throw Error(ErrorCode::OpenMesh, "the mesh encloses no volume (it is flat)");
-  const Vec3 centre = (bounds.lo + bounds.hi) * 0.5;
-
-  double voxel = options.voxelSize;
-  if (voxel == 0) {
-    const double area = surfaceArea(input);
-    // A surface crosses about (|n_x| + |n_y| + |n_z|) · area / h² voxel faces, 1.5 · area / h²
-    // on average over orientations, and each crossed voxel face gives two triangles.
-    voxel = std::sqrt(3 * area / (options.facesPerInputFace * input.numFaces()));
-    voxel = std::min(voxel, extent / options.minVoxelsAcross);
-    voxel = std::max(voxel, extent / 2048);  // a hard cap on the lattice
-  }
-
-  const TriangleTree tree(closed);
-  constexpr int kShifts = 4;
-  // The closed input's signed volume is the solid's only where nothing overlaps: not where
-  // the input crosses itself, nor where a fan closing a hole crosses the input (a piece that
-  // reaches into the hole, which then counts twice).
-  const bool volumeIsReference = result.inputVolume > 0 && !selfIntersects(closed);
-  bool found = false;
-  for (int refinement = 0; refinement <= options.maxRefinements; ++refinement) {
-    const double h = voxel / std::pow(1.5, refinement);
-    bool valid = false;
-    TriMesh mesh;
-    for (int shift = 0; shift < kShifts && !valid; ++shift) {
-      ++result.attempts;
-      try {
-        mesh = rebuildOnLattice(closed, centre, h, latticeShift(shift, h));
-      } catch (const Error&) {
-        throw;  // the module missing, or a cancellation: not the lattice's fault
-      } catch (const std::bad_alloc&) {
-        throw;
-      } catch (const std::exception&) {
-        continue;  // OpenVDB refusing the lattice (a voxel too small for single precision)
-      }
-      if (!isValidSolid(mesh)) continue;
-      valid = projectAndVerify(mesh, tree, closed, h, options.projectToInput) && isValidSolid(mesh);
-    }
-    if (!valid) continue;
-    const double volume = signedVolume(mesh);
-    const double change = result.inputVolume > 0 ? (volume - result.inputVolume) / result.inputVolume : 0;
-    if (!found || std::abs(change) < std::abs(result.volumeChange) || !volumeIsReference) {
-      result.mesh = std::move(mesh);
-      result.volumeChange = change;
-      result.voxelSize = h;
-      found = true;
-    }
-    if (!volumeIsReference || std::abs(change) <= options.maxVolumeChange) break;
-  }
-  // The input's own problem is what the caller is told when its repair fails: a sound input
-  // (rebuilt under RepairMode::Always) that no lattice can mesh is the rebuild's failure.
-  const ErrorCode failure = diagnosis.valid ? ErrorCode::Internal : diagnosis.code;
-  const std::string what = diagnosis.valid ? "repair: " : diagnosis.message + "; it cannot be repaired: ";
-  if (!found)
-    throw Error(failure, what + "no lattice gave a closed, manifold, non-self-intersecting surface (" +
-                             std::to_string(result.attempts) + " attempts)");
-  if (volumeOutOfLimits(result.volumeChange, volumeIsReference, options)) {
-    std::ostringstream msg;
-    msg << what << "the voxel rebuild changed the volume by " << std::showpos << 100 * result.volumeChange
-        << std::noshowpos << "%, beyond the limit of " << 100 * options.maxVolumeChange << "%";
-    if (!volumeIsReference)
-      msg.str(what + "the voxel rebuild changed the volume by a factor of " + std::to_string(1 + result.volumeChange) +
-              ", beyond the factor of 2 allowed where the input or its hole fills intersect themselves");
-    throw Error(failure, msg.str());
-  }
+  rebuildByVoxels(input, closed, diagnosis, options, result);
   result.rebuilt = true;
   result.method = RepairMethod::Voxel;
   result.facesTouched = input.numFaces();
