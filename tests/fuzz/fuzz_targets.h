@@ -3,7 +3,8 @@
 // (tests/fuzz/fuzz_*.cpp) and the regression test (tests/fuzz_regression_test.cpp), so a
 // saved input is replayed exactly as the fuzzer ran it.
 //
-// Contract checked: every input either succeeds or throws sealdec::Error. A successful
+// Contract checked: every input either succeeds or throws sealdec::Error (for decompose, not
+// ErrorCode::Internal, which is a bug whatever the input). A successful
 // result must keep the documented invariants (checked below); a violation throws
 // Violation, which is not a sealdec::Error, so the fuzzer aborts on it and the regression
 // test fails. Crashes, sanitizer reports, leaks and hangs are the fuzzer's to catch.
@@ -160,7 +161,10 @@ inline void runDecompose(std::string_view data) {
   Decomposition d;
   try {
     d = decompose(mesh, labels, options);
-  } catch (const Error&) {
+  } catch (const Error& e) {
+    // decompose() holds its result to verifyParts, which reports a broken one as Internal:
+    // whatever the input, that is a bug.
+    require(e.code() != ErrorCode::Internal, std::string("internal error: ") + e.what());
     return;
   }
   // Sealed parts that together hold every input face once and the input's volume.
