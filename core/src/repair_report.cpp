@@ -25,6 +25,13 @@ std::string describeRepair(const RepairReport& r) {
                     100 * r.volumeChange, r.seconds);
       return line;
     }
+    case RepairMethod::Thickened:
+      std::snprintf(line, sizeof line,
+                    "the surface was rebuilt as a shell %g thick (%s): all %zu input faces replaced by %zu, volume "
+                    "%.6g, %.3f times its area times the thickness (%.2f s)",
+                    r.thickness, r.inputProblems.c_str(), r.facesTouched, r.facesAdded, r.surfaceVolume,
+                    1 + r.volumeChange, r.seconds);
+      return line;
     case RepairMethod::Voxel: {
       // Under RepairMode::Always a sound input is rebuilt too: there is no problem to name.
       const std::string why = r.inputProblems.empty() ? "" : " (" + r.inputProblems + ")";

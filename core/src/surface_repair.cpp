@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -125,6 +126,118 @@ TriMesh closeHoles(const TriMesh& mesh) {
   return closed;
 }
 
+/// Faces whose corners, welded by exact coordinates, are those of another face taken the
+/// other way round (a cyclic order reversed): the two sides of a zero-thickness sheet.
+std::size_t facesWithReversedTwin(const TriMesh& mesh) {
+  std::map<std::array<double, 3>, Index> weld;
+  std::vector<Index> id(mesh.numVertices());
+  for (Index v = 0; v < mesh.numVertices(); ++v) {
+    const Vec3 p = mesh.points[v];
+    id[v] = weld.emplace(std::array<double, 3>{p.x, p.y, p.z}, static_cast<Index>(weld.size())).first->second;
+  }
+  // Each face as its corners rotated to start at the smallest, and its orientation's twin
+  // (the same with the last two swapped).
+  auto canonical = [](std::array<Index, 3> t) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::map<std::array<Index, 3>, std::size_t> count;
+  std::vector<std::array<Index, 3>> keys(mesh.numFaces());
+  for (Index f = 0; f < mesh.numFaces(); ++f) {
+    const Triangle& t = mesh.faces[f];
+    keys[f] = canonical({id[t[0]], id[t[1]], id[t[2]]});
+    ++count[keys[f]];
+  }
+  std::size_t twinned = 0;
+  for (const auto& k : keys) {
+    if (k[0] == k[1] || k[1] == k[2] || k[0] == k[2]) continue;
+    if (count.count(canonical({k[0], k[2], k[1]}))) ++twinned;
+  }
+  return twinned;
+}
+
+/// `mesh` with exact duplicate faces dropped (the same corners, welded by coordinates, in
+/// the same cyclic order; the first is kept) and every face-connected piece (across edges
+/// of two faces) oriented consistently, the way most of its faces already face (a piece
+/// that already is, an inward cavity's included, is left as it is). Neither changes the solid the faces bound; both make the signed volume of
+/// the closed result that solid's volume, the reference a rebuild is held to.
+TriMesh withoutDuplicatesOriented(const TriMesh& mesh) {
+  std::map<std::array<double, 3>, Index> weld;
+  std::vector<Index> id(mesh.numVertices());
+  for (Index v = 0; v < mesh.numVertices(); ++v) {
+    const Vec3 p = mesh.points[v];
+    id[v] = weld.emplace(std::array<double, 3>{p.x, p.y, p.z}, static_cast<Index>(weld.size())).first->second;
+  }
+  TriMesh out;
+  out.points = mesh.points;
+  std::map<std::array<Index, 3>, char> seen;
+  for (const Triangle& t : mesh.faces) {
+    std::array<Index, 3> k{id[t[0]], id[t[1]], id[t[2]]};
+    std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+    if (seen.emplace(k, 1).second) out.faces.push_back(t);
+  }
+  const EdgeTable edges = buildEdgeTable(out);
+  // +1 when face f runs its edge k from edges.vertices[e][0] to [1].
+  auto direction = [&](Index f, Index e) {
+    const Triangle& t = out.faces[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == edges.vertices[e][0] && t[(k + 1) % 3] == edges.vertices[e][1]) return 1;
+    return -1;
+  };
+  std::vector<int> sign(out.numFaces(), 0);
+  std::vector<Index> queue, piece;
+  for (Index seed = 0; seed < out.numFaces(); ++seed) {
+    if (sign[seed]) continue;
+    sign[seed] = 1;
+    queue = {seed};
+    piece.clear();
+    std::size_t flipped = 0;
+    while (!queue.empty()) {
+      const Index f = queue.back();
+      queue.pop_back();
+      piece.push_back(f);
+      flipped += sign[f] < 0;
+      for (int k = 0; k < 3; ++k) {
+        const Index e = edges.faceEdges[3 * std::size_t{f} + k];
+        if (edges.faceCount(e) != 2) continue;
+        const Index a = edges.edgeFaces[edges.faceOffsets[e]], b = edges.edgeFaces[edges.faceOffsets[e] + 1];
+        const Index g = a == f ? b : a;
+        if (sign[g]) continue;
+        // Consistent neighbours run their shared edge opposite ways.
+        sign[g] = -sign[f] * direction(f, e) * direction(g, e);
+        queue.push_back(g);
+      }
+    }
+    const int keep = 2 * flipped > piece.size() ? -1 : 1;  // the majority's way
+    for (Index f : piece)
+      if (sign[f] * keep < 0) std::swap(out.faces[f][1], out.faces[f][2]);
+  }
+  return out;
+}
+
+}  // namespace
+
+SurfaceOpenness measureOpenness(const TriMesh& mesh) {
+  validateIndices(mesh, "the mesh");
+  SurfaceOpenness o;
+  o.surfaceArea = surfaceArea(mesh);
+  const EdgeTable edges = buildEdgeTable(mesh);
+  for (Index e = 0; e < edges.numEdges(); ++e)
+    if (edges.faceCount(e) % 2 == 1) {
+      ++o.boundaryEdges;
+      o.boundaryLength += norm(mesh.points[edges.vertices[e][0]] - mesh.points[edges.vertices[e][1]]);
+    }
+  const TriMesh closed = closeHoles(mesh);
+  o.holes = closed.numVertices() - mesh.numVertices();  // one fan centre per hole
+  for (Index f = mesh.numFaces(); f < closed.numFaces(); ++f) o.holeArea += 0.5 * norm(faceCross(closed, f));
+  o.closedVolume = std::abs(signedVolume(closed));
+  o.twinnedFaces = facesWithReversedTwin(mesh);
+  o.faces = mesh.numFaces();
+  return o;
+}
+
+namespace {
+
 // ---------------------------------------------------------------------------------------------
 // A bounding-volume hierarchy over triangles for closest-point queries.
 
@@ -222,6 +335,8 @@ class TriangleTree {
 
 using openvdb_module::latticeShift;
 
+TriMesh finishIsosurface(TriMesh mesh, Vec3 centre);
+
 /// The zero level set of the closed mesh's narrow-band level set, as an outward triangle mesh
 /// in the input's coordinates. `centre` is subtracted before converting to single precision.
 TriMesh rebuildOnLattice(const TriMesh& closed, Vec3 centre, double voxel, Vec3 shift) {
@@ -233,8 +348,11 @@ TriMesh rebuildOnLattice(const TriMesh& closed, Vec3 centre, double voxel, Vec3 
   }
   const openvdb_module::Isosurface surface =
       openvdb_module::api().rebuildLevelSet(points, closed.faces, voxel, shift, /*halfWidth=*/3.0f);
+  return finishIsosurface(openvdb_module::triangulate(surface, centre), centre);
+}
 
-  TriMesh mesh = openvdb_module::triangulate(surface, centre);
+/// A meshed isosurface as a closed outward mesh: bubbles and unused points dropped.
+TriMesh finishIsosurface(TriMesh mesh, Vec3 centre) {
   // Drop bubbles: components far below the voxel scale (a ten-thousandth of the volume)
   // are artefacts of the level set, not parts of the solid, and no decomposition of
   // them could be checked.
@@ -435,6 +553,134 @@ void fillNearest(const TriMesh& from, const TriMesh& to, std::vector<Index>& map
     if (map[f] == kInvalid) map[f] = tree.nearest(faceCentroid(from, f));
 }
 
+/// Refuses what no repair should turn into a solid: a double-sided (zero-thickness) surface
+/// and a surface whose holes would make up more of the closed surface than the limit.
+void refuseNonSolid(const SurfaceOpenness& o, const RepairOptions& options) {
+  std::ostringstream msg;
+  msg.precision(3);
+  if (o.twinnedFraction() > options.maxTwinnedFraction) {
+    msg << "the mesh is a double-sided (zero-thickness) surface, not a solid: " << o.twinnedFaces << " of " << o.faces
+        << " faces (" << 100 * o.twinnedFraction() << "%, above the limit of " << 100 * options.maxTwinnedFraction
+        << "%) have a twin on the same corners facing the other way, so it encloses no volume; "
+           "repair mode 'thicken' (--repair thicken) rebuilds it as a thin solid";
+    throw Error(ErrorCode::DegenerateFaces, msg.str());
+  }
+  if (o.holeAreaFraction() > options.maxHoleAreaFraction) {
+    msg << "the mesh is an open surface, not a solid: closing its " << o.holes << (o.holes == 1 ? " hole" : " holes")
+        << " (" << o.boundaryEdges << " boundary edges) would invent " << 100 * o.holeAreaFraction()
+        << "% of the closed surface's area, above the limit of " << 100 * options.maxHoleAreaFraction << "%";
+    throw Error(ErrorCode::OpenMesh, msg.str());
+  }
+}
+
+/// A self-intersecting input's signed volume (the integral of its winding number) counts an
+/// overlap as often as it is covered and a lobe turned inside out negatively, so the union
+/// the rebuild makes may lie on either side of it: within a factor of two (every point covered
+/// twice, or a lobe as large as the rest inverted) it is taken.
+constexpr double kOverlapFactor = 2.0;
+
+/// Whether a rebuilt volume moved too far from the input's: beyond maxVolumeChange either way
+/// when the input's volume is a reference, otherwise beyond a factor of kOverlapFactor.
+bool volumeOutOfLimits(double change, bool volumeIsReference, const RepairOptions& options) {
+  if (!std::isfinite(change)) return true;
+  if (volumeIsReference) return std::abs(change) > options.maxVolumeChange;
+  return 1 + change > kOverlapFactor || 1 + change < 1 / kOverlapFactor;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Thickening: the solid of the points within half the thickness of the surface.
+
+/// The unsigned distance to the surface `tree` holds, less `half`, sampled on the lattice of
+/// spacing `voxel` around `centre` (shifted by `shift`) in 8³ blocks aligned with OpenVDB's
+/// leaf nodes, and its zero isosurface in the input's coordinates. The distance less `half` is
+/// 1-Lipschitz, so a block whose centre is farther from the zero set than the band plus the
+/// block's half-diagonal holds no band voxel and is skipped (the module's flood fill signs it).
+TriMesh thickenOnLattice(const TriangleTree& tree, const Box& bounds, Vec3 centre, double half, double voxel,
+                         Vec3 shift) {
+  constexpr int kHalfWidth = 3;
+  const double band = kHalfWidth * voxel;
+  int lo[3], hi[3];
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = static_cast<int>(std::floor((bounds.lo[i] - centre[i] - half - shift[i]) / voxel)) - kHalfWidth - 2;
+    hi[i] = static_cast<int>(std::ceil((bounds.hi[i] - centre[i] + half - shift[i]) / voxel)) + kHalfWidth + 2;
+    lo[i] = static_cast<int>(std::floor(lo[i] / 8.0)) * 8;
+  }
+  const double skipDistance = band + 3.5 * std::sqrt(3.0) * voxel;
+  auto at = [&](int i, int j, int k) { return Vec3{i * voxel + shift.x, j * voxel + shift.y, k * voxel + shift.z}; };
+  auto distance = [&](Vec3 relative) {
+    const Vec3 p = centre + relative;
+    return norm(tree.closest(p).first - p) - half;
+  };
+  std::vector<openvdb_module::SampleBlock> blocks;
+  openvdb_module::SampleBlock block;
+  for (int bi = lo[0]; bi <= hi[0]; bi += 8)
+    for (int bj = lo[1]; bj <= hi[1]; bj += 8)
+      for (int bk = lo[2]; bk <= hi[2]; bk += 8) {
+        if (std::abs(distance(at(bi, bj, bk) + Vec3{3.5, 3.5, 3.5} * voxel)) > skipDistance) continue;
+        bool anyInBand = false;
+        for (int n = 0; n < 512; ++n) {
+          const double d = distance(at(bi + (n >> 6), bj + ((n >> 3) & 7), bk + (n & 7)));
+          anyInBand |= std::abs(d) < band;
+          block.values[n] = static_cast<float>(std::clamp(d, -band, band));
+        }
+        if (!anyInBand) continue;
+        block.origin = {bi, bj, bk};
+        blocks.push_back(block);
+      }
+  const openvdb_module::Isosurface surface =
+      openvdb_module::api().meshSampledLevelSet(blocks, voxel, shift, static_cast<float>(band));
+  return finishIsosurface(openvdb_module::triangulate(surface, centre), centre);
+}
+
+/// RepairMode::Thicken on an input that is not a valid solid (see RepairOptions::thickness).
+void thicken(const TriMesh& input, const detail::SurfaceDiagnosis& diagnosis, const RepairOptions& options,
+             RepairedSurface& result) {
+  const Box bounds = boundingBox(input);
+  const double diagonal = bounds.diagonal();
+  if (!(diagonal > 0)) throw Error(diagnosis.code, diagnosis.message + "; it is a point and cannot be thickened");
+  const double thickness = options.thickness > 0 ? options.thickness : kDefaultThicknessFraction * diagonal;
+  const double finest = diagonal / 1024;  // a cap on the lattice: about 1024 voxels across
+  const double voxel = options.voxelSize > 0 ? options.voxelSize : std::max(thickness / 2.5, finest);
+  if (thickness < 2 * voxel) {
+    std::ostringstream msg;
+    msg << "repair: a thickness of " << thickness << " is below two voxels (" << 2 * voxel
+        << "); give a larger thickness or a smaller voxel";
+    throw Error(ErrorCode::InvalidArgument, msg.str());
+  }
+  const Vec3 centre = (bounds.lo + bounds.hi) * 0.5;
+  const TriangleTree tree(input);
+  constexpr int kShifts = 4;
+  bool found = false;
+  for (int shift = 0; shift < kShifts && !found; ++shift) {
+    ++result.attempts;
+    result.mesh = thickenOnLattice(tree, bounds, centre, thickness / 2, voxel, latticeShift(shift, voxel));
+    found = isValidSolid(result.mesh) && !selfIntersects(result.mesh);
+  }
+  if (!found)
+    throw Error(diagnosis.code, diagnosis.message + "; it cannot be thickened: no lattice gave a closed, manifold, "
+                                                    "non-self-intersecting surface (" +
+                                    std::to_string(result.attempts) + " attempts)");
+  // The reference: the surface's area (each side of a double-sided surface counted once)
+  // times the thickness, which the shell's rims and folds move by a fraction only.
+  const SurfaceOpenness o = measureOpenness(input);
+  result.inputVolume = o.surfaceArea * (1 - 0.5 * o.twinnedFraction()) * thickness;
+  result.volumeChange = signedVolume(result.mesh) / result.inputVolume - 1;
+  if (volumeOutOfLimits(result.volumeChange, /*volumeIsReference=*/false, options)) {
+    std::ostringstream msg;
+    msg << diagnosis.message << "; it cannot be thickened: the shell's volume is " << 1 + result.volumeChange
+        << " times the surface's area times the thickness, beyond the factor of 2 allowed";
+    throw Error(diagnosis.code, msg.str());
+  }
+  result.rebuilt = true;
+  result.method = RepairMethod::Thickened;
+  result.thickness = thickness;
+  result.voxelSize = voxel;
+  result.facesTouched = input.numFaces();
+  result.facesAdded = result.mesh.numFaces();
+  result.inputToSurface = mapFacesToNearest(input, result.mesh);
+  result.surfaceToInput = mapFacesToNearest(result.mesh, input);
+}
+
 }  // namespace
 
 const char* toString(RepairMode mode) {
@@ -442,6 +688,7 @@ const char* toString(RepairMode mode) {
     case RepairMode::Never: return "never";
     case RepairMode::Auto: return "auto";
     case RepairMode::Always: return "always";
+    case RepairMode::Thicken: return "thicken";
   }
   return "?";
 }
@@ -452,15 +699,100 @@ const char* toString(RepairMethod method) {
     case RepairMethod::Flipped: return "flipped";
     case RepairMethod::Local: return "local";
     case RepairMethod::Voxel: return "voxel";
+    case RepairMethod::Thickened: return "thickened";
   }
   return "?";
 }
+
+namespace {
+
+/// The voxel rebuild of `closed` (the input, cleaned and with its holes closed): the lattice
+/// shifts and refinements of the file comment, into result.mesh, volumeChange, voxelSize and
+/// attempts. Throws the input's code (Internal for a sound input) when no lattice gives a
+/// valid surface or the volume moves beyond the limit.
+void rebuildByVoxels(const TriMesh& input, const TriMesh& closed, const detail::SurfaceDiagnosis& diagnosis,
+                     const RepairOptions& options, RepairedSurface& result) {
+  const Box bounds = boundingBox(closed);
+  const Vec3 size = bounds.size();
+  const double extent = std::max({size.x, size.y, size.z});
+  if (!(extent > 0)) throw Error(ErrorCode::OpenMesh, "the mesh encloses no volume (it is flat)");
+  const Vec3 centre = (bounds.lo + bounds.hi) * 0.5;
+
+  double voxel = options.voxelSize;
+  if (voxel == 0) {
+    const double area = surfaceArea(input);
+    // A surface crosses about (|n_x| + |n_y| + |n_z|) · area / h² voxel faces, 1.5 · area / h²
+    // on average over orientations, and each crossed voxel face gives two triangles.
+    voxel = std::sqrt(3 * area / (options.facesPerInputFace * input.numFaces()));
+    voxel = std::min(voxel, extent / options.minVoxelsAcross);
+    voxel = std::max(voxel, extent / 2048);  // a hard cap on the lattice
+  }
+
+  const TriangleTree tree(closed);
+  constexpr int kShifts = 4;
+  // The closed input's signed volume is the solid's only where nothing overlaps: not where
+  // the input crosses itself, nor where a fan closing a hole crosses the input (a piece that
+  // reaches into the hole, which then counts twice).
+  const bool volumeIsReference = result.inputVolume > 0 && !selfIntersects(closed);
+  bool found = false;
+  for (int refinement = 0; refinement <= options.maxRefinements; ++refinement) {
+    const double h = voxel / std::pow(1.5, refinement);
+    bool valid = false;
+    TriMesh mesh;
+    for (int shift = 0; shift < kShifts && !valid; ++shift) {
+      ++result.attempts;
+      try {
+        mesh = rebuildOnLattice(closed, centre, h, latticeShift(shift, h));
+      } catch (const Error&) {
+        throw;  // the module missing, or a cancellation: not the lattice's fault
+      } catch (const std::bad_alloc&) {
+        throw;
+      } catch (const std::exception&) {
+        continue;  // OpenVDB refusing the lattice (a voxel too small for single precision)
+      }
+      if (!isValidSolid(mesh)) continue;
+      valid = projectAndVerify(mesh, tree, closed, h, options.projectToInput) && isValidSolid(mesh);
+    }
+    if (!valid) continue;
+    const double volume = signedVolume(mesh);
+    const double change = result.inputVolume > 0 ? (volume - result.inputVolume) / result.inputVolume : 0;
+    if (!found || std::abs(change) < std::abs(result.volumeChange) || !volumeIsReference) {
+      result.mesh = std::move(mesh);
+      result.volumeChange = change;
+      result.voxelSize = h;
+      found = true;
+    }
+    if (!volumeIsReference || std::abs(change) <= options.maxVolumeChange) break;
+  }
+  // The input's own problem is what the caller is told when its repair fails: a sound input
+  // (rebuilt under RepairMode::Always) that no lattice can mesh is the rebuild's failure.
+  const ErrorCode failure = diagnosis.valid ? ErrorCode::Internal : diagnosis.code;
+  const std::string what = diagnosis.valid ? "repair: " : diagnosis.message + "; it cannot be repaired: ";
+  if (!found)
+    throw Error(failure, what + "no lattice gave a closed, manifold, non-self-intersecting surface (" +
+                             std::to_string(result.attempts) + " attempts)");
+  if (volumeOutOfLimits(result.volumeChange, volumeIsReference, options)) {
+    std::ostringstream msg;
+    if (volumeIsReference)
+      msg << what << "the voxel rebuild changed the volume by " << std::showpos << 100 * result.volumeChange
+          << std::noshowpos << "%, beyond the limit of " << 100 * options.maxVolumeChange << "%";
+    else
+      msg << what << "the voxel rebuild changed the volume by a factor of " << 1 + result.volumeChange
+          << ", beyond the factor of " << kOverlapFactor
+          << " allowed where the input or its hole fills intersect themselves";
+    throw Error(failure, msg.str());
+  }
+}
+
+}  // namespace
 
 RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options) {
   if (!(options.voxelSize >= 0) || !std::isfinite(options.voxelSize))
     throw Error(ErrorCode::InvalidArgument, "repair: the voxel size must be positive (or 0 to choose it)");
   if (!(options.facesPerInputFace > 0) || !std::isfinite(options.facesPerInputFace))
     throw Error(ErrorCode::InvalidArgument, "repair: facesPerInputFace must be positive");
+  if (!(options.thickness >= 0) || !std::isfinite(options.thickness))
+    throw Error(ErrorCode::InvalidArgument, "repair: the thickness must be positive (or 0 to choose it)");
   if (options.minVoxelsAcross < 1 || options.maxRefinements < 0 || !(options.maxVolumeChange >= 0))
     throw Error(ErrorCode::InvalidArgument, "repair: minVoxelsAcross must be ≥ 1, maxRefinements and maxVolumeChange ≥ 0");
   validateIndices(input, "the mesh");
@@ -479,7 +811,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     result.checked = detail::CheckedSurfaceIssuer::issue(input);
     return result;
   }
-  if (options.mode == RepairMode::Auto && diagnosis.onlyInsideOut) {
+  if ((options.mode == RepairMode::Auto || options.mode == RepairMode::Thicken) && diagnosis.onlyInsideOut) {
     result.mesh = input;
     for (Triangle& t : result.mesh.faces) std::swap(t[1], t[2]);
     result.inputVolume = -signedVolume(input);
@@ -490,8 +822,25 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     return result;
   }
 
-  const TriMesh closed = closeHoles(input);
+  if (options.mode == RepairMode::Thicken && !detail::featureSize(input).tooLarge()) {
+    thicken(input, diagnosis, options, result);
+    result.seconds = elapsed();
+    return result;
+  }
+  if (detail::featureSize(input).tooLarge())
+    throw Error(ErrorCode::DegenerateFaces, "the mesh is too large for double precision (bounding-box diagonal " +
+                                                std::to_string(boundingBox(input).diagonal()) +
+                                                ", the limit 1e75) and cannot be repaired; scale it down");
+  refuseNonSolid(measureOpenness(input), options);
+  // Duplicates and misoriented faces are dropped by the local repair but would make the fans'
+  // volume count some of the solid twice or with the wrong sign: the rebuild starts from the
+  // input without them.
+  const TriMesh closed = closeHoles(withoutDuplicatesOriented(input));
   result.inputVolume = std::abs(signedVolume(closed));
+  if (!(result.inputVolume > 0))
+    throw Error(diagnosis.valid ? ErrorCode::OpenMesh : diagnosis.code,
+                (diagnosis.valid ? std::string("the mesh") : diagnosis.message + "; it") +
+                    " encloses no volume (its signed volume, holes closed, is 0) and cannot be repaired");
   if (options.mode == RepairMode::Auto && options.tryLocal) {
     LocalRepair local = repairLocally(input, options.local);
     if (local.ok) {
@@ -523,50 +872,7 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     result.localFailure = std::move(local.failure);
   }
 
-  const Box bounds = boundingBox(closed);
-  const Vec3 size = bounds.size();
-  const double extent = std::max({size.x, size.y, size.z});
-  if (!(extent > 0)) throw Error(ErrorCode::OpenMesh, "the mesh encloses no volume (it is flat)");
-  const Vec3 centre = (bounds.lo + bounds.hi) * 0.5;
-
-  double voxel = options.voxelSize;
-  if (voxel == 0) {
-    const double area = surfaceArea(input);
-    // A surface crosses about (|n_x| + |n_y| + |n_z|) · area / h² voxel faces, 1.5 · area / h²
-    // on average over orientations, and each crossed voxel face gives two triangles.
-    voxel = std::sqrt(3 * area / (options.facesPerInputFace * input.numFaces()));
-    voxel = std::min(voxel, extent / options.minVoxelsAcross);
-    voxel = std::max(voxel, extent / 2048);  // a hard cap on the lattice
-  }
-
-  const TriangleTree tree(closed);
-  constexpr int kShifts = 4;
-  const bool volumeIsReference = diagnosis.intersectingPairs == 0 && result.inputVolume > 0;
-  bool found = false;
-  for (int refinement = 0; refinement <= options.maxRefinements; ++refinement) {
-    const double h = voxel / std::pow(1.5, refinement);
-    bool valid = false;
-    TriMesh mesh;
-    for (int shift = 0; shift < kShifts && !valid; ++shift) {
-      ++result.attempts;
-      mesh = rebuildOnLattice(closed, centre, h, latticeShift(shift, h));
-      if (!isValidSolid(mesh)) continue;
-      valid = projectAndVerify(mesh, tree, closed, h, options.projectToInput) && isValidSolid(mesh);
-    }
-    if (!valid) continue;
-    const double volume = signedVolume(mesh);
-    const double change = result.inputVolume > 0 ? (volume - result.inputVolume) / result.inputVolume : 0;
-    if (!found || std::abs(change) < std::abs(result.volumeChange) || !volumeIsReference) {
-      result.mesh = std::move(mesh);
-      result.volumeChange = change;
-      result.voxelSize = h;
-      found = true;
-    }
-    if (!volumeIsReference || std::abs(change) <= options.maxVolumeChange) break;
-  }
-  if (!found)
-    throw Error(ErrorCode::Internal, "repair: no lattice gave a closed, manifold, non-self-intersecting surface (" +
-                                         std::to_string(result.attempts) + " attempts)");
+  rebuildByVoxels(input, closed, diagnosis, options, result);
   result.rebuilt = true;
   result.method = RepairMethod::Voxel;
   result.facesTouched = input.numFaces();

@@ -18,11 +18,13 @@
 
 #include "sealdec/decompose_steps.h"
 #include "sealdec/error.h"
+#include "sealdec/geometry.h"
 #include "sealdec/parallel_decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/solid_components.h"
 #include "sealdec/surface_repair.h"
 #include "sealdec/timing.h"
+#include "sealdec/verify.h"
 
 namespace sealdec {
 namespace {
@@ -225,9 +227,12 @@ Decomposition decomposeWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const
 /// over to it, and facePart is carried back to the input's faces afterwards.
 Decomposition repairThenDecompose(const TriMesh& input, const std::span<const std::int32_t>* regions,
                                   const VsaOptions* vsa, const DecomposeOptions& options, VsaResult& segmentation) {
+  // Every decomposition is checked against the surface it was made from before it is returned.
   auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels,
                               const DecomposeOptions& o) {
-    return vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
+    Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
+    verifyParts(surface, d);
+    return d;
   };
   // Nothing to repair: refused by decompose()'s own check, or vouched for by the caller.
   const bool vouched = options.checked && options.checked->matches(input);
@@ -268,6 +273,8 @@ Decomposition repairThenDecompose(const TriMesh& input, const std::span<const st
   r.holesFilled = repaired.holesFilled;
   r.verticesMerged = repaired.verticesMerged;
   r.volumeChange = repaired.volumeChange;
+  r.thickness = repaired.thickness;
+  if (repaired.rebuilt) r.surfaceVolume = signedVolume(repaired.mesh);
   r.inputProblems = std::move(repaired.inputProblems);
   r.localFailure = std::move(repaired.localFailure);
   r.seconds = repaired.seconds;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -25,6 +26,23 @@ std::optional<int> parseProxies(const std::string& text) {
     const int k = std::stoi(text, &used);
     if (used != text.size() || k < 1) return std::nullopt;
     return k;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+/// --repair's value: the mode, and the thickness of thicken=T (0 for the default).
+std::optional<std::pair<RepairMode, double>> parseRepair(const std::string& text) {
+  if (text == "never") return std::pair{RepairMode::Never, 0.0};
+  if (text == "auto" || text == "voxel") return std::pair{RepairMode::Auto, 0.0};
+  if (text == "always") return std::pair{RepairMode::Always, 0.0};
+  if (text == "thicken") return std::pair{RepairMode::Thicken, 0.0};
+  if (text.rfind("thicken=", 0) != 0) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const double t = std::stod(text.substr(8), &used);
+    if (used != text.size() - 8 || !(t > 0) || !std::isfinite(t)) return std::nullopt;
+    return std::pair{RepairMode::Thicken, t};
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -61,8 +79,14 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
                  "Repair a surface TetGen cannot take (open, non-manifold, self-intersecting): never (refuse "
                  "with the reason), auto (only when needed: locally around the offending faces where that "
                  "suffices, else as a voxel level set), voxel (as auto, but always the voxel rebuild), always "
-                 "(rebuild every mesh as a voxel level set)")
-      ->check(CLI::IsMember({"never", "auto", "voxel", "always"}))
+                 "(rebuild every mesh as a voxel level set), thicken[=T] (rebuild an open or double-sided surface "
+                 "as a shell T thick, default 2% of the bounding box's diagonal). Open sheets and double-sided "
+                 "surfaces are refused unless thickened")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return parseRepair(text) ? std::string() : "must be never, auto, voxel, always, thicken or thicken=T (T > 0)";
+          },
+          "MODE"))
       ->capture_default_str();
   cmd.add_option("--max-memory", args.maxMemory,
                  "Refuse a mesh whose estimated peak memory is above this, before tetrahedralizing: bytes or "
@@ -95,9 +119,9 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   s.segmentationSource = "vsa " + args.metric + ", proxies " + args.proxies;
 
   RepairOptions& repair = s.decompose.repair;
-  repair.mode = args.repair == "never"    ? RepairMode::Never
-                : args.repair == "always" ? RepairMode::Always
-                                          : RepairMode::Auto;
+  const auto [mode, thickness] = parseRepair(args.repair).value();
+  repair.mode = mode;
+  repair.thickness = thickness;
   repair.tryLocal = args.repair != "voxel";
   s.force = args.force;
   return s;
@@ -180,7 +204,8 @@ void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& d, c
                      bool force) {
   RunInfo info = prepared.info;
   // `sealdec check` verifies the parts against the surface they were made from.
-  if (d.repair.method == RepairMethod::Local || d.repair.method == RepairMethod::Voxel)
+  if (d.repair.method == RepairMethod::Local || d.repair.method == RepairMethod::Voxel ||
+      d.repair.method == RepairMethod::Thickened)
     info.decomposedSurface = &d.surface;
   writeDecomposition(dir, d, info, force);
 }

@@ -148,6 +148,8 @@ struct RepairReport {
   std::size_t holesFilled = 0;
   std::size_t verticesMerged = 0;
   double volumeChange = 0;         ///< relative, RepairedSurface::volumeChange
+  double thickness = 0;            ///< for RepairMethod::Thickened: the shell's thickness
+  double surfaceVolume = 0;        ///< of the surface decomposed, when the repair rebuilt it
   std::string inputProblems;       ///< why the input was repaired (empty when it was valid)
   std::string localFailure;        ///< why the local repair was not taken, when it was tried
   double seconds = 0;              ///< the repair, its diagnosis included
