@@ -130,9 +130,10 @@ double volume(const Grid& grid) {
   return openvdb::tools::levelSetVolume(*grid.grid);
 }
 
-void forEachInside(const Grid& grid, void (*visit)(void* context, const int* lo, const int* hi), void* context) {
+void forEachBelow(const Grid& grid, float threshold, void (*visit)(void* context, const int* lo, const int* hi),
+                  void* context) {
   for (auto it = grid.grid->tree().cbeginValueAll(); it; ++it) {
-    if (!(*it < 0)) continue;
+    if (!(*it < threshold)) continue;
     openvdb::CoordBBox box;
     it.getBoundingBox(box);
     const int lo[3] = {box.min()[0], box.min()[1], box.min()[2]};
@@ -142,7 +143,7 @@ void forEachInside(const Grid& grid, void (*visit)(void* context, const int* lo,
 }
 
 constexpr Api kApi{kApiVersion,        sizeof(Api), meshSampledLevelSet, rebuildLevelSet, levelSet, release, copy,
-                   intersection,       unite,       difference,          voxelsBelow,     volume,   forEachInside};
+                   intersection,       unite,       difference,          voxelsBelow,     volume,   forEachBelow};
 
 }  // namespace
 }  // namespace sealdec::openvdb_module

@@ -36,7 +36,7 @@ struct SampleBlock {
 };
 
 /// Bumped whenever Api changes; a module of another version is not used.
-inline constexpr std::uint32_t kApiVersion = 1;
+inline constexpr std::uint32_t kApiVersion = 2;
 
 struct Api {
   std::uint32_t version;
@@ -69,10 +69,10 @@ struct Api {
   std::uint64_t (*voxelsBelow)(const Grid& grid, float threshold);
   /// levelSetVolume, 0 for a grid without active voxels.
   double (*volume)(const Grid& grid);
-  /// Calls visit(context, lo, hi) with the index-space box of every voxel and tile whose
-  /// value is negative.
-  void (*forEachInside)(const Grid& grid, void (*visit)(void* context, const int* lo, const int* hi),
-                        void* context);
+  /// Calls visit(context, lo, hi) with the index-space box (inclusive) of every voxel and
+  /// tile whose value is below `threshold`, active or not (the background never).
+  void (*forEachBelow)(const Grid& grid, float threshold, void (*visit)(void* context, const int* lo, const int* hi),
+                       void* context);
 };
 
 /// The isosurface as a triangle mesh, each point moved by `offset` when one is given: of a

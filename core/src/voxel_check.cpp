@@ -1,6 +1,7 @@
 // The independent check of a decomposition (verify.h): exact per-part measures, OpenVDB
 // level sets of the parts and the input (made and measured by the OpenVDB module,
-// openvdb_api.h), and exact matching of faces by coordinates.
+// openvdb_api.h), exact point location at the voxels those flag, and exact matching of
+// faces by coordinates.
 
 #include <algorithm>
 #include <array>
@@ -9,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "sealdec/point_location.h"
 #include "sealdec/solid_components.h"
 #include "sealdec/timing.h"
 #include "sealdec/topology.h"
@@ -34,7 +38,7 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
 }
 
 /// Narrow-band half width of the level sets, in voxels. Two is what levelSetVolume's
-/// smeared Dirac delta (1.5 voxels) and the half-voxel erosion need, and it spares
+/// smeared Dirac delta (1.5 voxels) needs, and it spares
 /// meshToVolume the iterative band expansion: half the time of OpenVDB's default three.
 constexpr float kHalfWidth = 2.0f;
 
@@ -88,14 +92,73 @@ double volumeBelow(const GridHandle& grid, float threshold, double voxelSize) {
   return static_cast<double>(api().voxelsBelow(*grid, threshold)) * voxelSize * voxelSize * voxelSize;
 }
 
+/// Lattice points (i0..i1, j, k) in index space, a run along x: the unit the exact
+/// confirmation works in, since the points of one run share the ray of their location.
+struct Run {
+  int j, k, i0, i1;
+  auto operator<=>(const Run&) const = default;
+};
+
+std::uint64_t pointCount(const std::vector<Run>& runs) {
+  std::uint64_t n = 0;
+  for (const Run& r : runs) n += static_cast<std::uint64_t>(r.i1 - r.i0 + 1);
+  return n;
+}
+
+/// The voxels (and the voxels of tiles) of `grid` whose value is below `threshold`, as
+/// runs ordered by row (j, k).
+std::vector<Run> runsBelow(const GridHandle& grid, float threshold) {
+  std::vector<Run> runs;
+  api().forEachBelow(
+      *grid, threshold,
+      [](void* context, const int* lo, const int* hi) {
+        auto& out = *static_cast<std::vector<Run>*>(context);
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int k = lo[2]; k <= hi[2]; ++k) out.push_back({j, k, lo[0], hi[0]});
+      },
+      &runs);
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
+
+/// Runs the exact test over the flagged points `runs`, one row (j, k) at a time:
+/// confirmRow(y, z, xs) returns how many of the points (xs[n], y, z) it confirms.
+template <class ConfirmRow>
+ExactConfirmation confirm(const std::vector<Run>& runs, Vec3 origin, double h, ConfirmRow&& confirmRow) {
+  const auto start = std::chrono::steady_clock::now();
+  ExactConfirmation c;
+  c.ran = true;
+  c.flaggedVoxels = pointCount(runs);
+  std::vector<double> xs;
+  for (size_t r = 0; r < runs.size();) {
+    const int j = runs[r].j, k = runs[r].k;
+    xs.clear();
+    for (; r < runs.size() && runs[r].j == j && runs[r].k == k; ++r)
+      for (int i = runs[r].i0; i <= runs[r].i1; ++i) xs.push_back(origin.x + h * static_cast<double>(i));
+    c.confirmedVoxels += confirmRow(origin.y + h * static_cast<double>(j), origin.z + h * static_cast<double>(k),
+                                    std::span<const double>(xs));
+  }
+  c.confirmedVolume = static_cast<double>(c.confirmedVoxels) * h * h * h;
+  c.seconds = secondsSince(start);
+  return c;
+}
+
+/// The places of the points (xs[n], y, z) against one surface.
+std::vector<PointPlace> locateAll(const PointLocator& locator, double y, double z, std::span<const double> xs) {
+  std::vector<PointPlace> places(xs.size());
+  locator.locateRow(y, z, xs, places);
+  return places;
+}
+
 /// Lattice points (the level sets' voxel centres) reached from outside a part by a
 /// 6-connected flood fill through points farther than h/2 from every face. A 6-step
 /// (length h) that crosses a closed surface has an end within h/2 of it, so nothing
 /// inside a closed part is reached; through a hole wider than about a voxel the fill
-/// gets in. Returns h³ × the reached points that the level set holds inside (φ < 0),
-/// or −1 when the part's box holds too many lattice points to fill (the test is then
-/// not run).
-double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, const GridHandle& grid) {
+/// gets in. Returns the reached points that the level set holds inside (φ < 0), in
+/// index space; false when the part's box holds too many lattice points to fill (the
+/// test is then not run).
+bool leakedPoints(const TriMesh& mesh, const Box& box, Vec3 origin, double h, const GridHandle& grid,
+                  std::vector<Run>* leaked) {
   std::array<long, 3> lo{}, dim{};
   double cells = 1;
   for (int k = 0; k < 3; ++k) {
@@ -104,7 +167,7 @@ double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, 
     dim[k] = hi - lo[k] + 1;
     cells *= static_cast<double>(dim[k]);
   }
-  if (cells > 5e8) return -1;
+  if (cells > 5e8) return false;
   const size_t nx = dim[0], ny = dim[1], nz = dim[2];
   auto at = [&](size_t i, size_t j, size_t k) { return (i * ny + j) * nz + k; };
   enum : std::uint8_t { kFree = 0, kWall = 1, kReached = 2 };
@@ -156,29 +219,38 @@ double leakedVolume(const TriMesh& mesh, const Box& box, Vec3 origin, double h, 
     if (k + 1 < nz) push(i, j, k + 1);
   }
   // The level set's inside, voxels and tiles alike, against the fill.
-  struct Count {
-    std::uint64_t leaked = 0;
+  struct Collect {
+    std::vector<Run>& leaked;
     const std::array<long, 3>& lo;
     const std::array<long, 3>& dim;
     const std::vector<std::uint8_t>& state;
     size_t ny, nz;
-  } count{0, lo, dim, state, ny, nz};
-  api().forEachInside(
-      *grid,
+  } collect{*leaked, lo, dim, state, ny, nz};
+  leaked->clear();
+  api().forEachBelow(
+      *grid, 0.0f,
       [](void* context, const int* boxLo, const int* boxHi) {
-        Count& c = *static_cast<Count*>(context);
+        Collect& c = *static_cast<Collect*>(context);
         long from[3], to[3];
         for (int k = 0; k < 3; ++k) {
           from[k] = std::max<long>(boxLo[k], c.lo[k]);
           to[k] = std::min<long>(boxHi[k], c.lo[k] + c.dim[k] - 1);
         }
-        for (long i = from[0]; i <= to[0]; ++i)
-          for (long j = from[1]; j <= to[1]; ++j)
-            for (long k = from[2]; k <= to[2]; ++k)
-              c.leaked += c.state[((i - c.lo[0]) * c.ny + (j - c.lo[1])) * c.nz + (k - c.lo[2])] == kReached;
+        for (long j = from[1]; j <= to[1]; ++j)
+          for (long k = from[2]; k <= to[2]; ++k)
+            for (long i = from[0]; i <= to[0]; ++i) {
+              if (c.state[((i - c.lo[0]) * c.ny + (j - c.lo[1])) * c.nz + (k - c.lo[2])] != kReached) continue;
+              const int ii = static_cast<int>(i), jj = static_cast<int>(j), kk = static_cast<int>(k);
+              if (!c.leaked.empty() && c.leaked.back().j == jj && c.leaked.back().k == kk &&
+                  c.leaked.back().i1 + 1 == ii)
+                ++c.leaked.back().i1;
+              else
+                c.leaked.push_back({jj, kk, ii, ii});
+            }
       },
-      &count);
-  return static_cast<double>(count.leaked) * h * h * h;
+      &collect);
+  std::sort(leaked->begin(), leaked->end());
+  return true;
 }
 
 /// A face by the exact coordinates of its corners, rotated to start at the
@@ -295,6 +367,206 @@ bool overlaps(const Box& a, const Box& b) {
          b.lo.z <= a.hi.z;
 }
 
+/// A voxel is inside a level set when its value is negative. The voxel tests across parts
+/// count voxels inside (or outside) level sets by this sign alone, with no erosion: the
+/// exact confirmation takes out the voxels a wrong sign puts in, and without erosion a
+/// slab one voxel thick pushed into its neighbour is still seen.
+constexpr float kInside = 0.0f;
+
+/// The per-part tests (verify.h) of `mesh`, its level set made into `grid`.
+PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const VerifyOptions& options, Vec3 origin,
+                      double h, const PointLocator& locator, const Box& box, GridHandle* grid) {
+  PartVerdict v;
+  v.name = name;
+  v.faces = mesh.numFaces();
+  if (mesh.faces.empty()) {
+    v.failures.push_back(v.name + ": no faces");
+    return v;
+  }
+  if (options.topology) {
+    const TopologyReport t = checkTopology(mesh);
+    v.topologyChecked = true;
+    v.closed = t.closed();
+    v.manifold = t.manifold();
+    v.oriented = t.oriented();
+    v.topologyProblems = t.problems();
+    v.topologyOk = t.isClosedSolid();
+    if (!v.topologyOk) v.failures.push_back(v.name + ": not a closed solid: " + v.topologyProblems);
+  }
+  Vec3 vectorArea;
+  for (Index f = 0; f < mesh.numFaces(); ++f) vectorArea += faceCross(mesh, f);
+  v.area = surfaceArea(mesh);
+  v.closure = v.area > 0 ? norm(vectorArea) * 0.5 / v.area : 1.0;
+  v.closureOk = v.closure <= kClosureTolerance;
+  if (!v.closureOk) {
+    v.failures.push_back(v.name + format(": not closed: vector area %.3g × its area %.6g "
+                                          "(a hole or flipped faces)",
+                                          v.closure, v.area));
+  }
+  v.exactVolume = signedVolume(mesh);
+  v.volumeOk = v.exactVolume > 0;
+  if (!v.volumeOk) {
+    v.failures.push_back(v.name + format(": exact volume %.9g is not positive (faces flipped?)", v.exactVolume));
+  }
+  *grid = levelSet(mesh, origin, h);
+  v.voxelVolume = api().volume(**grid);
+  v.voxelTolerance = kVoxelVolumeFactor * v.area * h;
+  v.voxelOk = std::abs(v.voxelVolume - v.exactVolume) <= v.voxelTolerance;
+  if (!v.voxelOk) {
+    v.failures.push_back(v.name + format(": voxel volume %.9g differs from exact volume %.9g by %.3g "
+                                          "(tolerance %.3g)",
+                                          v.voxelVolume, v.exactVolume, std::abs(v.voxelVolume - v.exactVolume),
+                                          v.voxelTolerance));
+  }
+  std::vector<Run> leaked;
+  if (!leakedPoints(mesh, box, origin, h, *grid, &leaked)) {
+    v.leakedVolume = -1;
+    return v;
+  }
+  v.leakedVolume = static_cast<double>(pointCount(leaked)) * h * h * h;
+  if (v.leakedVolume <= v.voxelTolerance) return v;
+  // A leaked voxel counts when its centre is inside the part: the fill got in through a
+  // hole. Outside, the level set's sign was wrong.
+  v.leak = confirm(leaked, origin, h, [&](double y, double z, std::span<const double> xs) {
+    const std::vector<PointPlace> places = locateAll(locator, y, z, xs);
+    return static_cast<std::uint64_t>(std::count_if(places.begin(), places.end(), [](const PointPlace& p) { return p.inside(); }));
+  });
+  if (v.leak.confirmedVolume > v.voxelTolerance) {
+    v.voxelOk = false;
+    v.failures.push_back(v.name + format(": a flood fill from outside reaches %.6g of the level set's inside, "
+                                          "%.0f of %.0f voxels confirmed inside the part by exact point location "
+                                          "(a hole wider than about a voxel; tolerance %.3g)",
+                                          v.leak.confirmedVolume, static_cast<double>(v.leak.confirmedVoxels),
+                                          static_cast<double>(v.leak.flaggedVoxels), v.voxelTolerance));
+  }
+  return v;
+}
+
+/// How many of the flagged voxels the exact test confirmed, for failure messages.
+std::string confirmedText(const ExactConfirmation& c) {
+  return format("%.0f of %.0f flagged voxels confirmed by exact point location", static_cast<double>(c.confirmedVoxels),
+                static_cast<double>(c.flaggedVoxels));
+}
+
+/// The pairwise overlap tests, for pairs whose boxes (grown by two voxels) overlap: a sweep in x.
+void checkOverlaps(const std::vector<GridHandle>& grids, const std::vector<Box>& boxes, Vec3 origin, double h,
+                   const std::vector<std::unique_ptr<PointLocator>>& locators, VerifyReport& report) {
+  const size_t n = grids.size();
+  std::vector<size_t> order;
+  for (size_t i = 0; i < n; ++i) {
+    if (grids[i]) order.push_back(i);
+  }
+  std::vector<Box> g(n);
+  for (size_t i : order) g[i] = grown(boxes[i], 2 * h);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return g[a].lo.x < g[b].lo.x; });
+  report.overlapsOk = true;
+  for (size_t s = 0; s < order.size(); ++s) {
+    for (size_t t = s + 1; t < order.size() && g[order[t]].lo.x <= g[order[s]].hi.x; ++t) {
+      const size_t a = std::min(order[s], order[t]), b = std::max(order[s], order[t]);
+      if (!overlaps(g[a], g[b])) continue;
+      OverlapVerdict o;
+      o.a = static_cast<Index>(a);
+      o.b = static_cast<Index>(b);
+      const GridHandle both(api().intersection(*grids[a], *grids[b]));
+      o.volume = volumeBelow(both, kInside, h);
+      o.tolerance = kOverlapFactor * h * std::min(report.parts[a].area, report.parts[b].area);
+      if (o.volume > o.tolerance) {
+        o.exact = confirm(runsBelow(both, kInside), origin, h, [&](double y, double z, std::span<const double> xs) {
+          const std::vector<PointPlace> inA = locateAll(*locators[a], y, z, xs), inB = locateAll(*locators[b], y, z, xs);
+          std::uint64_t count = 0;
+          for (size_t i = 0; i < xs.size(); ++i) count += inA[i].inside() && inB[i].inside();
+          return count;
+        });
+        report.exactSeconds += o.exact.seconds;
+      }
+      o.ok = (o.exact.ran ? o.exact.confirmedVolume : o.volume) <= o.tolerance;
+      if (!o.ok) {
+        report.overlapsOk = false;
+        report.failures.push_back("overlap: " + report.parts[a].name + " and " + report.parts[b].name +
+                                  format(" share a volume of %.6g (tolerance %.3g): ", o.exact.confirmedVolume,
+                                         o.tolerance) +
+                                  confirmedText(o.exact));
+      }
+      report.overlaps.push_back(o);
+    }
+  }
+  std::sort(report.overlaps.begin(), report.overlaps.end(),
+            [](const OverlapVerdict& x, const OverlapVerdict& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
+}
+
+/// The missing and extra volume tests: the input's level set against the union of the parts'.
+void checkMissing(const TriMesh& input, const std::vector<GridHandle>& grids, const std::vector<Box>& boxes,
+                  Vec3 origin, double h, const std::vector<std::unique_ptr<PointLocator>>& locators,
+                  VerifyReport& report) {
+  const GridHandle inputGrid = levelSet(input, origin, h);
+  GridHandle all;
+  for (const GridHandle& grid : grids) {
+    if (grid) all = GridHandle(all ? api().unite(*all, *grid) : api().copy(*grid));
+  }
+  report.missingTolerance = kMissingFactor * h * surfaceArea(input);
+  const GridHandle missing(all ? api().difference(*inputGrid, *all) : api().copy(*inputGrid));
+  const GridHandle extra(all ? api().difference(*all, *inputGrid) : nullptr);
+  report.missingVolume = volumeBelow(missing, kInside, h);
+  report.extraVolume = extra ? volumeBelow(extra, kInside, h) : 0;
+  if (report.missingVolume <= report.missingTolerance && report.extraVolume <= report.missingTolerance) {
+    report.missingOk = true;
+    return;
+  }
+  // A flagged voxel counts when its centre is inside the input and outside every part
+  // (missing), or inside a part and outside the input (extra).
+  const PointLocator inputLocator(input);
+  auto confirmRow = [&](bool wantMissing, double y, double z, std::span<const double> xs) {
+    const std::vector<PointPlace> in = locateAll(inputLocator, y, z, xs);
+    std::vector<char> inSomePart(xs.size(), 0), offEveryPart(xs.size(), 1);
+    for (size_t p = 0; p < locators.size(); ++p) {
+      const Box& b = boxes[p];
+      if (!grids[p] || y < b.lo.y || y > b.hi.y || z < b.lo.z || z > b.hi.z) continue;
+      const std::vector<PointPlace> places = locateAll(*locators[p], y, z, xs);
+      for (size_t i = 0; i < xs.size(); ++i) {
+        inSomePart[i] |= places[i].inside();
+        offEveryPart[i] &= places[i].outside();
+      }
+    }
+    std::uint64_t count = 0;
+    for (size_t i = 0; i < xs.size(); ++i)
+      count += wantMissing ? in[i].inside() && offEveryPart[i] : in[i].outside() && inSomePart[i];
+    return count;
+  };
+  if (report.missingVolume > report.missingTolerance) {
+    report.missingExact = confirm(runsBelow(missing, kInside), origin, h,
+                                  [&](double y, double z, std::span<const double> xs) { return confirmRow(true, y, z, xs); });
+    report.exactSeconds += report.missingExact.seconds;
+  }
+  if (report.extraVolume > report.missingTolerance) {
+    report.extraExact = confirm(runsBelow(extra, kInside), origin, h,
+                                [&](double y, double z, std::span<const double> xs) { return confirmRow(false, y, z, xs); });
+    report.exactSeconds += report.extraExact.seconds;
+  }
+  const double missingVolume = report.missingExact.ran ? report.missingExact.confirmedVolume : report.missingVolume;
+  const double extraVolume = report.extraExact.ran ? report.extraExact.confirmedVolume : report.extraVolume;
+  report.missingOk = missingVolume <= report.missingTolerance && extraVolume <= report.missingTolerance;
+  if (missingVolume > report.missingTolerance) {
+    report.failures.push_back(format("missing volume: %.6g of the input is in no part (tolerance %.3g): ",
+                                     missingVolume, report.missingTolerance) +
+                              confirmedText(report.missingExact));
+  }
+  if (extraVolume > report.missingTolerance) {
+    report.failures.push_back(format("extra volume: %.6g of the parts is outside the input (tolerance %.3g): ",
+                                     extraVolume, report.missingTolerance) +
+                              confirmedText(report.extraExact));
+  }
+}
+
+void addFaceFailures(const FaceVerdict& f, std::vector<std::string>& failures) {
+  if (f.missing) failures.push_back(format("faces: %.0f of %.0f input faces are in no part", f.missing, f.inputFaces));
+  if (f.duplicated) failures.push_back(format("faces: %.0f input faces are in more than one part", f.duplicated));
+  if (f.reversed) failures.push_back(format("faces: %.0f input faces are held reversed", f.reversed));
+  if (f.unmatchedCutFaces) {
+    failures.push_back(format("faces: %.0f of %.0f cut faces are not matched by one reversed face in another part",
+                              f.unmatchedCutFaces, f.cutFaces));
+  }
+}
+
 }  // namespace
 
 VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh>& parts,
@@ -313,63 +585,17 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
   // of touching parts sample the same points.
   const Vec3 origin = inputBox.lo;
 
-  // Per part.
+  // Per part. A locator bins the part's faces (linear time): cheap next to its level set.
   const size_t n = parts.size();
   std::vector<GridHandle> grids(n);
   std::vector<Box> boxes(n);
+  std::vector<std::unique_ptr<PointLocator>> locators(n);
   report.parts.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const TriMesh& mesh = parts[i];
-    PartVerdict& v = report.parts[i];
-    v.name = partName(options, i);
-    v.faces = mesh.numFaces();
-    if (mesh.faces.empty()) {
-      v.failures.push_back(v.name + ": no faces");
-      continue;
-    }
-    boxes[i] = boundingBox(mesh);
-    if (options.topology) {
-      const TopologyReport t = checkTopology(mesh);
-      v.topologyChecked = true;
-      v.closed = t.closed();
-      v.manifold = t.manifold();
-      v.oriented = t.oriented();
-      v.topologyProblems = t.problems();
-      v.topologyOk = t.isClosedSolid();
-      if (!v.topologyOk) v.failures.push_back(v.name + ": not a closed solid: " + v.topologyProblems);
-    }
-    Vec3 vectorArea;
-    for (Index f = 0; f < mesh.numFaces(); ++f) vectorArea += faceCross(mesh, f);
-    v.area = surfaceArea(mesh);
-    v.closure = v.area > 0 ? norm(vectorArea) * 0.5 / v.area : 1.0;
-    v.closureOk = v.closure <= kClosureTolerance;
-    if (!v.closureOk) {
-      v.failures.push_back(v.name + format(": not closed: vector area %.3g × its area %.6g "
-                                            "(a hole or flipped faces)",
-                                            v.closure, v.area));
-    }
-    v.exactVolume = signedVolume(mesh);
-    v.volumeOk = v.exactVolume > 0;
-    if (!v.volumeOk) {
-      v.failures.push_back(v.name + format(": exact volume %.9g is not positive (faces flipped?)", v.exactVolume));
-    }
-    grids[i] = levelSet(mesh, origin, h);
-    v.voxelVolume = api().volume(*grids[i]);
-    v.voxelTolerance = kVoxelVolumeFactor * v.area * h;
-    v.voxelOk = std::abs(v.voxelVolume - v.exactVolume) <= v.voxelTolerance;
-    if (std::abs(v.voxelVolume - v.exactVolume) > v.voxelTolerance) {
-      v.failures.push_back(v.name + format(": voxel volume %.9g differs from exact volume %.9g by %.3g "
-                                            "(tolerance %.3g)",
-                                            v.voxelVolume, v.exactVolume,
-                                            std::abs(v.voxelVolume - v.exactVolume), v.voxelTolerance));
-    }
-    v.leakedVolume = leakedVolume(mesh, boxes[i], origin, h, grids[i]);
-    if (v.leakedVolume > v.voxelTolerance) {
-      v.voxelOk = false;
-      v.failures.push_back(v.name + format(": a flood fill from outside reaches %.6g of the level set's inside "
-                                            "(a hole wider than about a voxel; tolerance %.3g)",
-                                            v.leakedVolume, v.voxelTolerance));
-    }
+    boxes[i] = boundingBox(parts[i]);
+    locators[i] = std::make_unique<PointLocator>(parts[i]);
+    report.parts[i] = checkPart(parts[i], partName(options, i), options, origin, h, *locators[i], boxes[i], &grids[i]);
+    report.exactSeconds += report.parts[i].leak.seconds;
   }
   for (PartVerdict& v : report.parts) {
     v.ok = v.failures.empty();
@@ -389,88 +615,10 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
                                      options.volumeTolerance));
   }
 
-  // Pairwise overlaps, for pairs whose boxes (grown by two voxels) overlap: sweep in x.
-  const float erosion = static_cast<float>(-0.5 * h);
-  {
-    std::vector<size_t> order;
-    for (size_t i = 0; i < n; ++i) {
-      if (grids[i]) order.push_back(i);
-    }
-    std::vector<Box> g(n);
-    for (size_t i : order) g[i] = grown(boxes[i], 2 * h);
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return g[a].lo.x < g[b].lo.x; });
-    report.overlapsOk = true;
-    for (size_t s = 0; s < order.size(); ++s) {
-      for (size_t t = s + 1; t < order.size() && g[order[t]].lo.x <= g[order[s]].hi.x; ++t) {
-        const size_t a = std::min(order[s], order[t]), b = std::max(order[s], order[t]);
-        if (!overlaps(g[a], g[b])) continue;
-        OverlapVerdict o;
-        o.a = static_cast<Index>(a);
-        o.b = static_cast<Index>(b);
-        const GridHandle both(api().intersection(*grids[a], *grids[b]));
-        o.volume = volumeBelow(both, erosion, h);
-        o.tolerance = kOverlapFactor * h * std::min(report.parts[a].area, report.parts[b].area);
-        o.ok = o.volume <= o.tolerance;
-        if (!o.ok) {
-          report.overlapsOk = false;
-          report.failures.push_back("overlap: " + report.parts[a].name + " and " + report.parts[b].name +
-                                    format(" share a voxel volume of %.6g (tolerance %.3g)", o.volume,
-                                           o.tolerance));
-        }
-        report.overlaps.push_back(o);
-      }
-    }
-    std::sort(report.overlaps.begin(), report.overlaps.end(),
-              [](const OverlapVerdict& x, const OverlapVerdict& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); });
-  }
-
-  // Missing and extra volume: the input's level set against the union of the parts'.
-  {
-    const GridHandle inputGrid = levelSet(input, origin, h);
-    GridHandle all;
-    for (size_t i = 0; i < n; ++i) {
-      if (!grids[i]) continue;
-      all = GridHandle(all ? api().unite(*all, *grids[i]) : api().copy(*grids[i]));
-    }
-    const double inputArea = surfaceArea(input);
-    report.missingTolerance = kMissingFactor * h * inputArea;
-    if (all) {
-      report.missingVolume = volumeBelow(GridHandle(api().difference(*inputGrid, *all)), erosion, h);
-      report.extraVolume = volumeBelow(GridHandle(api().difference(*all, *inputGrid)), erosion, h);
-    } else {
-      report.missingVolume = volumeBelow(inputGrid, erosion, h);
-    }
-    report.missingOk = report.missingVolume <= report.missingTolerance && report.extraVolume <= report.missingTolerance;
-    if (report.missingVolume > report.missingTolerance) {
-      report.failures.push_back(format("missing volume: %.6g of the input's voxels are in no part (tolerance %.3g)",
-                                       report.missingVolume, report.missingTolerance));
-    }
-    if (report.extraVolume > report.missingTolerance) {
-      report.failures.push_back(format("extra volume: %.6g of the parts' voxels are outside the input "
-                                       "(tolerance %.3g)",
-                                       report.extraVolume, report.missingTolerance));
-    }
-  }
-
-  // Faces.
+  checkOverlaps(grids, boxes, origin, h, locators, report);
+  checkMissing(input, grids, boxes, origin, h, locators, report);
   report.faces = checkFaces(input, parts);
-  {
-    const FaceVerdict& f = report.faces;
-    if (f.missing) {
-      report.failures.push_back(format("faces: %.0f of %.0f input faces are in no part", f.missing, f.inputFaces));
-    }
-    if (f.duplicated) {
-      report.failures.push_back(format("faces: %.0f input faces are in more than one part", f.duplicated));
-    }
-    if (f.reversed) {
-      report.failures.push_back(format("faces: %.0f input faces are held reversed", f.reversed));
-    }
-    if (f.unmatchedCutFaces) {
-      report.failures.push_back(format("faces: %.0f of %.0f cut faces are not matched by one reversed face in "
-                                       "another part",
-                                       f.unmatchedCutFaces, f.cutFaces));
-    }
-  }
+  addFaceFailures(report.faces, report.failures);
 
   report.seconds = secondsSince(start);
   return report;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -115,6 +116,24 @@ FolderContents readFolder(const fs::path& dir, Index inputFaces) {
 
 const char* yesNo(bool checked, bool value) { return !checked ? "-" : (value ? "yes" : "no"); }
 
+nlohmann::json confirmationJson(const ExactConfirmation& c) {
+  nlohmann::json j = {{"decided_by", c.decidedBy()}};
+  if (c.ran) {
+    j["flagged_voxels"] = c.flaggedVoxels;
+    j["confirmed_voxels"] = c.confirmedVoxels;
+    j["confirmed_volume"] = c.confirmedVolume;
+    j["seconds"] = c.seconds;
+  }
+  return j;
+}
+
+/// "exact" when any of the confirmations ran, else "voxel".
+const char* decidedBy(std::initializer_list<const ExactConfirmation*> confirmations) {
+  for (const ExactConfirmation* c : confirmations)
+    if (c->ran) return "exact";
+  return "voxel";
+}
+
 nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const VerifyReport& r, bool ok,
                       const std::vector<std::string>& failures) {
   nlohmann::json parts = nlohmann::json::array();
@@ -127,6 +146,9 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
                         {"voxel_volume", p.voxelVolume},
                         {"voxel_tolerance", p.voxelTolerance},
                         {"leaked_volume", p.leakedVolume},
+                        {"leak", confirmationJson(p.leak)},
+                        {"decided_by", {{"topology", "exact"}, {"closure", "exact"}, {"exact_volume", "exact"},
+                                        {"voxel_volume", "voxel"}, {"leak", p.leak.decidedBy()}}},
                         {"ok", p.ok},
                         {"failures", p.failures}};
     if (p.topologyChecked) {
@@ -137,13 +159,24 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
     }
     parts.push_back(j);
   }
-  nlohmann::json failedPairs = nlohmann::json::array();
+  // Every pair the voxel test flagged (its volume above the tolerance), with what the
+  // exact test made of it; the failed ones again on their own.
+  nlohmann::json flaggedPairs = nlohmann::json::array(), failedPairs = nlohmann::json::array();
   double worst = 0;
+  const char* overlapsDecidedBy = "voxel";
   for (const OverlapVerdict& o : r.overlaps) {
     worst = std::max(worst, o.volume);
+    if (o.exact.ran) {
+      overlapsDecidedBy = "exact";
+      nlohmann::json j = confirmationJson(o.exact);
+      j.update({{"a", r.parts[o.a].name}, {"b", r.parts[o.b].name}, {"voxel_volume", o.volume},
+                {"tolerance", o.tolerance}, {"ok", o.ok}});
+      flaggedPairs.push_back(j);
+    }
     if (!o.ok) {
-      failedPairs.push_back({{"a", r.parts[o.a].name}, {"b", r.parts[o.b].name}, {"volume", o.volume},
-                             {"tolerance", o.tolerance}});
+      failedPairs.push_back({{"a", r.parts[o.a].name}, {"b", r.parts[o.b].name}, {"volume", o.exact.confirmedVolume},
+                             {"voxel_volume", o.volume}, {"tolerance", o.tolerance},
+                             {"decided_by", o.exact.decidedBy()}});
     }
   }
   return {{"ok", ok},
@@ -152,19 +185,22 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
           {"voxel_size", r.voxelSize},
           {"topology_checked", !args.noTopology},
           {"seconds", r.seconds},
+          {"exact_seconds", r.exactSeconds},
           {"files", {{"expected_parts", folder.expected}, {"missing", folder.missingFiles},
                      {"ok", folder.failures.empty()}}},
           {"parts", parts},
           {"volume_sum", {{"input", r.inputVolume}, {"parts", r.partsVolume}, {"relative_error", r.volumeSumError},
-                          {"ok", r.volumeSumOk}}},
-          {"overlaps", {{"pairs_tested", r.overlaps.size()}, {"max_volume", worst}, {"failed", failedPairs},
-                        {"ok", r.overlapsOk}}},
+                          {"ok", r.volumeSumOk}, {"decided_by", "exact"}}},
+          {"overlaps", {{"pairs_tested", r.overlaps.size()}, {"max_volume", worst}, {"flagged", flaggedPairs},
+                        {"failed", failedPairs}, {"ok", r.overlapsOk}, {"decided_by", overlapsDecidedBy}}},
           {"missing_volume", {{"volume", r.missingVolume}, {"extra_volume", r.extraVolume},
-                              {"tolerance", r.missingTolerance}, {"ok", r.missingOk}}},
+                              {"tolerance", r.missingTolerance}, {"missing_exact", confirmationJson(r.missingExact)},
+                              {"extra_exact", confirmationJson(r.extraExact)}, {"ok", r.missingOk},
+                              {"decided_by", decidedBy({&r.missingExact, &r.extraExact})}}},
           {"faces", {{"input_faces", r.faces.inputFaces}, {"missing", r.faces.missing},
                      {"duplicated", r.faces.duplicated}, {"reversed", r.faces.reversed},
                      {"cut_faces", r.faces.cutFaces}, {"unmatched_cut_faces", r.faces.unmatchedCutFaces},
-                     {"ok", r.faces.ok}}},
+                     {"ok", r.faces.ok}, {"decided_by", "exact"}}},
           {"failures", failures}};
 }
 
@@ -191,28 +227,53 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
                 yesNo(p.topologyChecked, p.closed), yesNo(p.topologyChecked, p.manifold),
                 yesNo(p.topologyChecked, p.oriented), p.exactVolume, p.voxelVolume, p.ok ? "ok" : "FAILED");
   }
+  // What the exact test made of what the voxel tests flagged, a line each, under the
+  // verdict it decided.
+  auto printConfirmation = [&](const std::string& what, const ExactConfirmation& c, double voxelVolume,
+                               double tolerance, bool ok) {
+    if (!c.ran) return;
+    std::printf("    %s: voxel volume %.3g above tolerance %.3g; exact point location confirms %llu of %llu "
+                "flagged voxels (volume %.3g, %.3f s)  %s (exact)\n",
+                what.c_str(), voxelVolume, tolerance, static_cast<unsigned long long>(c.confirmedVoxels),
+                static_cast<unsigned long long>(c.flaggedVoxels), c.confirmedVolume, c.seconds, ok ? "ok" : "FAILED");
+  };
+  for (const PartVerdict& p : r.parts)
+    printConfirmation(p.name + " leak", p.leak, p.leakedVolume, p.voxelTolerance, p.leak.confirmedVolume <= p.voxelTolerance);
   double worst = 0;
-  for (const OverlapVerdict& o : r.overlaps) worst = std::max(worst, o.volume);
-  std::printf("  volume sum      %.12g vs input %.12g, relative error %.2g  %s\n", r.partsVolume, r.inputVolume,
-              r.volumeSumError, r.volumeSumOk ? "ok" : "FAILED");
-  std::printf("  overlaps        %zu pairs tested, largest %.3g  %s\n", r.overlaps.size(), worst,
-              r.overlapsOk ? "ok" : "FAILED");
-  std::printf("  missing volume  %.3g, extra %.3g (tolerance %.3g)  %s\n", r.missingVolume, r.extraVolume,
-              r.missingTolerance, r.missingOk ? "ok" : "FAILED");
+  const char* overlapsDecidedBy = "voxel";
+  for (const OverlapVerdict& o : r.overlaps) {
+    worst = std::max(worst, o.volume);
+    if (o.exact.ran) overlapsDecidedBy = "exact";
+  }
+  std::printf("  volume sum      %.12g vs input %.12g, relative error %.2g  %s (exact)\n", r.partsVolume,
+              r.inputVolume, r.volumeSumError, r.volumeSumOk ? "ok" : "FAILED");
+  std::printf("  overlaps        %zu pairs tested, largest voxel volume %.3g  %s (%s)\n", r.overlaps.size(), worst,
+              r.overlapsOk ? "ok" : "FAILED", overlapsDecidedBy);
+  for (const OverlapVerdict& o : r.overlaps)
+    printConfirmation(r.parts[o.a].name + " and " + r.parts[o.b].name, o.exact, o.volume, o.tolerance, o.ok);
+  std::printf("  missing volume  %.3g, extra %.3g (voxel volumes, tolerance %.3g)  %s (%s)\n", r.missingVolume,
+              r.extraVolume, r.missingTolerance, r.missingOk ? "ok" : "FAILED",
+              decidedBy({&r.missingExact, &r.extraExact}));
+  printConfirmation("missing", r.missingExact, r.missingVolume, r.missingTolerance,
+                    r.missingExact.confirmedVolume <= r.missingTolerance);
+  printConfirmation("extra", r.extraExact, r.extraVolume, r.missingTolerance,
+                    r.extraExact.confirmedVolume <= r.missingTolerance);
   std::printf("  faces           %u input faces: %u missing, %u duplicated, %u reversed; %u cut faces, %u "
-              "unmatched  %s\n",
+              "unmatched  %s (exact)\n",
               r.faces.inputFaces, r.faces.missing, r.faces.duplicated, r.faces.reversed, r.faces.cutFaces,
               r.faces.unmatchedCutFaces, r.faces.ok ? "ok" : "FAILED");
   for (const std::string& f : failures) std::printf("  problem: %s\n", f.c_str());
-  std::printf("%s: %s (%.2f s)\n", ok ? "PASSED" : "FAILED", ok ? "a sealed decomposition" :
-              (std::to_string(failures.size()) + " problem(s)").c_str(), r.seconds);
+  std::printf("%s: %s (%.2f s, of which exact confirmation %.2f s)\n", ok ? "PASSED" : "FAILED",
+              ok ? "a sealed decomposition" : (std::to_string(failures.size()) + " problem(s)").c_str(), r.seconds,
+              r.exactSeconds);
 }
 
 }  // namespace
 
 void addCheckCommand(CLI::App& app, int& status) {
   auto* cmd = app.add_subcommand("check", "Independent check of a decomposition's output folder: every part "
-                                          "closed, volumes summing to the input's, no overlaps, nothing missing; "
+                                          "closed, volumes summing to the input's, no overlaps, nothing missing "
+                                          "(voxel tests, each voxel they flag confirmed by exact point location); "
                                           "exits 1 when a check fails");
   auto args = std::make_shared<CheckArgs>();
   cmd->add_option("dir", args->dir, "Output folder of sealdec decompose")->required()->check(CLI::ExistingDirectory);

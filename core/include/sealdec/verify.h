@@ -35,17 +35,30 @@
 ///  - volume sum: Σ exact part volumes against the input's exact volume, relative;
 ///  - overlaps: for every pair of parts whose bounding boxes (grown by two voxels)
 ///    overlap, the voxel intersection of their level sets (csgIntersectionCopy), measured
-///    as h³ × the voxels where both level sets are below −h/2, i.e. the intersection of
-///    the two interiors each eroded by half a voxel. Parts that share a face touch without
-///    overlapping and give 0; a part pushed into its neighbour by more than a voxel
-///    gives about (depth − h) × contact area. Tolerance: kOverlapFactor · h · min(area).
-///    Pairing by bounding box keeps the check near-linear in the number of parts;
+///    as h³ × the voxels where both level sets are negative. Parts that share a face touch
+///    without overlapping and give 0 where the level sets' signs are right; a part pushed
+///    into its neighbour gives about depth × contact area, a slab one voxel thick pushed
+///    into the body its own volume. Tolerance: kOverlapFactor · h · min(area). Pairing by
+///    bounding box keeps the check near-linear in the number of parts;
 ///  - missing volume: h³ × the voxels inside the input's level set and outside the union
-///    of the parts' (each side by more than h/2), against kMissingFactor · h · input area;
-///    the reverse (part volume outside the input) is reported as extra volume;
+///    of the parts', against kMissingFactor · h · input area; the reverse (part volume
+///    outside the input) is reported as extra volume;
 ///  - faces: every input face must be a face of exactly one part, with the same
 ///    orientation, matched by the exact coordinates of its three corners; every other part
 ///    face (a cut face) must appear reversed in exactly one other part.
+///
+/// Exact confirmation. meshToVolume signs its level sets by a flood fill over the voxels,
+/// and next to a part about a voxel thick it can sign a few voxels wrongly: voxels
+/// outside a part called inside, enough to exceed the tolerances of the overlap, missing
+/// volume and leak tests on a correct decomposition. So when one of those voxel measures
+/// is above its tolerance, each voxel it counted is tested again at its centre by exact
+/// point location against the meshes themselves (point_location.h: exact predicates,
+/// winding numbers from ray crossings): an overlap voxel counts when its centre is inside
+/// both parts, a missing one when it is inside the input and outside every part (on no
+/// part's surface), an extra one when inside a part and outside the input, a leaked one
+/// when inside the part it leaked into. The verdict then compares h³ × the confirmed
+/// voxels with the same tolerance, and says so (ExactConfirmation::ran). A measure within
+/// its tolerance is a pass by the voxel test alone: the exact test only removes voxels.
 
 #include <cstdint>
 #include <string>
@@ -76,6 +89,17 @@ struct VerifyOptions {
   std::vector<std::string> partNames;
 };
 
+/// What the exact test made of the voxels one voxel test flagged (see the file comment).
+struct ExactConfirmation {
+  bool ran = false;                   ///< the voxel measure was above its tolerance
+  std::uint64_t flaggedVoxels = 0;    ///< the voxels the voxel test counted (when ran)
+  std::uint64_t confirmedVoxels = 0;  ///< of those, the ones the exact test agrees with
+  double confirmedVolume = 0;         ///< h³ × confirmedVoxels
+  double seconds = 0;                 ///< spent on the exact tests
+  /// The test that decided the verdict.
+  const char* decidedBy() const { return ran ? "exact" : "voxel"; }
+};
+
 struct PartVerdict {
   std::string name;
   Index faces = 0;
@@ -90,6 +114,7 @@ struct PartVerdict {
   /// h³ × the voxels a flood fill from outside reaches inside the level set (see the
   /// file comment); −1 when the part's box was too large to fill (10⁸·5 voxels).
   double leakedVolume = 0;
+  ExactConfirmation leak;         ///< of the leaked voxels
   bool topologyOk = true, closureOk = false, volumeOk = false, voxelOk = false;
   bool ok = false;
   std::vector<std::string> failures;  ///< one line each, naming the part
@@ -97,8 +122,9 @@ struct PartVerdict {
 
 struct OverlapVerdict {
   Index a = 0, b = 0;   ///< part indices, a < b
-  double volume = 0;    ///< of the eroded intersection
+  double volume = 0;    ///< of the voxel intersection
   double tolerance = 0;
+  ExactConfirmation exact;
   bool ok = true;
 };
 
@@ -124,12 +150,14 @@ struct VerifyReport {
   std::vector<OverlapVerdict> overlaps;  ///< every pair tested (bounding boxes overlap)
   bool overlapsOk = false;
 
-  double missingVolume = 0, extraVolume = 0, missingTolerance = 0;
+  double missingVolume = 0, extraVolume = 0, missingTolerance = 0;  ///< voxel measures
+  ExactConfirmation missingExact, extraExact;
   bool missingOk = false;
 
   FaceVerdict faces;
 
   double seconds = 0;
+  double exactSeconds = 0;  ///< of `seconds`, spent on exact confirmations
   /// Every failed check, one line each ("part-002.obj: voxel volume 1.2 differs from ...").
   std::vector<std::string> failures;
   bool ok() const { return failures.empty(); }
