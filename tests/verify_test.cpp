@@ -1,12 +1,14 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -330,4 +332,190 @@ TEST_CASE("verify: a hollow part's voxel volume leaves its cavity out") {
   const VerifyReport filled = verifyDecomposition(hollow, {test::box()});
   CHECK_FALSE(filled.ok());
   CHECK(filled.extraVolume == doctest::Approx(0.45 * 0.45 * 0.45).epsilon(0.05));
+}
+
+namespace {
+
+/// The surface of a union of cells of the axis-aligned grid with the given breaks along
+/// x, y and z: each cell face between a chosen cell and one that is not, outward, split
+/// into two triangles the same way wherever it appears. Surfaces of unions of cells of one
+/// grid thus share their faces exactly where they touch, as the parts of a decomposition
+/// and its input do.
+TriMesh cellsSurface(const std::array<std::vector<double>, 3>& breaks,
+                     const std::set<std::array<int, 3>>& cells) {
+  TriMesh m;
+  std::map<std::array<int, 3>, Index> vertex;
+  auto point = [&](std::array<int, 3> g) {
+    auto [it, fresh] = vertex.emplace(g, m.numVertices());
+    if (fresh) m.points.push_back({breaks[0][g[0]], breaks[1][g[1]], breaks[2][g[2]]});
+    return it->second;
+  };
+  for (const std::array<int, 3>& c : cells) {
+    for (int d = 0; d < 3; ++d) {
+      for (int side : {0, 1}) {
+        std::array<int, 3> next = c;
+        next[d] += side ? 1 : -1;
+        if (cells.count(next)) continue;
+        // The corners of the face across axis d, counter-clockwise around +d.
+        const int u = (d + 1) % 3, v = (d + 2) % 3;
+        std::array<Index, 4> q;
+        for (int n = 0; n < 4; ++n) {
+          std::array<int, 3> g = c;
+          g[d] += side;
+          g[u] += (n == 1 || n == 2);
+          g[v] += (n >= 2);
+          q[n] = point(g);
+        }
+        if (side) {
+          m.faces.push_back({q[0], q[1], q[2]});
+          m.faces.push_back({q[0], q[2], q[3]});
+        } else {
+          m.faces.push_back({q[0], q[2], q[1]});
+          m.faces.push_back({q[0], q[3], q[2]});
+        }
+      }
+    }
+  }
+  return m;
+}
+
+/// A box [0, 1]³ decomposed into a slab `thickness` thick (in x, from x = 0.403, down to
+/// z = 0.3037) and the body around it, which holds the slab in a slot; with
+/// `shift` > 0 the slab is moved that far along +x, into the body.
+struct SlotCase {
+  TriMesh input;
+  std::vector<TriMesh> parts;  ///< body, slab
+};
+
+SlotCase slotCase(double thickness, double shift = 0) {
+  const double x0 = 0.403, z0 = 0.3037;
+  const std::array<std::vector<double>, 3> breaks{
+      std::vector<double>{0, x0, x0 + thickness, 1}, std::vector<double>{0, 1}, std::vector<double>{0, z0, 1}};
+  std::set<std::array<int, 3>> all, body;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 2; ++k) all.insert({i, 0, k});
+  body = all;
+  body.erase({1, 0, 1});
+  SlotCase c;
+  c.input = cellsSurface(breaks, all);
+  c.parts = {cellsSurface(breaks, body), cellsSurface(breaks, {{1, 0, 1}})};
+  for (Vec3& p : c.parts[1].points) p.x += shift;
+  return c;
+}
+
+const OverlapVerdict* overlapOf(const VerifyReport& r, Index a, Index b) {
+  for (const OverlapVerdict& o : r.overlaps)
+    if (o.a == a && o.b == b) return &o;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("verify: a slab about a voxel thick in a slot of its neighbour passes, its overlap refuted exactly") {
+  // The body's level set cannot tell the slot from its inside (its sign comes from a flood
+  // fill that does not get into a slot that narrow): the voxel test flags the whole slab
+  // as overlap, and exact point location at the flagged voxels finds none inside both.
+  VerifyOptions o;
+  o.voxelSize = 0.01;
+  for (double thickness : {0.015, 0.01}) {
+    CAPTURE(thickness);
+    const SlotCase c = slotCase(thickness);
+    const VerifyReport r = verifyDecomposition(c.input, c.parts, o);
+    INFO(allFailures(r));
+    CHECK(r.ok());
+    const OverlapVerdict* pair = overlapOf(r, 0, 1);
+    REQUIRE(pair != nullptr);
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick in a slot: voxel overlap " << pair->volume
+                    << " (tolerance " << pair->tolerance << "), " << pair->exact.flaggedVoxels << " voxels flagged, "
+                    << pair->exact.confirmedVoxels << " confirmed, " << r.exactSeconds << " s of " << r.seconds);
+    CHECK(pair->volume > pair->tolerance);  // what the voxel test alone would fail on
+    CHECK(pair->exact.ran);
+    CHECK(pair->exact.flaggedVoxels > 0);
+    CHECK(pair->exact.confirmedVoxels == 0);
+    CHECK(std::string(pair->exact.decidedBy()) == "exact");
+    CHECK(pair->ok);
+    CHECK(r.faces.ok);
+  }
+}
+
+TEST_CASE("verify: a box split into a body and a slab about a voxel thick passes, the slab's voxel volume refuted") {
+  // levelSetVolume integrates a step smeared over 1.5 voxels, which a slab that thin does
+  // not hold: its voxel volume is off by more than the tolerance, and exact point location
+  // over the slab's box finds it a simple closed solid.
+  VerifyOptions o;
+  o.voxelSize = 0.01;
+  for (double thickness : {0.015, 0.01}) {
+    CAPTURE(thickness);
+    const std::array<std::vector<double>, 3> breaks{std::vector<double>{0, 1}, std::vector<double>{0, 1},
+                                                    std::vector<double>{0, 0.6837, 0.6837 + thickness}};
+    const TriMesh input = cellsSurface(breaks, {{0, 0, 0}, {0, 0, 1}});
+    const std::vector<TriMesh> parts{cellsSurface(breaks, {{0, 0, 0}}), cellsSurface(breaks, {{0, 0, 1}})};
+    const VerifyReport r = verifyDecomposition(input, parts, o);
+    INFO(allFailures(r));
+    CHECK(r.ok());
+    const PartVerdict& slab = r.parts[1];
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick on a body: voxel volume " << slab.voxelVolume
+                    << " vs exact " << slab.exactVolume << " (tolerance " << slab.voxelTolerance << "), "
+                    << slab.voxelVolumeExact.confirmedVoxels << " of " << slab.voxelVolumeExact.flaggedVoxels
+                    << " lattice points confirmed, " << r.exactSeconds << " s of " << r.seconds);
+    if (thickness == 0.015) {
+      // What the voxel test alone fails on.
+      CHECK(std::abs(slab.voxelVolume - slab.exactVolume) > slab.voxelTolerance);
+    }
+    if (slab.voxelVolumeExact.ran) {
+      CHECK(slab.voxelVolumeExact.flaggedVoxels > 0);
+      CHECK(slab.voxelVolumeExact.confirmedVoxels == 0);
+      CHECK(slab.openLines == 0);
+    }
+    CHECK(slab.voxelOk);
+  }
+}
+
+TEST_CASE("verify: a slab about a voxel thick pushed into its neighbour fails the overlap test, confirmed exactly") {
+  VerifyOptions o;
+  o.voxelSize = 0.01;
+  for (double thickness : {0.015, 0.01}) {
+    CAPTURE(thickness);
+    const SlotCase c = slotCase(thickness, 2 * thickness);
+    const VerifyReport r = verifyDecomposition(c.input, c.parts, o);
+    INFO(allFailures(r));
+    const OverlapVerdict* pair = overlapOf(r, 0, 1);
+    REQUIRE(pair != nullptr);
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick, pushed in: " << pair->exact.confirmedVoxels
+                    << " of " << pair->exact.flaggedVoxels << " voxels confirmed, volume "
+                    << pair->exact.confirmedVolume << " (slab " << r.parts[1].exactVolume << ", tolerance "
+                    << pair->tolerance << ")");
+    CHECK_FALSE(r.overlapsOk);
+    CHECK_FALSE(pair->ok);
+    CHECK(pair->exact.ran);
+    CHECK(pair->exact.confirmedVolume > pair->tolerance);
+    // The whole slab lies in the body: one lattice plane of it at least.
+    CHECK(pair->exact.confirmedVolume >= 0.5 * r.parts[1].exactVolume);
+    CHECK(hasFailure(r, "overlap: part 0 and part 1"));
+    CHECK(r.partsOk);  // both still closed solids of the right volumes
+  }
+}
+
+TEST_CASE("verify: a gap between a part and its neighbour fails the missing-volume test, confirmed exactly") {
+  // A box [0, 1]² × [0, 0.7] split into a body below and a slab 1.5 voxels thick on top,
+  // with a gap 1.5 voxels thick between them that no part holds.
+  const double h = 0.01, gap = 0.015;
+  const std::array<std::vector<double>, 3> breaks{std::vector<double>{0, 1}, std::vector<double>{0, 1},
+                                                  std::vector<double>{0, 0.6837, 0.6837 + gap, 0.6837 + gap + 0.015}};
+  const TriMesh input = cellsSurface(breaks, {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}});
+  const std::vector<TriMesh> parts{cellsSurface(breaks, {{0, 0, 0}}), cellsSurface(breaks, {{0, 0, 2}})};
+  VerifyOptions o;
+  o.voxelSize = h;
+  const VerifyReport r = verifyDecomposition(input, parts, o);
+  INFO(allFailures(r));
+  MESSAGE("gap of volume " << gap << ": voxel missing volume " << r.missingVolume << ", "
+                           << r.missingExact.confirmedVoxels << " of " << r.missingExact.flaggedVoxels
+                           << " voxels confirmed (tolerance " << r.missingTolerance << ")");
+  CHECK(r.partsOk);
+  CHECK_FALSE(r.missingOk);
+  CHECK(r.missingExact.ran);
+  CHECK(r.missingExact.confirmedVolume > r.missingTolerance);
+  CHECK(r.missingExact.confirmedVolume >= 0.5 * gap);
+  CHECK(hasFailure(r, "missing volume"));
+  CHECK(r.extraVolume == 0);
 }

@@ -96,9 +96,9 @@ PointPlace PointLocator::locate(Vec3 p) const {
   return place;
 }
 
-void PointLocator::locateRow(double y, double z, std::span<const double> xs, std::span<PointPlace> places) const {
+int PointLocator::locateRow(double y, double z, std::span<const double> xs, std::span<PointPlace> places) const {
   std::fill(places.begin(), places.end(), PointPlace{});
-  if (cellStart_.empty() || y < box_.lo.y || y > box_.hi.y || z < box_.lo.z || z > box_.hi.z) return;
+  if (cellStart_.empty() || y < box_.lo.y || y > box_.hi.y || z < box_.lo.z || z > box_.hi.z) return 0;
   struct Crossing {
     Index face;
     int sign;  // of the face normal's x component
@@ -127,6 +127,8 @@ void PointLocator::locateRow(double y, double z, std::span<const double> xs, std
     if (perturbedOrient(a, b, y, z) == s && perturbedOrient(b, c, y, z) == s && perturbedOrient(c, a, y, z) == s)
       crossings.push_back({f, s});
   }
+  int lineCrossings = 0;
+  for (const Crossing& k : crossings) lineCrossings += k.sign;
   for (size_t i = 0; i < xs.size(); ++i) {
     const Vec3 p{xs[i], y, z};
     PointPlace& place = places[i];
@@ -147,6 +149,7 @@ void PointLocator::locateRow(double y, double z, std::span<const double> xs, std
       if (orient3d(mesh_.points[t[0]], mesh_.points[t[1]], mesh_.points[t[2]], p) == -k.sign) place.winding += k.sign;
     }
   }
+  return lineCrossings;
 }
 
 }  // namespace sealdec

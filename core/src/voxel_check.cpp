@@ -143,10 +143,13 @@ ExactConfirmation confirm(const std::vector<Run>& runs, Vec3 origin, double h, C
   return c;
 }
 
-/// The places of the points (xs[n], y, z) against one surface.
-std::vector<PointPlace> locateAll(const PointLocator& locator, double y, double z, std::span<const double> xs) {
+/// The places of the points (xs[n], y, z) against one surface; the signed crossings of
+/// the whole line into `lineCrossings` when given.
+std::vector<PointPlace> locateAll(const PointLocator& locator, double y, double z, std::span<const double> xs,
+                                  int* lineCrossings = nullptr) {
   std::vector<PointPlace> places(xs.size());
-  locator.locateRow(y, z, xs, places);
+  const int crossings = locator.locateRow(y, z, xs, places);
+  if (lineCrossings) *lineCrossings = crossings;
   return places;
 }
 
@@ -373,6 +376,79 @@ bool overlaps(const Box& a, const Box& b) {
 /// slab one voxel thick pushed into its neighbour is still seen.
 constexpr float kInside = 0.0f;
 
+/// The voxel volume test of a part (verify.h), confirmed when it fails. The level set's
+/// volume is no count of voxels to point at, so the exact test goes over every lattice
+/// point of the part's box, a lattice line at a time. A line whose crossings do not cancel
+/// proves a hole, and the discrepancy stands; otherwise a point counts where the winding
+/// number is neither 0 nor 1 (a part inside out, or overlapping itself), and the verdict
+/// compares their volume with the tolerance. A closed thin part, whose level set's volume
+/// is off by the smeared step levelSetVolume integrates, has neither.
+void checkVoxelVolume(const PointLocator& locator, const Box& box, Vec3 origin, double h,
+                      const openvdb_module::Grid& grid, PartVerdict& v) {
+  v.voxelVolume = api().volume(grid);
+  v.voxelTolerance = kVoxelVolumeFactor * v.area * h;
+  const double error = std::abs(v.voxelVolume - v.exactVolume);
+  v.voxelOk = error <= v.voxelTolerance;
+  if (v.voxelOk) return;
+  std::array<int, 3> lo{}, hi{};
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = static_cast<int>(std::ceil((box.lo[k] - origin[k]) / h));
+    hi[k] = static_cast<int>(std::floor((box.hi[k] - origin[k]) / h));
+  }
+  std::vector<Run> lattice;
+  for (int j = lo[1]; j <= hi[1]; ++j)
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      if (lo[0] <= hi[0]) lattice.push_back({j, k, lo[0], hi[0]});
+  v.voxelVolumeExact = confirm(lattice, origin, h, [&](double y, double z, std::span<const double> xs) {
+    int lineCrossings = 0;
+    const std::vector<PointPlace> places = locateAll(locator, y, z, xs, &lineCrossings);
+    if (lineCrossings != 0) {
+      ++v.openLines;
+      return static_cast<std::uint64_t>(xs.size());
+    }
+    return static_cast<std::uint64_t>(std::count_if(places.begin(), places.end(), [](const PointPlace& p) {
+      return !p.onSurface && p.winding != 0 && p.winding != 1;
+    }));
+  });
+  v.voxelOk = v.openLines == 0 && v.voxelVolumeExact.confirmedVolume <= v.voxelTolerance;
+  if (v.voxelOk) return;
+  v.failures.push_back(v.name + format(": voxel volume %.9g differs from exact volume %.9g by %.3g "
+                                        "(tolerance %.3g); ",
+                                        v.voxelVolume, v.exactVolume, error, v.voxelTolerance) +
+                       format("exact point location finds %.0f lattice lines through a hole, and %.0f of %.0f "
+                              "lattice points of the part's box on those or where the winding number is neither "
+                              "0 nor 1",
+                              static_cast<double>(v.openLines), static_cast<double>(v.voxelVolumeExact.confirmedVoxels),
+                              static_cast<double>(v.voxelVolumeExact.flaggedVoxels)));
+}
+
+/// The leak test of a part (verify.h), confirmed when it fails.
+void checkLeak(const TriMesh& mesh, const PointLocator& locator, const Box& box, Vec3 origin, double h,
+               const GridHandle& grid, PartVerdict& v) {
+  std::vector<Run> leaked;
+  if (!leakedPoints(mesh, box, origin, h, grid, &leaked)) {
+    v.leakedVolume = -1;
+    return;
+  }
+  v.leakedVolume = static_cast<double>(pointCount(leaked)) * h * h * h;
+  if (v.leakedVolume <= v.voxelTolerance) return;
+  // A leaked voxel counts when its centre is inside the part: the fill got in through a
+  // hole. Outside, the level set's sign was wrong.
+  v.leakExact = confirm(leaked, origin, h, [&](double y, double z, std::span<const double> xs) {
+    const std::vector<PointPlace> places = locateAll(locator, y, z, xs);
+    return static_cast<std::uint64_t>(
+        std::count_if(places.begin(), places.end(), [](const PointPlace& p) { return p.inside(); }));
+  });
+  if (v.leakExact.confirmedVolume > v.voxelTolerance) {
+    v.voxelOk = false;
+    v.failures.push_back(v.name + format(": a flood fill from outside reaches %.6g of the level set's inside, "
+                                          "%.0f of %.0f voxels confirmed inside the part by exact point location "
+                                          "(a hole wider than about a voxel; tolerance %.3g)",
+                                          v.leakExact.confirmedVolume, static_cast<double>(v.leakExact.confirmedVoxels),
+                                          static_cast<double>(v.leakExact.flaggedVoxels), v.voxelTolerance));
+  }
+}
+
 /// The per-part tests (verify.h) of `mesh`, its level set made into `grid`.
 PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const VerifyOptions& options, Vec3 origin,
                       double h, const PointLocator& locator, const Box& box, GridHandle* grid) {
@@ -409,36 +485,8 @@ PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const Verify
     v.failures.push_back(v.name + format(": exact volume %.9g is not positive (faces flipped?)", v.exactVolume));
   }
   *grid = levelSet(mesh, origin, h);
-  v.voxelVolume = api().volume(**grid);
-  v.voxelTolerance = kVoxelVolumeFactor * v.area * h;
-  v.voxelOk = std::abs(v.voxelVolume - v.exactVolume) <= v.voxelTolerance;
-  if (!v.voxelOk) {
-    v.failures.push_back(v.name + format(": voxel volume %.9g differs from exact volume %.9g by %.3g "
-                                          "(tolerance %.3g)",
-                                          v.voxelVolume, v.exactVolume, std::abs(v.voxelVolume - v.exactVolume),
-                                          v.voxelTolerance));
-  }
-  std::vector<Run> leaked;
-  if (!leakedPoints(mesh, box, origin, h, *grid, &leaked)) {
-    v.leakedVolume = -1;
-    return v;
-  }
-  v.leakedVolume = static_cast<double>(pointCount(leaked)) * h * h * h;
-  if (v.leakedVolume <= v.voxelTolerance) return v;
-  // A leaked voxel counts when its centre is inside the part: the fill got in through a
-  // hole. Outside, the level set's sign was wrong.
-  v.leak = confirm(leaked, origin, h, [&](double y, double z, std::span<const double> xs) {
-    const std::vector<PointPlace> places = locateAll(locator, y, z, xs);
-    return static_cast<std::uint64_t>(std::count_if(places.begin(), places.end(), [](const PointPlace& p) { return p.inside(); }));
-  });
-  if (v.leak.confirmedVolume > v.voxelTolerance) {
-    v.voxelOk = false;
-    v.failures.push_back(v.name + format(": a flood fill from outside reaches %.6g of the level set's inside, "
-                                          "%.0f of %.0f voxels confirmed inside the part by exact point location "
-                                          "(a hole wider than about a voxel; tolerance %.3g)",
-                                          v.leak.confirmedVolume, static_cast<double>(v.leak.confirmedVoxels),
-                                          static_cast<double>(v.leak.flaggedVoxels), v.voxelTolerance));
-  }
+  checkVoxelVolume(locator, box, origin, h, **grid, v);
+  checkLeak(mesh, locator, box, origin, h, *grid, v);
   return v;
 }
 
@@ -595,7 +643,7 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
     boxes[i] = boundingBox(parts[i]);
     locators[i] = std::make_unique<PointLocator>(parts[i]);
     report.parts[i] = checkPart(parts[i], partName(options, i), options, origin, h, *locators[i], boxes[i], &grids[i]);
-    report.exactSeconds += report.parts[i].leak.seconds;
+    report.exactSeconds += report.parts[i].voxelVolumeExact.seconds + report.parts[i].leakExact.seconds;
   }
   for (PartVerdict& v : report.parts) {
     v.ok = v.failures.empty();

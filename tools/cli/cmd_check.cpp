@@ -146,9 +146,11 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
                         {"voxel_volume", p.voxelVolume},
                         {"voxel_tolerance", p.voxelTolerance},
                         {"leaked_volume", p.leakedVolume},
-                        {"leak", confirmationJson(p.leak)},
+                        {"voxel_volume_exact", confirmationJson(p.voxelVolumeExact)},
+                        {"leak", confirmationJson(p.leakExact)},
                         {"decided_by", {{"topology", "exact"}, {"closure", "exact"}, {"exact_volume", "exact"},
-                                        {"voxel_volume", "voxel"}, {"leak", p.leak.decidedBy()}}},
+                                        {"voxel_volume", p.voxelVolumeExact.decidedBy()},
+                                        {"leak", p.leakExact.decidedBy()}}},
                         {"ok", p.ok},
                         {"failures", p.failures}};
     if (p.topologyChecked) {
@@ -229,16 +231,20 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
   }
   // What the exact test made of what the voxel tests flagged, a line each, under the
   // verdict it decided.
-  auto printConfirmation = [&](const std::string& what, const ExactConfirmation& c, double voxelVolume,
+  auto printConfirmation = [&](const std::string& what, const ExactConfirmation& c, double voxelMeasure,
                                double tolerance, bool ok) {
     if (!c.ran) return;
-    std::printf("    %s: voxel volume %.3g above tolerance %.3g; exact point location confirms %llu of %llu "
-                "flagged voxels (volume %.3g, %.3f s)  %s (exact)\n",
-                what.c_str(), voxelVolume, tolerance, static_cast<unsigned long long>(c.confirmedVoxels),
+    std::printf("    %s: voxel measure %.3g above tolerance %.3g; exact point location confirms %llu of %llu "
+                "voxels tested (volume %.3g, %.3f s)  %s (exact)\n",
+                what.c_str(), voxelMeasure, tolerance, static_cast<unsigned long long>(c.confirmedVoxels),
                 static_cast<unsigned long long>(c.flaggedVoxels), c.confirmedVolume, c.seconds, ok ? "ok" : "FAILED");
   };
-  for (const PartVerdict& p : r.parts)
-    printConfirmation(p.name + " leak", p.leak, p.leakedVolume, p.voxelTolerance, p.leak.confirmedVolume <= p.voxelTolerance);
+  for (const PartVerdict& p : r.parts) {
+    printConfirmation(p.name + " voxel volume", p.voxelVolumeExact, std::abs(p.voxelVolume - p.exactVolume),
+                      p.voxelTolerance, p.voxelVolumeExact.confirmedVolume <= p.voxelTolerance);
+    printConfirmation(p.name + " leak", p.leakExact, p.leakedVolume, p.voxelTolerance,
+                      p.leakExact.confirmedVolume <= p.voxelTolerance);
+  }
   double worst = 0;
   const char* overlapsDecidedBy = "voxel";
   for (const OverlapVerdict& o : r.overlaps) {

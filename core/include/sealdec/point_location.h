@@ -13,7 +13,8 @@
 /// surface (every edge used as often in each direction) the count is the winding number
 /// whatever the ray meets. A point on a face (corners and edges included) is found by
 /// exact tests and reported as on the surface. For a surface with holes the count is that
-/// of the +x ray, which depends on the ray's direction.
+/// of the +x ray, which depends on the ray's direction; the signed crossings of the whole
+/// line then need not cancel, which locateRow reports.
 ///
 /// Faces are binned by their (y, z) bounding boxes in a grid of about as many cells as
 /// faces, so one ray visits the faces of one cell: about the faces the ray's line passes
@@ -45,8 +46,10 @@ class PointLocator {
 
   PointPlace locate(Vec3 p) const;
   /// The places of the points (xs[n], y, z), all on one ray: the faces the ray meets are
-  /// found once for the row. `places` has xs.size() entries.
-  void locateRow(double y, double z, std::span<const double> xs, std::span<PointPlace> places) const;
+  /// found once for the row. `places` has xs.size() entries. Returns the signed crossings
+  /// of the whole line (y, z): 0 for a closed surface, which the line leaves as often as
+  /// it enters; not 0 when it passes through a hole.
+  int locateRow(double y, double z, std::span<const double> xs, std::span<PointPlace> places) const;
 
   const Box& box() const { return box_; }
 

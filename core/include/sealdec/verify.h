@@ -114,7 +114,11 @@ struct PartVerdict {
   /// h³ × the voxels a flood fill from outside reaches inside the level set (see the
   /// file comment); −1 when the part's box was too large to fill (10⁸·5 voxels).
   double leakedVolume = 0;
-  ExactConfirmation leak;         ///< of the leaked voxels
+  ExactConfirmation voxelVolumeExact;  ///< of the lattice points of the part's box
+  /// Lattice lines through the part's box whose signed crossings do not cancel: each
+  /// proves a hole (counted by voxelVolumeExact, when it ran).
+  std::uint64_t openLines = 0;
+  ExactConfirmation leakExact;         ///< of the leaked voxels
   bool topologyOk = true, closureOk = false, volumeOk = false, voxelOk = false;
   bool ok = false;
   std::vector<std::string> failures;  ///< one line each, naming the part
