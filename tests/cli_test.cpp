@@ -127,6 +127,67 @@ TEST_CASE("cli: info reports a closed solid as JSON and exits 0, a broken mesh e
   CHECK(r.out.find("3 boundary edges") != std::string::npos);
 }
 
+TEST_CASE("cli: info reports an inside-out mesh as such and exits 1") {
+  Scratch s;
+  REQUIRE(sealdecCli("shape box -o " + s.path("box.off"), s.dir).status == 0);
+  TriMesh flipped = readMesh(s.dir / "box.off");
+  for (Triangle& t : flipped.faces) std::swap(t[1], t[2]);
+  writeOff(s.dir / "flipped.off", flipped);
+
+  Run r = sealdecCli("info " + s.path("box.off") + " --json", s.dir);
+  CHECK(r.status == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["inside_out"] == false);
+  CHECK(j["closed_solid"] == true);
+
+  r = sealdecCli("info " + s.path("flipped.off"), s.dir);
+  INFO(r.out);
+  CHECK(r.status == 1);
+  CHECK(r.out.find("inside out") != std::string::npos);
+  CHECK(r.out.find("a closed solid") == std::string::npos);
+  r = sealdecCli("info " + s.path("flipped.off") + " --json", s.dir);
+  CHECK(r.status == 1);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["volume"].get<double>() < 0);
+  CHECK(j["oriented"] == true);  // consistently oriented, all the wrong way
+  CHECK(j["inside_out"] == true);
+  CHECK(j["closed_solid"] == false);
+  CHECK(j["problems"].get<std::string>().find("inside out") != std::string::npos);
+}
+
+TEST_CASE("cli: info --self-intersections names crossing faces as a problem and exits 1") {
+  Scratch s;
+  // Two boxes that overlap, each closed and outward: a topologically clean mesh.
+  writeOff(s.dir / "two.off", test::join(test::box(), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5})));
+  // A built-in box with its rightmost vertex pushed through the opposite side.
+  REQUIRE(sealdecCli("shape box -o " + s.path("box.off"), s.dir).status == 0);
+  TriMesh pushed = readMesh(s.dir / "box.off");
+  const Box box = boundingBox(pushed);
+  const auto far = std::max_element(pushed.points.begin(), pushed.points.end(),
+                                    [](const Vec3& a, const Vec3& b) { return a.x < b.x; });
+  far->x = box.lo.x - 0.25 * (box.hi.x - box.lo.x);
+  writeOff(s.dir / "pushed.off", pushed);
+  for (const std::string name : {"two.off", "pushed.off"}) {
+    CAPTURE(name);
+    Run r = sealdecCli("info " + s.path(name) + " --self-intersections", s.dir);
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK(r.out.find("a closed solid") == std::string::npos);
+    CHECK(r.out.find("problems:") != std::string::npos);
+    CHECK(r.out.find("self-intersecting face pairs") != std::string::npos);
+    r = sealdecCli("info " + s.path(name) + " --self-intersections --json", s.dir);
+    CHECK(r.status == 1);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["self_intersecting_pairs"].get<int>() > 0);
+    CHECK(j["closed_solid"] == false);
+    CHECK(j["problems"].get<std::string>().find("self-intersecting face pairs") != std::string::npos);
+  }
+  // Without the search the overlapping boxes are a closed solid by their topology.
+  const Run r = sealdecCli("info " + s.path("two.off"), s.dir);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("a closed solid") != std::string::npos);
+}
+
 TEST_CASE("cli: decompose writes closed parts, faces.seg and a report") {
   Scratch s;
   Run r = sealdecCli("shape dumbbell -o " + s.path("d.off") + " --regions " + s.path("d.seg"), s.dir);

@@ -15,7 +15,8 @@ namespace sealdec::cli {
 
 void addInfoCommand(CLI::App& app, int& status) {
   auto* cmd = app.add_subcommand("info", "Counts, size, volume, genus and every topology problem of a mesh; "
-                                         "exits 0 only for a closed, oriented, manifold mesh");
+                                         "exits 0 only for a closed, oriented, manifold mesh that encloses a "
+                                         "positive volume (and, with --self-intersections, has no crossing faces)");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto selfIntersections = std::make_shared<bool>(false);
@@ -30,7 +31,14 @@ void addInfoCommand(CLI::App& app, int& status) {
     const double volume = signedVolume(mesh), area = surfaceArea(mesh);
     SelfIntersectionReport si;
     if (*selfIntersections) si = findSelfIntersections(mesh);
-    const bool ok = r.isClosedSolid() && !si.intersects();
+    // The signed volume says which way a closed, oriented surface faces; of any other it
+    // says nothing.
+    const bool insideOut = r.closed() && r.oriented() && volume < 0;
+    std::string problems = r.problems();
+    auto addProblem = [&problems](const std::string& problem) { problems += (problems.empty() ? "" : ", ") + problem; };
+    if (insideOut) addProblem("inside out (negative volume)");
+    if (si.intersects()) addProblem(std::to_string(si.numPairs) + " self-intersecting face pairs");
+    const bool ok = r.isClosedSolid() && !insideOut && !si.intersects();
     if (*json) {
       nlohmann::json j = {{"path", *path},
                           {"vertices", r.vertices},
@@ -52,6 +60,9 @@ void addInfoCommand(CLI::App& app, int& status) {
                           {"degenerate_faces", r.degenerateFaces},
                           {"duplicate_faces", r.duplicateFaces},
                           {"unreferenced_vertices", r.unreferencedVertices},
+                          {"inside_out", insideOut},
+                          {"closed_solid", ok},
+                          {"problems", problems},
                           {"warnings", read.warnings}};
       if (*selfIntersections) j["self_intersecting_pairs"] = si.numPairs;
       std::cout << jsonText(j, 2) << '\n';
@@ -65,8 +76,7 @@ void addInfoCommand(CLI::App& app, int& status) {
       std::printf("  closed %s, oriented %s, manifold %s, genus %d\n", r.closed() ? "yes" : "no",
                   r.oriented() ? "yes" : "no", r.manifold() ? "yes" : "no", r.genus());
       if (*selfIntersections) std::printf("  self-intersecting face pairs %zu\n", si.numPairs);
-      const std::string problems = r.problems();
-      std::printf("  %s\n", problems.empty() ? "a closed solid" : ("problems: " + problems).c_str());
+      std::printf("  %s\n", ok ? "a closed solid" : ("problems: " + problems).c_str());
     }
     if (!ok) status = kExitVerdictNegative;
   });
