@@ -15,6 +15,8 @@
 #include <sys/wait.h>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
@@ -519,3 +521,39 @@ TEST_CASE("verify: a gap between a part and its neighbour fails the missing-volu
   CHECK(hasFailure(r, "missing volume"));
   CHECK(r.extraVolume == 0);
 }
+
+#ifdef SEALDEC_CLI
+TEST_CASE("verify: sealdec check says which test decided: the slab in its slot passes by the exact test, pushed in fails") {
+  std::string output;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sealdec_verify_cli_slot";
+  for (bool pushed : {false, true}) {
+    CAPTURE(pushed);
+    const SlotCase c = slotCase(0.015, pushed ? 0.03 : 0);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    for (size_t i = 0; i < c.parts.size(); ++i) writeMesh(dir / partFileName(i), c.parts[i]);
+    const std::filesystem::path input = dir.string() + "-input.obj";
+    writeMesh(input, c.input);
+    const std::string cli =
+        std::string(SEALDEC_CLI) + " check " + dir.string() + " --input " + input.string() + " --voxel-size 0.01";
+    CHECK(run(cli, &output) == (pushed ? 1 : 0));
+    INFO(output);
+    CHECK(output.find("part-000.obj and part-001.obj: voxel measure") != std::string::npos);
+    CHECK(output.find(pushed ? "FAILED (exact)" : "ok (exact)") != std::string::npos);
+    CHECK(run(cli + " --json", &output) == (pushed ? 1 : 0));
+    const nlohmann::json j = nlohmann::json::parse(output);
+    const nlohmann::json& overlaps = j["overlaps"];
+    CHECK(overlaps["decided_by"] == "exact");
+    REQUIRE(overlaps["flagged"].size() == 1);
+    CHECK(overlaps["flagged"][0]["decided_by"] == "exact");
+    CHECK(overlaps["flagged"][0]["flagged_voxels"].get<std::uint64_t>() > 0);
+    CHECK((overlaps["flagged"][0]["confirmed_voxels"].get<std::uint64_t>() > 0) == pushed);
+    CHECK(overlaps["failed"].size() == (pushed ? 1u : 0u));
+    CHECK(j["volume_sum"]["decided_by"] == "exact");
+    CHECK(j["faces"]["decided_by"] == "exact");
+    CHECK(j["parts"][1]["decided_by"]["leak"] == "voxel");
+    std::filesystem::remove(input);
+  }
+  std::filesystem::remove_all(dir);
+}
+#endif

@@ -47,18 +47,32 @@
 ///    orientation, matched by the exact coordinates of its three corners; every other part
 ///    face (a cut face) must appear reversed in exactly one other part.
 ///
-/// Exact confirmation. meshToVolume signs its level sets by a flood fill over the voxels,
-/// and next to a part about a voxel thick it can sign a few voxels wrongly: voxels
-/// outside a part called inside, enough to exceed the tolerances of the overlap, missing
-/// volume and leak tests on a correct decomposition. So when one of those voxel measures
-/// is above its tolerance, each voxel it counted is tested again at its centre by exact
-/// point location against the meshes themselves (point_location.h: exact predicates,
-/// winding numbers from ray crossings): an overlap voxel counts when its centre is inside
-/// both parts, a missing one when it is inside the input and outside every part (on no
-/// part's surface), an extra one when inside a part and outside the input, a leaked one
-/// when inside the part it leaked into. The verdict then compares h³ × the confirmed
-/// voxels with the same tolerance, and says so (ExactConfirmation::ran). A measure within
-/// its tolerance is a pass by the voxel test alone: the exact test only removes voxels.
+/// Exact confirmation. The voxel measures are not always right about correct parts.
+/// meshToVolume signs a level set by a flood fill from outside over the voxels the surface
+/// does not cross, which does not get into a slot narrower than about two voxels: where a
+/// part about a voxel thick fills a slot of its neighbour, the neighbour's level set calls
+/// the slot inside (the Princeton cup 22's handle: an overlap of 1.7 × its tolerance at
+/// h = diag/256). And levelSetVolume integrates a step smeared over 1.5 voxels, which a
+/// part that thin does not hold (a flat slab 1.5 voxels thick: 1.2 × the voxel-volume
+/// tolerance). So when a voxel measure is above its tolerance, the points it counted are
+/// tested again by exact point location against the meshes themselves (point_location.h:
+/// exact predicates, winding numbers from ray crossings), and only those the exact test
+/// agrees with count:
+///  - overlap: a flagged voxel whose centre is inside both parts;
+///  - missing volume: inside the input and outside every part (on no part's surface);
+///    extra volume: inside a part and outside the input;
+///  - leak: a reached voxel whose centre is inside the part (the fill got in through a
+///    hole; outside, the level set's sign was wrong);
+///  - voxel volume, which has no voxels to point at: every lattice point of the part's
+///    box. A lattice line whose crossings do not cancel proves a hole, and the
+///    discrepancy stands; otherwise a point counts where the winding number is neither 0
+///    nor 1 (a part inside out, or overlapping itself).
+/// The verdict then compares h³ × the confirmed points with the same tolerance, and the
+/// report says which test decided (ExactConfirmation::ran). A measure within its
+/// tolerance is a pass by the voxel test alone: the exact test only takes voxels away, so
+/// it cannot see what a wrong sign hides (an empty slot of a part, which its level set
+/// calls inside, is no missing volume to the voxel test; the face and volume-sum tests
+/// still fail such a decomposition).
 
 #include <cstdint>
 #include <string>
