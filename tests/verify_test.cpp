@@ -557,3 +557,45 @@ TEST_CASE("verify: sealdec check says which test decided: the slab in its slot p
   std::filesystem::remove_all(dir);
 }
 #endif
+
+TEST_CASE("verify: a comb holding eight slabs about a voxel thick passes, its leak and voxel volume refuted exactly") {
+  // Each slot of the comb is 1.5 voxels wide: the comb's level set fills them all, so its
+  // voxel volume is too large by theirs, and the exact-distance flood fill from outside
+  // reaches the lattice plane in each slot, which that level set calls inside.
+  const double h = 0.01, width = 0.015;
+  std::vector<double> xs{0};
+  for (int k = 0; k < 8; ++k) {
+    const double x0 = h * (10 + 11 * k) - 0.007;  // a lattice plane 0.7 and 0.8 voxels from the walls
+    xs.push_back(x0);
+    xs.push_back(x0 + width);
+  }
+  xs.push_back(1);
+  const std::array<std::vector<double>, 3> breaks{xs, std::vector<double>{0, 1}, std::vector<double>{0, 0.3037, 1}};
+  std::set<std::array<int, 3>> all, comb;
+  for (int i = 0; i + 1 < static_cast<int>(xs.size()); ++i)
+    for (int k = 0; k < 2; ++k) all.insert({i, 0, k});
+  comb = all;
+  std::vector<TriMesh> parts(1);
+  for (int k = 0; k < 8; ++k) {
+    comb.erase({2 * k + 1, 0, 1});
+    parts.push_back(cellsSurface(breaks, {{2 * k + 1, 0, 1}}));
+  }
+  parts[0] = cellsSurface(breaks, comb);
+  VerifyOptions o;
+  o.voxelSize = h;
+  const VerifyReport r = verifyDecomposition(cellsSurface(breaks, all), parts, o);
+  INFO(allFailures(r));
+  const PartVerdict& body = r.parts[0];
+  MESSAGE("comb: voxel volume " << body.voxelVolume << " vs exact " << body.exactVolume << " (tolerance "
+                                << body.voxelTolerance << "), leaked " << body.leakedVolume << "; exact: "
+                                << body.voxelVolumeExact.confirmedVoxels << " of " << body.voxelVolumeExact.flaggedVoxels
+                                << " and " << body.leakExact.confirmedVoxels << " of " << body.leakExact.flaggedVoxels
+                                << " confirmed, " << r.exactSeconds << " s of " << r.seconds);
+  CHECK(r.ok());
+  CHECK(body.voxelVolumeExact.ran);
+  CHECK(body.voxelVolumeExact.confirmedVoxels == 0);
+  CHECK(body.leakExact.ran);
+  CHECK(body.leakExact.flaggedVoxels > 0);
+  CHECK(body.leakExact.confirmedVoxels == 0);
+  CHECK(body.ok);
+}
