@@ -143,6 +143,21 @@ ExactConfirmation confirm(const std::vector<Run>& runs, Vec3 origin, double h, C
   return c;
 }
 
+/// Exact point locators of meshes, each made when first asked for: most checks confirm
+/// nothing, and binning a mesh's faces is then time and memory for nothing.
+class Locators {
+ public:
+  explicit Locators(const std::vector<TriMesh>& meshes) : meshes_(meshes), locators_(meshes.size()) {}
+  const PointLocator& operator[](size_t i) {
+    if (!locators_[i]) locators_[i] = std::make_unique<PointLocator>(meshes_[i]);
+    return *locators_[i];
+  }
+
+ private:
+  const std::vector<TriMesh>& meshes_;
+  std::vector<std::unique_ptr<PointLocator>> locators_;
+};
+
 /// The places of the points (xs[n], y, z) against one surface; the signed crossings of
 /// the whole line into `lineCrossings` when given.
 std::vector<PointPlace> locateAll(const PointLocator& locator, double y, double z, std::span<const double> xs,
@@ -383,7 +398,7 @@ constexpr float kInside = 0.0f;
 /// number is neither 0 nor 1 (a part inside out, or overlapping itself), and the verdict
 /// compares their volume with the tolerance. A closed thin part, whose level set's volume
 /// is off by the smeared step levelSetVolume integrates, has neither.
-void checkVoxelVolume(const PointLocator& locator, const Box& box, Vec3 origin, double h,
+void checkVoxelVolume(Locators& locators, size_t part, const Box& box, Vec3 origin, double h,
                       const openvdb_module::Grid& grid, PartVerdict& v) {
   v.voxelVolume = api().volume(grid);
   v.voxelTolerance = kVoxelVolumeFactor * v.area * h;
@@ -401,7 +416,7 @@ void checkVoxelVolume(const PointLocator& locator, const Box& box, Vec3 origin, 
       if (lo[0] <= hi[0]) lattice.push_back({j, k, lo[0], hi[0]});
   v.voxelVolumeExact = confirm(lattice, origin, h, [&](double y, double z, std::span<const double> xs) {
     int lineCrossings = 0;
-    const std::vector<PointPlace> places = locateAll(locator, y, z, xs, &lineCrossings);
+    const std::vector<PointPlace> places = locateAll(locators[part], y, z, xs, &lineCrossings);
     if (lineCrossings != 0) {
       ++v.openLines;
       return static_cast<std::uint64_t>(xs.size());
@@ -423,7 +438,7 @@ void checkVoxelVolume(const PointLocator& locator, const Box& box, Vec3 origin, 
 }
 
 /// The leak test of a part (verify.h), confirmed when it fails.
-void checkLeak(const TriMesh& mesh, const PointLocator& locator, const Box& box, Vec3 origin, double h,
+void checkLeak(const TriMesh& mesh, Locators& locators, size_t part, const Box& box, Vec3 origin, double h,
                const GridHandle& grid, PartVerdict& v) {
   std::vector<Run> leaked;
   if (!leakedPoints(mesh, box, origin, h, grid, &leaked)) {
@@ -435,7 +450,7 @@ void checkLeak(const TriMesh& mesh, const PointLocator& locator, const Box& box,
   // A leaked voxel counts when its centre is inside the part: the fill got in through a
   // hole. Outside, the level set's sign was wrong.
   v.leakExact = confirm(leaked, origin, h, [&](double y, double z, std::span<const double> xs) {
-    const std::vector<PointPlace> places = locateAll(locator, y, z, xs);
+    const std::vector<PointPlace> places = locateAll(locators[part], y, z, xs);
     return static_cast<std::uint64_t>(
         std::count_if(places.begin(), places.end(), [](const PointPlace& p) { return p.inside(); }));
   });
@@ -451,7 +466,7 @@ void checkLeak(const TriMesh& mesh, const PointLocator& locator, const Box& box,
 
 /// The per-part tests (verify.h) of `mesh`, its level set made into `grid`.
 PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const VerifyOptions& options, Vec3 origin,
-                      double h, const PointLocator& locator, const Box& box, GridHandle* grid) {
+                      double h, Locators& locators, size_t part, const Box& box, GridHandle* grid) {
   PartVerdict v;
   v.name = name;
   v.faces = mesh.numFaces();
@@ -485,8 +500,8 @@ PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const Verify
     v.failures.push_back(v.name + format(": exact volume %.9g is not positive (faces flipped?)", v.exactVolume));
   }
   *grid = levelSet(mesh, origin, h);
-  checkVoxelVolume(locator, box, origin, h, **grid, v);
-  checkLeak(mesh, locator, box, origin, h, *grid, v);
+  checkVoxelVolume(locators, part, box, origin, h, **grid, v);
+  checkLeak(mesh, locators, part, box, origin, h, *grid, v);
   return v;
 }
 
@@ -498,7 +513,7 @@ std::string confirmedText(const ExactConfirmation& c) {
 
 /// The pairwise overlap tests, for pairs whose boxes (grown by two voxels) overlap: a sweep in x.
 void checkOverlaps(const std::vector<GridHandle>& grids, const std::vector<Box>& boxes, Vec3 origin, double h,
-                   const std::vector<std::unique_ptr<PointLocator>>& locators, VerifyReport& report) {
+                   Locators& locators, VerifyReport& report) {
   const size_t n = grids.size();
   std::vector<size_t> order;
   for (size_t i = 0; i < n; ++i) {
@@ -520,7 +535,7 @@ void checkOverlaps(const std::vector<GridHandle>& grids, const std::vector<Box>&
       o.tolerance = kOverlapFactor * h * std::min(report.parts[a].area, report.parts[b].area);
       if (o.volume > o.tolerance) {
         o.exact = confirm(runsBelow(both, kInside), origin, h, [&](double y, double z, std::span<const double> xs) {
-          const std::vector<PointPlace> inA = locateAll(*locators[a], y, z, xs), inB = locateAll(*locators[b], y, z, xs);
+          const std::vector<PointPlace> inA = locateAll(locators[a], y, z, xs), inB = locateAll(locators[b], y, z, xs);
           std::uint64_t count = 0;
           for (size_t i = 0; i < xs.size(); ++i) count += inA[i].inside() && inB[i].inside();
           return count;
@@ -544,8 +559,7 @@ void checkOverlaps(const std::vector<GridHandle>& grids, const std::vector<Box>&
 
 /// The missing and extra volume tests: the input's level set against the union of the parts'.
 void checkMissing(const TriMesh& input, const std::vector<GridHandle>& grids, const std::vector<Box>& boxes,
-                  Vec3 origin, double h, const std::vector<std::unique_ptr<PointLocator>>& locators,
-                  VerifyReport& report) {
+                  Vec3 origin, double h, Locators& locators, VerifyReport& report) {
   const GridHandle inputGrid = levelSet(input, origin, h);
   GridHandle all;
   for (const GridHandle& grid : grids) {
@@ -562,14 +576,15 @@ void checkMissing(const TriMesh& input, const std::vector<GridHandle>& grids, co
   }
   // A flagged voxel counts when its centre is inside the input and outside every part
   // (missing), or inside a part and outside the input (extra).
-  const PointLocator inputLocator(input);
+  std::unique_ptr<PointLocator> inputLocator;  // made in the first row, so that its time counts
   auto confirmRow = [&](bool wantMissing, double y, double z, std::span<const double> xs) {
-    const std::vector<PointPlace> in = locateAll(inputLocator, y, z, xs);
+    if (!inputLocator) inputLocator = std::make_unique<PointLocator>(input);
+    const std::vector<PointPlace> in = locateAll(*inputLocator, y, z, xs);
     std::vector<char> inSomePart(xs.size(), 0), offEveryPart(xs.size(), 1);
-    for (size_t p = 0; p < locators.size(); ++p) {
+    for (size_t p = 0; p < grids.size(); ++p) {
       const Box& b = boxes[p];
       if (!grids[p] || y < b.lo.y || y > b.hi.y || z < b.lo.z || z > b.hi.z) continue;
-      const std::vector<PointPlace> places = locateAll(*locators[p], y, z, xs);
+      const std::vector<PointPlace> places = locateAll(locators[p], y, z, xs);
       for (size_t i = 0; i < xs.size(); ++i) {
         inSomePart[i] |= places[i].inside();
         offEveryPart[i] &= places[i].outside();
@@ -633,16 +648,15 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
   // of touching parts sample the same points.
   const Vec3 origin = inputBox.lo;
 
-  // Per part. A locator bins the part's faces (linear time): cheap next to its level set.
+  // Per part.
   const size_t n = parts.size();
   std::vector<GridHandle> grids(n);
   std::vector<Box> boxes(n);
-  std::vector<std::unique_ptr<PointLocator>> locators(n);
+  Locators locators(parts);
   report.parts.resize(n);
   for (size_t i = 0; i < n; ++i) {
     boxes[i] = boundingBox(parts[i]);
-    locators[i] = std::make_unique<PointLocator>(parts[i]);
-    report.parts[i] = checkPart(parts[i], partName(options, i), options, origin, h, *locators[i], boxes[i], &grids[i]);
+    report.parts[i] = checkPart(parts[i], partName(options, i), options, origin, h, locators, i, boxes[i], &grids[i]);
     report.exactSeconds += report.parts[i].voxelVolumeExact.seconds + report.parts[i].leakExact.seconds;
   }
   for (PartVerdict& v : report.parts) {
