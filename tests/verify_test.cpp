@@ -1,17 +1,21 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <tuple>
+
+#include <nlohmann/json.hpp>
 
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
@@ -369,4 +373,268 @@ TEST_CASE("verify: decompose()'s own check passes its results and fails a part b
   CHECK_FALSE(failure(flipped).empty());
   // No parts at all.
   CHECK(failure(Decomposition{}).find("no parts") != std::string::npos);
+}
+
+namespace {
+
+/// The surface of a union of cells of the axis-aligned grid with the given breaks along
+/// x, y and z: each cell face between a chosen cell and one that is not, outward, split
+/// into two triangles the same way wherever it appears. Surfaces of unions of cells of one
+/// grid thus share their faces exactly where they touch, as the parts of a decomposition
+/// and its input do.
+TriMesh cellsSurface(const std::array<std::vector<double>, 3>& breaks,
+                     const std::set<std::array<int, 3>>& cells) {
+  TriMesh m;
+  std::map<std::array<int, 3>, Index> vertex;
+  auto point = [&](std::array<int, 3> g) {
+    auto [it, fresh] = vertex.emplace(g, m.numVertices());
+    if (fresh) m.points.push_back({breaks[0][g[0]], breaks[1][g[1]], breaks[2][g[2]]});
+    return it->second;
+  };
+  for (const std::array<int, 3>& c : cells) {
+    for (int d = 0; d < 3; ++d) {
+      for (int side : {0, 1}) {
+        std::array<int, 3> next = c;
+        next[d] += side ? 1 : -1;
+        if (cells.count(next)) continue;
+        // The corners of the face across axis d, counter-clockwise around +d.
+        const int u = (d + 1) % 3, v = (d + 2) % 3;
+        std::array<Index, 4> q;
+        for (int n = 0; n < 4; ++n) {
+          std::array<int, 3> g = c;
+          g[d] += side;
+          g[u] += (n == 1 || n == 2);
+          g[v] += (n >= 2);
+          q[n] = point(g);
+        }
+        if (side) {
+          m.faces.push_back({q[0], q[1], q[2]});
+          m.faces.push_back({q[0], q[2], q[3]});
+        } else {
+          m.faces.push_back({q[0], q[2], q[1]});
+          m.faces.push_back({q[0], q[3], q[2]});
+        }
+      }
+    }
+  }
+  return m;
+}
+
+/// A box [0, 1]³ decomposed into a slab `thickness` thick (in x, from x = 0.403, down to
+/// z = 0.3037) and the body around it, which holds the slab in a slot; with
+/// `shift` > 0 the slab is moved that far along +x, into the body.
+struct SlotCase {
+  TriMesh input;
+  std::vector<TriMesh> parts;  ///< body, slab
+};
+
+SlotCase slotCase(double thickness, double shift = 0) {
+  const double x0 = 0.403, z0 = 0.3037;
+  const std::array<std::vector<double>, 3> breaks{
+      std::vector<double>{0, x0, x0 + thickness, 1}, std::vector<double>{0, 1}, std::vector<double>{0, z0, 1}};
+  std::set<std::array<int, 3>> all, body;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 2; ++k) all.insert({i, 0, k});
+  body = all;
+  body.erase({1, 0, 1});
+  SlotCase c;
+  c.input = cellsSurface(breaks, all);
+  c.parts = {cellsSurface(breaks, body), cellsSurface(breaks, {{1, 0, 1}})};
+  for (Vec3& p : c.parts[1].points) p.x += shift;
+  return c;
+}
+
+const OverlapVerdict* overlapOf(const VerifyReport& r, Index a, Index b) {
+  for (const OverlapVerdict& o : r.overlaps)
+    if (o.a == a && o.b == b) return &o;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("verify: a slab about a voxel thick in a slot of its neighbour passes, its overlap refuted exactly") {
+  // The body's level set cannot tell the slot from its inside (its sign comes from a flood
+  // fill that does not get into a slot that narrow): the voxel test flags the whole slab
+  // as overlap, and exact point location at the flagged voxels finds none inside both.
+  VerifyOptions o;
+  o.voxelSize = 0.01;
+  for (double thickness : {0.015, 0.01}) {
+    CAPTURE(thickness);
+    const SlotCase c = slotCase(thickness);
+    const VerifyReport r = verifyDecomposition(c.input, c.parts, o);
+    INFO(allFailures(r));
+    CHECK(r.ok());
+    const OverlapVerdict* pair = overlapOf(r, 0, 1);
+    REQUIRE(pair != nullptr);
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick in a slot: voxel overlap " << pair->volume
+                    << " (tolerance " << pair->tolerance << "), " << pair->exact.flaggedVoxels << " voxels flagged, "
+                    << pair->exact.confirmedVoxels << " confirmed, " << r.exactSeconds << " s of " << r.seconds);
+    CHECK(pair->volume > pair->tolerance);  // what the voxel test alone would fail on
+    CHECK(pair->exact.ran);
+    CHECK(pair->exact.flaggedVoxels > 0);
+    CHECK(pair->exact.confirmedVoxels == 0);
+    CHECK(std::string(pair->exact.decidedBy()) == "exact");
+    CHECK(pair->ok);
+    CHECK(r.faces.ok);
+  }
+}
+
+TEST_CASE("verify: a box split into a body and a slab about a voxel thick passes, the slab's voxel volume refuted") {
+  // levelSetVolume integrates a step smeared over 1.5 voxels, which a slab that thin does
+  // not hold: its voxel volume is off by more than the tolerance, and exact point location
+  // over the slab's box finds it a simple closed solid.
+  VerifyOptions o;
+  o.voxelSize = 0.01;
+  for (double thickness : {0.015, 0.01}) {
+    CAPTURE(thickness);
+    const std::array<std::vector<double>, 3> breaks{std::vector<double>{0, 1}, std::vector<double>{0, 1},
+                                                    std::vector<double>{0, 0.6837, 0.6837 + thickness}};
+    const TriMesh input = cellsSurface(breaks, {{0, 0, 0}, {0, 0, 1}});
+    const std::vector<TriMesh> parts{cellsSurface(breaks, {{0, 0, 0}}), cellsSurface(breaks, {{0, 0, 1}})};
+    const VerifyReport r = verifyDecomposition(input, parts, o);
+    INFO(allFailures(r));
+    CHECK(r.ok());
+    const PartVerdict& slab = r.parts[1];
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick on a body: voxel volume " << slab.voxelVolume
+                    << " vs exact " << slab.exactVolume << " (tolerance " << slab.voxelTolerance << "), "
+                    << slab.voxelVolumeExact.confirmedVoxels << " of " << slab.voxelVolumeExact.flaggedVoxels
+                    << " lattice points confirmed, " << r.exactSeconds << " s of " << r.seconds);
+    if (thickness == 0.015) {
+      // What the voxel test alone fails on.
+      CHECK(std::abs(slab.voxelVolume - slab.exactVolume) > slab.voxelTolerance);
+    }
+    if (slab.voxelVolumeExact.ran) {
+      CHECK(slab.voxelVolumeExact.flaggedVoxels > 0);
+      CHECK(slab.voxelVolumeExact.confirmedVoxels == 0);
+      CHECK(slab.openLines == 0);
+    }
+    CHECK(slab.voxelOk);
+  }
+}
+
+TEST_CASE("verify: a slab about a voxel thick pushed into its neighbour fails the overlap test, confirmed exactly") {
+  VerifyOptions o;
+  o.voxelSize = 0.01;
+  for (double thickness : {0.015, 0.01}) {
+    CAPTURE(thickness);
+    const SlotCase c = slotCase(thickness, 2 * thickness);
+    const VerifyReport r = verifyDecomposition(c.input, c.parts, o);
+    INFO(allFailures(r));
+    const OverlapVerdict* pair = overlapOf(r, 0, 1);
+    REQUIRE(pair != nullptr);
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick, pushed in: " << pair->exact.confirmedVoxels
+                    << " of " << pair->exact.flaggedVoxels << " voxels confirmed, volume "
+                    << pair->exact.confirmedVolume << " (slab " << r.parts[1].exactVolume << ", tolerance "
+                    << pair->tolerance << ")");
+    CHECK_FALSE(r.overlapsOk);
+    CHECK_FALSE(pair->ok);
+    CHECK(pair->exact.ran);
+    CHECK(pair->exact.confirmedVolume > pair->tolerance);
+    // The whole slab lies in the body: one lattice plane of it at least.
+    CHECK(pair->exact.confirmedVolume >= 0.5 * r.parts[1].exactVolume);
+    CHECK(hasFailure(r, "overlap: part 0 and part 1"));
+    CHECK(r.partsOk);  // both still closed solids of the right volumes
+  }
+}
+
+TEST_CASE("verify: a gap between a part and its neighbour fails the missing-volume test, confirmed exactly") {
+  // A box [0, 1]² × [0, 0.7] split into a body below and a slab 1.5 voxels thick on top,
+  // with a gap 1.5 voxels thick between them that no part holds.
+  const double h = 0.01, gap = 0.015;
+  const std::array<std::vector<double>, 3> breaks{std::vector<double>{0, 1}, std::vector<double>{0, 1},
+                                                  std::vector<double>{0, 0.6837, 0.6837 + gap, 0.6837 + gap + 0.015}};
+  const TriMesh input = cellsSurface(breaks, {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}});
+  const std::vector<TriMesh> parts{cellsSurface(breaks, {{0, 0, 0}}), cellsSurface(breaks, {{0, 0, 2}})};
+  VerifyOptions o;
+  o.voxelSize = h;
+  const VerifyReport r = verifyDecomposition(input, parts, o);
+  INFO(allFailures(r));
+  MESSAGE("gap of volume " << gap << ": voxel missing volume " << r.missingVolume << ", "
+                           << r.missingExact.confirmedVoxels << " of " << r.missingExact.flaggedVoxels
+                           << " voxels confirmed (tolerance " << r.missingTolerance << ")");
+  CHECK(r.partsOk);
+  CHECK_FALSE(r.missingOk);
+  CHECK(r.missingExact.ran);
+  CHECK(r.missingExact.confirmedVolume > r.missingTolerance);
+  CHECK(r.missingExact.confirmedVolume >= 0.5 * gap);
+  CHECK(hasFailure(r, "missing volume"));
+  CHECK(r.extraVolume == 0);
+}
+
+#ifdef SEALDEC_CLI
+TEST_CASE("verify: sealdec check says which test decided: the slab in its slot passes by the exact test, pushed in fails") {
+  std::string output;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sealdec_verify_cli_slot";
+  for (bool pushed : {false, true}) {
+    CAPTURE(pushed);
+    const SlotCase c = slotCase(0.015, pushed ? 0.03 : 0);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    for (size_t i = 0; i < c.parts.size(); ++i) writeMesh(dir / partFileName(i), c.parts[i]);
+    const std::filesystem::path input = dir.string() + "-input.obj";
+    writeMesh(input, c.input);
+    const std::string cli =
+        std::string(SEALDEC_CLI) + " check " + dir.string() + " --input " + input.string() + " --voxel-size 0.01";
+    CHECK(run(cli, &output) == (pushed ? 1 : 0));
+    INFO(output);
+    CHECK(output.find("part-000.obj and part-001.obj: voxel measure") != std::string::npos);
+    CHECK(output.find(pushed ? "FAILED (exact)" : "ok (exact)") != std::string::npos);
+    CHECK(run(cli + " --json", &output) == (pushed ? 1 : 0));
+    const nlohmann::json j = nlohmann::json::parse(output);
+    const nlohmann::json& overlaps = j["overlaps"];
+    CHECK(overlaps["decided_by"] == "exact");
+    REQUIRE(overlaps["flagged"].size() == 1);
+    CHECK(overlaps["flagged"][0]["decided_by"] == "exact");
+    CHECK(overlaps["flagged"][0]["flagged_voxels"].get<std::uint64_t>() > 0);
+    CHECK((overlaps["flagged"][0]["confirmed_voxels"].get<std::uint64_t>() > 0) == pushed);
+    CHECK(overlaps["failed"].size() == (pushed ? 1u : 0u));
+    CHECK(j["volume_sum"]["decided_by"] == "exact");
+    CHECK(j["faces"]["decided_by"] == "exact");
+    CHECK(j["parts"][1]["decided_by"]["leak"] == "voxel");
+    std::filesystem::remove(input);
+  }
+  std::filesystem::remove_all(dir);
+}
+#endif
+
+TEST_CASE("verify: a comb holding eight slabs about a voxel thick passes, its leak and voxel volume refuted exactly") {
+  // Each slot of the comb is 1.5 voxels wide: the comb's level set fills them all, so its
+  // voxel volume is too large by theirs, and the exact-distance flood fill from outside
+  // reaches the lattice plane in each slot, which that level set calls inside.
+  const double h = 0.01, width = 0.015;
+  std::vector<double> xs{0};
+  for (int k = 0; k < 8; ++k) {
+    const double x0 = h * (10 + 11 * k) - 0.007;  // a lattice plane 0.7 and 0.8 voxels from the walls
+    xs.push_back(x0);
+    xs.push_back(x0 + width);
+  }
+  xs.push_back(1);
+  const std::array<std::vector<double>, 3> breaks{xs, std::vector<double>{0, 1}, std::vector<double>{0, 0.3037, 1}};
+  std::set<std::array<int, 3>> all, comb;
+  for (int i = 0; i + 1 < static_cast<int>(xs.size()); ++i)
+    for (int k = 0; k < 2; ++k) all.insert({i, 0, k});
+  comb = all;
+  std::vector<TriMesh> parts(1);
+  for (int k = 0; k < 8; ++k) {
+    comb.erase({2 * k + 1, 0, 1});
+    parts.push_back(cellsSurface(breaks, {{2 * k + 1, 0, 1}}));
+  }
+  parts[0] = cellsSurface(breaks, comb);
+  VerifyOptions o;
+  o.voxelSize = h;
+  const VerifyReport r = verifyDecomposition(cellsSurface(breaks, all), parts, o);
+  INFO(allFailures(r));
+  const PartVerdict& body = r.parts[0];
+  MESSAGE("comb: voxel volume " << body.voxelVolume << " vs exact " << body.exactVolume << " (tolerance "
+                                << body.voxelTolerance << "), leaked " << body.leakedVolume << "; exact: "
+                                << body.voxelVolumeExact.confirmedVoxels << " of " << body.voxelVolumeExact.flaggedVoxels
+                                << " and " << body.leakExact.confirmedVoxels << " of " << body.leakExact.flaggedVoxels
+                                << " confirmed, " << r.exactSeconds << " s of " << r.seconds);
+  CHECK(r.ok());
+  CHECK(body.voxelVolumeExact.ran);
+  CHECK(body.voxelVolumeExact.confirmedVoxels == 0);
+  CHECK(body.leakExact.ran);
+  CHECK(body.leakExact.flaggedVoxels > 0);
+  CHECK(body.leakExact.confirmedVoxels == 0);
+  CHECK(body.ok);
 }

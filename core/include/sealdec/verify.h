@@ -35,17 +35,44 @@
 ///  - volume sum: Σ exact part volumes against the input's exact volume, relative;
 ///  - overlaps: for every pair of parts whose bounding boxes (grown by two voxels)
 ///    overlap, the voxel intersection of their level sets (csgIntersectionCopy), measured
-///    as h³ × the voxels where both level sets are below −h/2, i.e. the intersection of
-///    the two interiors each eroded by half a voxel. Parts that share a face touch without
-///    overlapping and give 0; a part pushed into its neighbour by more than a voxel
-///    gives about (depth − h) × contact area. Tolerance: kOverlapFactor · h · min(area).
-///    Pairing by bounding box keeps the check near-linear in the number of parts;
+///    as h³ × the voxels where both level sets are negative. Parts that share a face touch
+///    without overlapping and give 0 where the level sets' signs are right; a part pushed
+///    into its neighbour gives about depth × contact area, a slab one voxel thick pushed
+///    into the body its own volume. Tolerance: kOverlapFactor · h · min(area). Pairing by
+///    bounding box keeps the check near-linear in the number of parts;
 ///  - missing volume: h³ × the voxels inside the input's level set and outside the union
-///    of the parts' (each side by more than h/2), against kMissingFactor · h · input area;
-///    the reverse (part volume outside the input) is reported as extra volume;
+///    of the parts', against kMissingFactor · h · input area; the reverse (part volume
+///    outside the input) is reported as extra volume;
 ///  - faces: every input face must be a face of exactly one part, with the same
 ///    orientation, matched by the exact coordinates of its three corners; every other part
 ///    face (a cut face) must appear reversed in exactly one other part.
+///
+/// Exact confirmation. The voxel measures are not always right about correct parts.
+/// meshToVolume signs a level set by a flood fill from outside over the voxels the surface
+/// does not cross, which does not get into a slot narrower than about two voxels: where a
+/// part about a voxel thick fills a slot of its neighbour, the neighbour's level set calls
+/// the slot inside (the Princeton cup 22's handle: an overlap of 1.7 × its tolerance at
+/// h = diag/256). And levelSetVolume integrates a step smeared over 1.5 voxels, which a
+/// part that thin does not hold (a flat slab 1.5 voxels thick: 1.2 × the voxel-volume
+/// tolerance). So when a voxel measure is above its tolerance, the points it counted are
+/// tested again by exact point location against the meshes themselves (point_location.h:
+/// exact predicates, winding numbers from ray crossings), and only those the exact test
+/// agrees with count:
+///  - overlap: a flagged voxel whose centre is inside both parts;
+///  - missing volume: inside the input and outside every part (on no part's surface);
+///    extra volume: inside a part and outside the input;
+///  - leak: a reached voxel whose centre is inside the part (the fill got in through a
+///    hole; outside, the level set's sign was wrong);
+///  - voxel volume, which has no voxels to point at: every lattice point of the part's
+///    box. A lattice line whose crossings do not cancel proves a hole, and the
+///    discrepancy stands; otherwise a point counts where the winding number is neither 0
+///    nor 1 (a part inside out, or overlapping itself).
+/// The verdict then compares h³ × the confirmed points with the same tolerance, and the
+/// report says which test decided (ExactConfirmation::ran). A measure within its
+/// tolerance is a pass by the voxel test alone: the exact test only takes voxels away, so
+/// it cannot see what a wrong sign hides (an empty slot of a part, which its level set
+/// calls inside, is no missing volume to the voxel test; the face and volume-sum tests
+/// still fail such a decomposition).
 
 #include <cstdint>
 #include <string>
@@ -77,6 +104,17 @@ struct VerifyOptions {
   std::vector<std::string> partNames;
 };
 
+/// What the exact test made of the voxels one voxel test flagged (see the file comment).
+struct ExactConfirmation {
+  bool ran = false;                   ///< the voxel measure was above its tolerance
+  std::uint64_t flaggedVoxels = 0;    ///< the voxels the voxel test counted (when ran)
+  std::uint64_t confirmedVoxels = 0;  ///< of those, the ones the exact test agrees with
+  double confirmedVolume = 0;         ///< h³ × confirmedVoxels
+  double seconds = 0;                 ///< spent on the exact tests
+  /// The test that decided the verdict.
+  const char* decidedBy() const { return ran ? "exact" : "voxel"; }
+};
+
 struct PartVerdict {
   std::string name;
   Index faces = 0;
@@ -91,6 +129,11 @@ struct PartVerdict {
   /// h³ × the voxels a flood fill from outside reaches inside the level set (see the
   /// file comment); −1 when the part's box was too large to fill (10⁸·5 voxels).
   double leakedVolume = 0;
+  ExactConfirmation voxelVolumeExact;  ///< of the lattice points of the part's box
+  /// Lattice lines through the part's box whose signed crossings do not cancel: each
+  /// proves a hole (counted by voxelVolumeExact, when it ran).
+  std::uint64_t openLines = 0;
+  ExactConfirmation leakExact;         ///< of the leaked voxels
   bool topologyOk = true, closureOk = false, volumeOk = false, voxelOk = false;
   bool ok = false;
   std::vector<std::string> failures;  ///< one line each, naming the part
@@ -98,8 +141,9 @@ struct PartVerdict {
 
 struct OverlapVerdict {
   Index a = 0, b = 0;   ///< part indices, a < b
-  double volume = 0;    ///< of the eroded intersection
+  double volume = 0;    ///< of the voxel intersection
   double tolerance = 0;
+  ExactConfirmation exact;
   bool ok = true;
 };
 
@@ -125,12 +169,14 @@ struct VerifyReport {
   std::vector<OverlapVerdict> overlaps;  ///< every pair tested (bounding boxes overlap)
   bool overlapsOk = false;
 
-  double missingVolume = 0, extraVolume = 0, missingTolerance = 0;
+  double missingVolume = 0, extraVolume = 0, missingTolerance = 0;  ///< voxel measures
+  ExactConfirmation missingExact, extraExact;
   bool missingOk = false;
 
   FaceVerdict faces;
 
   double seconds = 0;
+  double exactSeconds = 0;  ///< of `seconds`, spent on exact confirmations
   /// Every failed check, one line each ("part-002.obj: voxel volume 1.2 differs from ...").
   std::vector<std::string> failures;
   bool ok() const { return failures.empty(); }
