@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <tbb/global_control.h>
 
@@ -410,4 +411,31 @@ TEST_CASE("tetrahedralize: TetGen runs in this build's worker, where an input it
     partsVolume += signedVolume(part.mesh);
   }
   CHECK(partsVolume == doctest::Approx(signedVolume(nested)).epsilon(1e-9));
+}
+
+TEST_CASE("decompose: progress reports every stage in order, every cut, and nothing left to decide at the end") {
+  const Shape shape = makeShape("dumbbell");
+  for (unsigned threads : {1u, 2u}) {
+    CAPTURE(threads);
+    std::mutex m;
+    std::vector<Progress> seen;
+    DecomposeOptions options;
+    options.threads = threads;
+    options.progress = [&](const Progress& p) {
+      std::lock_guard<std::mutex> lock(m);
+      seen.push_back(p);
+    };
+    const Decomposition d = decompose(shape.mesh, VsaOptions{}, options);
+    REQUIRE_FALSE(seen.empty());
+    std::vector<Stage> stages;
+    for (const Progress& p : seen)
+      if (stages.empty() || stages.back() != p.stage) stages.push_back(p.stage);
+    CHECK((stages == std::vector<Stage>{Stage::Repair, Stage::Tetrahedralize, Stage::Cut, Stage::Assemble}));
+    CHECK((seen.back().stage == Stage::Assemble));
+    CHECK(seen.back().cutsMade == d.cuts.size());
+    CHECK(seen.back().pending == 0);
+    Index cutReports = 0;
+    for (const Progress& p : seen) cutReports += (p.stage == Stage::Cut && p.cutsMade > 0) ? 1 : 0;
+    CHECK(cutReports == d.cuts.size());
+  }
 }

@@ -386,4 +386,20 @@ TEST_CASE("cli: batch names a failed mesh once") {
   CHECK(r.err.find(name, first + 1) == std::string::npos);
 }
 
+TEST_CASE("cli: --progress gives one line per stage on stderr, --quiet none") {
+  Scratch s;
+  writeOff(s.dir / "d.off", makeShape("dumbbell").mesh);
+  Run r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("a") + " --progress", s.dir);
+  REQUIRE(r.status == 0);
+  for (const char* stage : {"repair", "tetrahedralize", "cut: 0 cuts", "assemble: 2 cuts"}) {
+    CAPTURE(stage);
+    CHECK(r.err.find(stage) != std::string::npos);
+  }
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 4);
+  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("b") + " --progress -q", s.dir);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  CHECK(r.out.empty());
+}
+
 #endif  // SEALDEC_CLI

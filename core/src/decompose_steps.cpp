@@ -223,7 +223,10 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
   checkOptions(options);
   auto start = std::chrono::steady_clock::now();
   stats.surfaceChecked = !(options.checked && options.checked->matches(surface));
-  if (stats.surfaceChecked) checkSurface(surface);
+  if (stats.surfaceChecked) {
+    if (options.progress) options.progress(Progress{.stage = Stage::Check});
+    checkSurface(surface);
+  }
   stats.seconds.check = secondsSince(start);
 
   auto problem = std::make_unique<DecompositionProblem>();
@@ -233,6 +236,7 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
   stats.inputFaces = surface.numFaces();
 
   start = std::chrono::steady_clock::now();
+  if (options.progress) options.progress(Progress{.stage = Stage::Tetrahedralize});
   p.tets = tetrahedralize(surface, options.tet, options.cancel);
   stats.tetgenTets = p.tets.numTets();
   stats.splitTets = splitMultiSurfaceTets(p.tets);

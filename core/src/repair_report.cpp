@@ -1,5 +1,5 @@
-// The account of a repair a person reads: one line, the same from the CLI, the report and
-// the library.
+// What a person reads of a run: the stages' names, and the account of a repair in one line,
+// the same from the CLI, the report and the library.
 
 #include <cstdio>
 #include <string>
@@ -7,6 +7,17 @@
 #include "sealdec/decompose.h"
 
 namespace sealdec {
+
+const char* toString(Stage stage) {
+  switch (stage) {
+    case Stage::Repair: return "repair";
+    case Stage::Check: return "check";
+    case Stage::Tetrahedralize: return "tetrahedralize";
+    case Stage::Cut: return "cut";
+    case Stage::Assemble: return "assemble";
+  }
+  return "?";
+}
 
 std::string describeRepair(const RepairReport& r) {
   char line[768];

@@ -39,6 +39,7 @@ struct TreeContext {
   const DecompositionProblem& problem;
   const DecomposeOptions& options;
   std::atomic<Index> cuts{0};
+  std::atomic<Index> pending{0};  ///< sub-meshes whose cut is being decided
 };
 
 void parallelRunBoth(const std::function<void()>& a, const std::function<void()>& b) { tbb::parallel_invoke(a, b); }
@@ -48,18 +49,21 @@ void throwIfCancelled(const DecomposeOptions& options) {
     throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
 }
 
+/// `sub` counts in context.pending when this is called; it stops counting once decided.
 void grow(TreeContext& context, SubMesh sub, TreeNode& node) {
   throwIfCancelled(context.options);
   const std::optional<CutChoice> choice = chooseCut(context.problem, sub);
   if (!choice) {
     node.leaf = std::move(sub);
+    --context.pending;
     return;
   }
   CutResult result = cutSubMesh(context.problem, sub, *choice, parallelRunBoth);
   sub = SubMesh{};  // free the parent's arrays before the halves grow
   node.cut = result.record;
   const Index made = ++context.cuts;
-  if (context.options.progress) context.options.progress(Progress{made, made + 1});
+  const Index pending = context.pending += 1;  // this one decided, its two halves ahead
+  if (context.options.progress) context.options.progress(Progress{Stage::Cut, made, made + 1, pending});
   node.children[0] = std::make_unique<TreeNode>();
   node.children[1] = std::make_unique<TreeNode>();
   tbb::task_group group;
@@ -84,6 +88,8 @@ Decomposition cutAndAssemble(std::unique_ptr<DecompositionProblem> problem, cons
                              DecomposeStats& stats) {
   const auto start = std::chrono::steady_clock::now();
   TreeContext context{*problem, options};
+  context.pending = 1;
+  if (options.progress) options.progress(Progress{Stage::Cut, 0, 1, 1});
   TreeNode root;
   grow(context, rootSubMesh(*problem), root);
   std::vector<SubMesh> leaves;
@@ -91,6 +97,7 @@ Decomposition cutAndAssemble(std::unique_ptr<DecompositionProblem> problem, cons
   flatten(root, leaves, cuts);
   stats.seconds.decompose = secondsSince(start);
 
+  if (options.progress) options.progress(Progress{Stage::Assemble, context.cuts, context.cuts + 1, 0});
   const ForEach parallelForEach = [](Index n, const std::function<void(Index)>& body) {
     tbb::parallel_for(Index{0}, n, [&](Index i) { body(i); });
   };
@@ -139,9 +146,10 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
   std::atomic<Index> cuts{0};
   DecomposeOptions each = options;
   if (options.progress)
-    each.progress = [&](const Progress&) {
-      const Index made = ++cuts;
-      options.progress(Progress{made, made + static_cast<Index>(n)});
+    each.progress = [&](const Progress& p) {
+      // Cuts are counted over all solids; every solid is a part before its first cut.
+      const Index made = p.stage == Stage::Cut && p.cutsMade > 0 ? ++cuts : cuts.load();
+      options.progress(Progress{p.stage, made, made + static_cast<Index>(n), p.pending});
     };
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
     const TriMesh solid = extractFaces(mesh, solids[s]);
@@ -243,6 +251,7 @@ Decomposition repairThenDecompose(const TriMesh& input, const std::span<const st
                                                 " labels but the mesh has " + std::to_string(input.faces.size()) +
                                                 " faces");
 
+  if (options.progress) options.progress(Progress{.stage = Stage::Repair});
   RepairedSurface repaired = repairSurface(input, options.repair);
   throwIfCancelled(options);
   DecomposeOptions o = options;

@@ -30,6 +30,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "progress_display.h"
 #include "json_text.h"
 #include "run_mesh.h"
 #include "sealdec/batch.h"
@@ -391,7 +392,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
     std::string source, out, workers = "processes";
     MeshRunArgs run;
     unsigned jobs = 0, threads = 0;
-    bool quiet = false;
+    bool quiet = false, progress = false;
     bool worker = false;  // set in a worker process (see runInWorkers)
     unsigned workerThreads = 1;
   };
@@ -414,7 +415,9 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
       ->check(CLI::IsMember({"processes", "threads"}))
       ->capture_default_str();
   addMeshRunOptions(*cmd, args->run);
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary table on stdout");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary table on stdout and no progress on stderr");
+  cmd->add_flag("--progress", args->progress,
+                "One line on stderr as each mesh ends (for logs); on a terminal the count is shown anyway");
   // The worker's side of --workers processes; not for people.
   cmd->add_flag("--worker", args->worker)->group("");
   cmd->add_option("--worker-threads", args->workerThreads)->group("");
@@ -440,11 +443,14 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
     const bool inWorkers = args->workers == "processes";
 
     std::size_t done = 0;
-    const bool showProgress = !args->quiet && isatty(STDERR_FILENO);
+    const ProgressMode progress = progressMode(args->progress, args->quiet);
+    const bool showProgress = progress == ProgressMode::Live;
+    const auto begun = std::chrono::steady_clock::now();
     std::function<void()> finishedOne;
-    if (showProgress)
-      finishedOne = [&] {
-        std::fprintf(stderr, "\rsealdec: %zu of %zu meshes done", ++done, meshes.size());
+    if (progress != ProgressMode::Off)
+      finishedOne = [&, showProgress] {
+        std::fprintf(stderr, showProgress ? "\rsealdec: %zu of %zu meshes done (%.1f s)" : "sealdec: %zu of %zu meshes done (%.1f s)\n",
+                     ++done, meshes.size(), secondsSince(begun));
         std::fflush(stderr);
       };
 

@@ -3,10 +3,11 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <mutex>
+#include <optional>
 
 #include "commands.h"
 #include "interrupt.h"
+#include "progress_display.h"
 #include "run_mesh.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/output_folder.h"
@@ -21,7 +22,7 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     std::string mesh, seg, out;
     MeshRunArgs run;
     unsigned threads = 0;
-    bool quiet = false, preview = false;
+    bool quiet = false, preview = false, progress = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("mesh", args->mesh, "Closed triangle mesh (OFF, OBJ, PLY, STL)")->required();
@@ -32,7 +33,9 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
   addMeshRunOptions(*cmd, args->run);
   cmd->add_flag("--preview", args->preview, "Also write DIR/preview.png, an exploded view of the parts");
-  cmd->add_flag("-q,--quiet", args->quiet, "No summary on stdout");
+  cmd->add_flag("-q,--quiet", args->quiet, "No summary on stdout and no progress on stderr");
+  cmd->add_flag("--progress", args->progress,
+                "One line on stderr as each stage starts (for logs); on a terminal the progress is shown anyway");
   cmd->callback([args] {
     const MeshRunSettings settings = resolveMeshRun(args->run);
     DecomposeOptions options = settings.decompose;
@@ -45,17 +48,12 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     printWarnings(prepared.info.warnings);
     const std::size_t warned = prepared.info.warnings.size();
 
-    // A progress line when a person is watching.
-    std::mutex printing;
-    if (isatty(STDERR_FILENO))
-      options.progress = [&printing](const Progress& p) {
-        std::lock_guard<std::mutex> lock(printing);
-        std::fprintf(stderr, "\rsealdec: %u cuts, %u parts so far", p.cutsMade, p.partsSoFar);
-        std::fflush(stderr);
-      };
+    // Where the run is, when a person is watching or a log asks for it.
+    std::optional<ProgressDisplay> display(std::in_place, progressMode(args->progress, args->quiet));
+    options.progress = display->callback();
     prepared.info.options = options;
     Decomposition d = decomposePrepared(prepared, settings, options);
-    if (options.progress) std::fprintf(stderr, "\n");
+    display.reset();  // ends the progress line before the warnings
     // The repair's account, which only the decomposition knows.
     printWarnings({prepared.info.warnings.begin() + static_cast<std::ptrdiff_t>(warned), prepared.info.warnings.end()});
     if (interrupted()) throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");

@@ -62,10 +62,25 @@ struct SmoothOptions {
   double tolerance = 1e-3;
 };
 
-/// Reported between cuts. Called from worker threads, possibly concurrently.
+/// The stages of a decomposition, in the order they start.
+enum class Stage {
+  Repair,          ///< the input's diagnosis and, where needed, its repair
+  Check,           ///< decompose()'s check of the surface it decomposes
+  Tetrahedralize,  ///< TetGen (in its worker process), the surface's verification, the splits
+  Cut,             ///< the recursive min cuts
+  Assemble,        ///< part repair, smoothing and extraction
+};
+const char* toString(Stage stage);  ///< "repair", "check", "tetrahedralize", "cut", "assemble"
+
+/// Reported as each stage starts and after every cut. Called from worker threads, possibly
+/// concurrently; an input of several solids reports each solid's stages as they come.
 struct Progress {
+  Stage stage = Stage::Cut;
   Index cutsMade = 0;
   Index partsSoFar = 0;
+  /// Sub-meshes whose next cut is still being decided: the work known to be left in the
+  /// Cut stage (each may give one more cut, and then two more sub-meshes to decide).
+  Index pending = 0;
 };
 
 struct DecomposeOptions {
