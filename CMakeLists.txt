@@ -85,6 +85,35 @@ if(SEALDEC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The Python module (python/), on by default when Python 3's headers and pybind11 are found,
+# for the system's /usr/bin/python3 unless Python3_EXECUTABLE names another: a python3 first
+# on PATH (pyenv, a virtualenv) lacks Debian's python3-numpy and python3-distributed. Not in
+# sanitizer or fuzzing builds, whose instrumented code an uninstrumented Python cannot load.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python 3 the module sealdec is built for")
+endif()
+set(SEALDEC_PYTHON_DEFAULT OFF)
+if(NOT SEALDEC_SANITIZE AND NOT SEALDEC_FUZZ)
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 QUIET CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(SEALDEC_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(SEALDEC_PYTHON "Build the Python module sealdec (python/); needs Python 3's headers and pybind11"
+       ${SEALDEC_PYTHON_DEFAULT})
+if(SEALDEC_PYTHON)
+  add_subdirectory(python)
+elseif(SEALDEC_BUILD_TESTS)
+  # The pytest suite needs the module: say so in the test report instead of leaving it out.
+  add_test(NAME "python: the module was not built (SEALDEC_PYTHON=OFF)"
+           COMMAND sh -c "echo 'skipped: configure with -DSEALDEC_PYTHON=ON (pybind11-dev, python3-dev)'; exit 77")
+  set_tests_properties("python: the module was not built (SEALDEC_PYTHON=OFF)" PROPERTIES SKIP_RETURN_CODE 77
+                       LABELS python)
+endif()
 if(SEALDEC_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
