@@ -372,6 +372,7 @@ PYBIND11_MODULE(_core, m) {
   registerErrorTranslation();
   bindResult(m);
   m.def("default_options", &defaultOptions);
+  m.def("check_options", [](const py::dict& options) { settingsFromOptions(options); }, py::arg("options"));
   m.def("decompose", &decomposeArrays, py::arg("vertices"), py::arg("faces"), py::arg("labels"), py::arg("options"),
         py::arg("progress"), py::arg("cancel"));
   m.def("decompose_file", &decomposeFile, py::arg("path"), py::arg("seg"), py::arg("options"), py::arg("progress"),
