@@ -13,14 +13,15 @@ the same paths as on the calling machine (a shared file system); relative paths 
 absolute on the calling machine first.
 
 A failing mesh is reported with its error, as in ``sealdec batch``, while the others go on.
-A mesh whose run kills its worker process (a crash, the OOM killer, the nanny's memory
-limit) fails alone when every worker runs one task at a time (``--nthreads 1``, as
-``--local`` starts them): the scheduler runs it once more on another worker
-(``distributed.scheduler.allowed-failures``, which ``--local`` and a client this module
-starts set to 1; start a scheduler of your own with
-``DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=1``), and when that worker dies too the
-mesh is reported as failed (``internal``, exit status 70, "the worker process for this
-mesh died ...").
+The meshes are handed out one per task slot of the cluster at a time, largest file first,
+so that a worker holds only the meshes it runs. A mesh whose run kills its worker process (a
+crash, the OOM killer, the nanny's memory limit) fails alone when every worker runs one
+task at a time (``dask worker --nthreads 1``, as ``--local`` starts them): the scheduler
+runs it once more on another worker (``distributed.scheduler.allowed-failures``, which
+:func:`local_client` sets to 1; start a scheduler of your own with
+``DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=1``, Dask's default being 3), and when that
+worker dies too the mesh is reported as failed (``internal``, exit status 70, "the worker
+process for this mesh died ...").
 
 Each mesh runs with ``threads`` threads (0: the cores of its worker's machine shared out
 among the task slots of the workers there, at least one). The output folders follow the
@@ -145,22 +146,6 @@ def _as_given(answer: str, paths: dict) -> str:
     return json.dumps(outcome)
 
 
-def _gather(client: distributed.Client, futures: dict, retries: int, finished_one) -> dict:
-    """Every future's answer as it ends; a future that raised becomes a failed outcome."""
-    answers: dict = {}
-    for future in distributed.as_completed(list(futures), loop=client.loop):
-        i = futures[future]
-        if future.status == "finished":
-            answers[i] = future.result()
-        elif future.status == "cancelled":
-            answers[i] = _outcome(False, "Cancelled", "the batch was cancelled before this mesh started")
-        else:
-            answers[i] = _failure(future, retries)
-        if finished_one:
-            finished_one(i, json.loads(answers[i]))
-    return answers
-
-
 def decompose_many(
     paths: Union[str, "os.PathLike[str]", Iterable[Union[str, "os.PathLike[str]"]]],
     out_dir: Union[str, "os.PathLike[str]"],
@@ -229,67 +214,86 @@ def decompose_many(
             cluster.close()
 
 
+class _Run:
+    """The tasks of one batch: at most one per task slot of the cluster at a time, largest
+    file first (as `sealdec batch` hands them out), so that a worker process holds only the
+    mesh it runs and its death takes no other mesh with it."""
+
+    def __init__(self, client, meshes, out_text, settings, force, threads, threads_by_host, retries, progress):
+        self.client, self.meshes, self.out_text = client, meshes, out_text
+        self.out_abs = os.path.abspath(out_text)
+        self.task_args = (settings, force, threads, threads_by_host)
+        self.retries, self.progress = retries, progress
+        self.cancel_name = f"sealdec-cancel-{uuid.uuid4().hex}"
+        self.cancel = distributed.Event(self.cancel_name, client=client)
+        sizes = [os.path.getsize(m) if os.path.isfile(m) else 0 for m in meshes]
+        self.waiting = sorted(range(len(meshes)), key=lambda i: -sizes[i])
+        self.running: dict = {}
+        self.answers: dict = {}
+
+    def submit_next(self, completed: distributed.as_completed) -> None:
+        i = self.waiting.pop(0)
+        stem = os.path.splitext(os.path.basename(self.meshes[i]))[0]
+        future = self.client.submit(_run_mesh, os.path.abspath(self.meshes[i]), self.out_abs, *self.task_args,
+                                    self.cancel_name, key=f"sealdec-{stem}-{uuid.uuid4().hex[:8]}", pure=False)
+        self.running[future] = i
+        completed.add(future)
+
+    def record(self, future: distributed.Future) -> None:
+        i = self.running.pop(future)
+        if future.status == "finished":
+            answer = _as_given(future.result(), {os.path.abspath(self.meshes[i]): self.meshes[i],
+                                                 self.out_abs: self.out_text})
+        elif future.status == "cancelled":
+            answer = _outcome(False, "Cancelled", "the batch was cancelled before this mesh started")
+        else:
+            answer = _failure(future, self.retries)
+        self.answers[i] = answer
+        if self.progress is not None:
+            self.progress(len(self.answers), len(self.meshes), json.loads(answer))
+
+    def run(self, slots: int) -> bool:
+        """Runs every mesh; returns whether Ctrl-C cancelled the batch."""
+        completed = distributed.as_completed(loop=self.client.loop)
+        try:
+            while self.waiting and len(self.running) < slots:
+                self.submit_next(completed)
+            for future in completed:
+                self.record(future)
+                if self.waiting:
+                    self.submit_next(completed)
+            return False
+        except KeyboardInterrupt:
+            # The meshes not handed out stay unanswered (cancelled); the running ones stop at
+            # their next cut and answer, unless a second Ctrl-C gives up on them.
+            self.waiting.clear()
+            self.cancel.set()
+            try:
+                for future in completed:
+                    self.record(future)
+            except KeyboardInterrupt:
+                self.client.cancel(list(self.running))
+            return True
+
+
 def _run_batch(client, source, meshes, out_text, settings, force, threads, replacing, progress) -> dict:
     slots, total_threads, threads_by_host = _cluster_threads(client, threads)
     retries = client.run_on_scheduler(lambda dask_scheduler: dask_scheduler.allowed_failures)
-    cancel_name = f"sealdec-cancel-{uuid.uuid4().hex}"
-    cancel = distributed.Event(cancel_name, client=client)
-    out_abs = os.path.abspath(out_text)
-    # Largest file first, as `sealdec batch` starts them, so that the batch does not end
-    # waiting on one big mesh.
-    sizes = [os.path.getsize(m) if os.path.isfile(m) else 0 for m in meshes]
-    order = sorted(range(len(meshes)), key=lambda i: -sizes[i])
+    run = _Run(client, meshes, out_text, settings, force, threads, threads_by_host, retries, progress)
     start = time.monotonic()
-    futures = {}
-    for rank, i in enumerate(order):
-        stem = os.path.splitext(os.path.basename(meshes[i]))[0]
-        future = client.submit(_run_mesh, os.path.abspath(meshes[i]), out_abs, settings, force, threads, threads_by_host,
-                               cancel_name, key=f"sealdec-{stem}-{uuid.uuid4().hex[:8]}", pure=False,
-                               priority=len(order) - rank)
-        futures[future] = i
-    done = [0]
-
-    def finished_one(i: int, outcome: dict) -> None:
-        done[0] += 1
-        if progress is not None:
-            progress(done[0], len(meshes), outcome)
-
-    answers: dict = {}
-    cancelled = False
     try:
-        answers = _gather(client, futures, retries, finished_one)
-    except KeyboardInterrupt:
-        cancelled = True
-        cancel.set()
-        answers = _gather_after_cancel(client, futures, retries)
+        cancelled = run.run(slots)
     finally:
         try:
-            cancel.clear()
-        except Exception:  # the scheduler may be gone
+            run.cancel.clear()  # the scheduler keeps an Event while it is set
+        except Exception:  # the scheduler may be gone; nothing else to clean up then
             pass
-    for future, i in futures.items():
-        if i in answers:
-            answers[i] = _as_given(answers[i], {os.path.abspath(meshes[i]): meshes[i], out_abs: out_text})
-    for i in range(len(meshes)):
-        answers.setdefault(i, _outcome(False, "Cancelled", "the batch was cancelled before this mesh started"))
     wall = time.monotonic() - start
-    summary = _core.finish_batch(source, out_text, "dask", min(slots, len(meshes)), total_threads, meshes,
-                                 [answers[i] for i in range(len(meshes))], wall, replacing)
+    answers = [run.answers.get(i, _outcome(False, "Cancelled", "the batch was cancelled before this mesh started"))
+               for i in range(len(meshes))]
+    summary = _core.finish_batch(source, out_text, "dask", min(slots, len(meshes)), total_threads, meshes, answers,
+                                 wall, replacing)
     if cancelled:
         raise CancelledError(f"{summary['succeeded']} of {len(meshes)} meshes finished "
                              f"(see {os.path.join(out_text, 'batch.json')})")
     return summary
-
-
-def _gather_after_cancel(client, futures, retries) -> dict:
-    """After Ctrl-C: the running meshes stop at their next cut and the waiting ones at once;
-    their answers are collected, unless a second Ctrl-C gives up on them."""
-    answers: dict = {}
-    try:
-        answers = _gather(client, futures, retries, None)
-    except KeyboardInterrupt:
-        client.cancel(list(futures))
-        for future, i in futures.items():
-            if future.status == "finished":
-                answers[i] = future.result()
-    return answers
