@@ -18,12 +18,14 @@
 #include "run.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/openvdb_module.h"
 #include "sealdec/metrics.h"
 #include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
 #include "sealdec/surface_repair.h"
+#include "sealdec/tet_mesh.h"
 #include "sealdec/verify.h"
 
 namespace sealdec::python {
@@ -397,6 +399,11 @@ PYBIND11_MODULE(_core, m) {
         [](const std::filesystem::path& dir, const std::string& kind, const std::vector<std::filesystem::path>& inputs,
            bool force) { checkOutputFolder(dir, outputKind(kind), inputs, force); },
         py::arg("dir"), py::arg("kind"), py::arg("inputs"), py::arg("force"));
+  m.def("helpers", [] {
+    // Where the files the library runs or loads beside itself were found (loading the
+    // OpenVDB module if it was not yet).
+    return py::dict(py::arg("openvdb_module") = openVdbModulePath(), py::arg("tetgen_worker") = tetgenWorkerPath());
+  });
   m.def("read_seg", [](const std::filesystem::path& path) { return labelsCopy(readSeg(path)); }, py::arg("path"));
   m.def("part_file_name", &partFileName, py::arg("index"));
   py::dict codes;
