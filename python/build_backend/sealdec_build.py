@@ -10,8 +10,9 @@ nothing beyond the standard library, so that
 works offline, with the build dependencies from Debian's packages (tools/setup-deps).
 
 Environment:
-  SEALDEC_BUILD_DIR  package this configured build folder (built first, incrementally)
-                     instead of configuring one; it must be for the interpreter pip runs.
+  SEALDEC_BUILD_DIR  package this build folder as it is built (cmake --install of its
+                     python component) instead of building one; it must be for the
+                     interpreter pip runs.
   CMAKE_ARGS         extra arguments for the configure step (e.g. a compiler launcher).
   CMAKE_BUILD_PARALLEL_LEVEL  build jobs (default: the cores).
 By default the build folder is build-wheel-<python tag> in the source tree, kept between runs.
@@ -96,8 +97,9 @@ def _record_line(path: str, data: bytes) -> str:
 
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     build = _build_folder()
-    jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
-    _run("cmake", "--build", str(build), "--target", "sealdec_python", "-j", jobs)
+    if not os.environ.get("SEALDEC_BUILD_DIR"):
+        jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 1))
+        _run("cmake", "--build", str(build), "--target", "sealdec_python", "-j", jobs)
     with tempfile.TemporaryDirectory() as staging:
         _run("cmake", "--install", str(build), "--component", "python", "--prefix", staging)
         found = sorted(Path(staging).rglob("sealdec/__init__.py"))

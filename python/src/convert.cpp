@@ -74,11 +74,11 @@ void readFaces(const void* data, std::size_t faceCount, std::size_t vertexCount,
   for (std::size_t i = 0; i < faceCount; ++i)
     for (int k = 0; k < 3; ++k) {
       const T v = load<T>(bytes, 3 * i + static_cast<std::size_t>(k));
-      const std::string at = "faces[" + std::to_string(i) + ", " + std::to_string(k) + "] = " + std::to_string(v);
+      auto at = [&] { return "faces[" + std::to_string(i) + ", " + std::to_string(k) + "] = " + std::to_string(v); };
       if constexpr (std::is_signed_v<T>)
-        if (v < 0) throw invalid(at + " is negative: vertex indices count from 0 (negative indices are not taken)");
+        if (v < 0) throw invalid(at() + " is negative: vertex indices count from 0 (negative indices are not taken)");
       if (static_cast<std::uint64_t>(v) >= vertexCount)
-        throw invalid(at + " is out of range: there are " + std::to_string(vertexCount) + " vertices (indices 0 to " +
+        throw invalid(at() + " is out of range: there are " + std::to_string(vertexCount) + " vertices (indices 0 to " +
                       std::to_string(vertexCount) + " - 1)");
       faces[i][k] = static_cast<Index>(v);
     }
