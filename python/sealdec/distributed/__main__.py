@@ -45,7 +45,7 @@ def parser() -> argparse.ArgumentParser:
                    help="VSA metric: l21 (normals) or l2 (distances) (default %(default)s)")
     p.add_argument("--surface-boundary", choices=["free", "regions"], default=defaults["surface_boundary"],
                    help="where a cut may meet the surface (default %(default)s)")
-    p.add_argument("--lambda", dest="lambda_", type=float, default=defaults["lambda_"],
+    p.add_argument("--lambda", dest="lambda_", metavar="LAMBDA", type=float, default=defaults["lambda_"],
                    help="weight of the cut-area term (default %(default)s)")
     p.add_argument("--concavity", type=float, default=defaults["concavity"],
                    help="concave when alpha is below this, in units of pi, in (0, 2) (default %(default)s)")
@@ -63,6 +63,11 @@ def parser() -> argparse.ArgumentParser:
                    help="write into an output folder that holds files sealdec did not write (they are left alone)")
     p.add_argument("-q", "--quiet", action="store_true", help="no summary table on stdout")
     return p
+
+
+def _progress_line(done: int, total: int, outcome: dict) -> None:
+    """What `sealdec batch` shows a person watching."""
+    print(f"\rsealdec: {done} of {total} meshes done", end="", file=sys.stderr, flush=True)
 
 
 def _named_once(mesh: str, message: str) -> str:
@@ -110,7 +115,10 @@ def main(argv=None) -> int:
     cluster = client.cluster if args.scheduler is None else None
     try:
         summary = sd.decompose_many(args.source, args.output, client, force=args.force, threads=args.threads,
+                                    progress=_progress_line if not args.quiet and sys.stderr.isatty() else None,
                                     **options)
+        if not args.quiet and sys.stderr.isatty():
+            print(file=sys.stderr)
     except sealdec.CancelledError as e:
         print(f"sealdec: cancelled: {e}", file=sys.stderr)
         return e.exit_status
