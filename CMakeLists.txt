@@ -58,6 +58,10 @@ find_package(OpenVDB REQUIRED)
 set(BUILD_SHARED_LIBS ${SEALDEC_SAVED_SHARED_LIBS})
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Convex hulls (core/src/convex_hull.cpp): qhull's reentrant library, Debian's libqhull-dev.
+find_package(Qhull REQUIRED)
+# glTF binary output and its reader (io/src/gltf.cpp): Debian's libtinygltf-dev.
+find_package(TinyGLTF REQUIRED)
 
 # TetGen (libtet1.5-dev) ships a header and a shared library but no CMake config.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)

@@ -11,7 +11,7 @@ target_compile_features(sealdec_core PUBLIC cxx_std_20)
 # sealdec_core gets TetGen's library from the imported target sealdec::tetgen that the
 # package config (tools/cmake/sealdecConfig.cmake.in) makes.
 target_link_libraries(sealdec_core PRIVATE $<BUILD_INTERFACE:sealdec_tetgen> $<BUILD_INTERFACE:Eigen3::Eigen>
-  ${CMAKE_DL_LIBS})
+  Qhull::qhull_r ${CMAKE_DL_LIBS})
 target_link_libraries(sealdec_core INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:sealdec::tetgen>>)
 sealdec_warnings(sealdec_core)
 

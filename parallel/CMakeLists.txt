@@ -30,7 +30,7 @@ foreach(library sealdec_core sealdec_io sealdec_parallel)
   get_target_property(links ${library} LINK_LIBRARIES)
   foreach(item IN LISTS links)
     foreach(pair "TBB::tbb=TBB COMPONENTS tbb" "PNG::PNG=PNG" "ZLIB::ZLIB=ZLIB"
-                 "Threads::Threads=Threads")
+                 "Threads::Threads=Threads" "Qhull::qhull_r=Qhull" "TinyGLTF::TinyGLTF=TinyGLTF")
       string(REPLACE "=" ";" pair "${pair}")
       list(GET pair 0 target)
       list(GET pair 1 call)

@@ -599,6 +599,14 @@ Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMe
   result.facePart.resize(surface.faces.size());
   for (Index f = 0; f < surface.numFaces(); ++f) result.facePart[f] = tetPart[mesh.faceTet[f]];
   stats.seconds.extract = secondsSince(start);
+  // The problem's tet mesh is not needed after the extraction: moved, not copied.
+  if (options.keepTetMesh) {
+    result.tetMesh.boundary = surface.faces;
+    result.tetMesh.boundaryPart = result.facePart;
+    result.tetMesh.points = std::move(mesh.points);
+    result.tetMesh.tets = std::move(mesh.tets);
+    result.tetMesh.tetPart = std::move(tetPart);
+  }
   return result;
 }
 

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <exception>
 #include <memory>
+#include <numeric>
 
 #include "sealdec/decompose_steps.h"
 #include "sealdec/error.h"
@@ -129,6 +130,30 @@ Decomposition runWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const Decom
   return cutAndAssemble(std::move(problem), options, stats);
 }
 
+/// The solids' tet meshes as one: points and tets concatenated, each solid's part numbers
+/// and boundary faces mapped to the whole's (`partIndex` lists the whole's part numbers of
+/// the solids' parts, solid after solid).
+void joinTetMeshes(std::vector<Decomposition>& results, const std::vector<std::vector<Index>>& solids,
+                   std::span<const Index> partIndex, Index faces, PartTetMesh& whole) {
+  whole.boundary.resize(faces);
+  whole.boundaryPart.resize(faces);
+  std::size_t firstPart = 0;
+  for (std::size_t s = 0; s < results.size(); ++s) {
+    PartTetMesh& own = results[s].tetMesh;
+    const Index offset = static_cast<Index>(whole.points.size());
+    whole.points.insert(whole.points.end(), own.points.begin(), own.points.end());
+    for (const Tet& t : own.tets) whole.tets.push_back({t[0] + offset, t[1] + offset, t[2] + offset, t[3] + offset});
+    for (Index p : own.tetPart) whole.tetPart.push_back(partIndex[firstPart + p]);
+    for (std::size_t f = 0; f < own.boundary.size(); ++f) {
+      const Triangle& t = own.boundary[f];
+      whole.boundary[solids[s][f]] = {t[0] + offset, t[1] + offset, t[2] + offset};
+      whole.boundaryPart[solids[s][f]] = partIndex[firstPart + own.boundaryPart[f]];
+    }
+    firstPart += results[s].parts.size();
+    own = PartTetMesh{};
+  }
+}
+
 /// Several separate solids: each decomposed alone (concurrently), the results put
 /// together as one decomposition of the whole input.
 Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions,
@@ -185,11 +210,17 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
     st.seconds.smooth += t.seconds.smooth;
   }
   st.inputFaces = mesh.numFaces();
-  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& [first, part] : parts) {
-    for (Index f : part.inputFaces) whole.facePart[f] = static_cast<Index>(whole.parts.size());
+  std::vector<std::size_t> order(parts.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return parts[a].first < parts[b].first; });
+  std::vector<Index> partIndex(parts.size());  // the whole's index of each solid's part, in solid order
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    Part& part = parts[order[i]].second;
+    partIndex[order[i]] = static_cast<Index>(i);
+    for (Index f : part.inputFaces) whole.facePart[f] = static_cast<Index>(i);
     whole.parts.push_back(std::move(part));
   }
+  if (options.keepTetMesh) joinTetMeshes(results, solids, partIndex, mesh.numFaces(), whole.tetMesh);
   return whole;
 }
 

@@ -14,6 +14,7 @@
 
 #include "sealdec/checked_surface.h"
 #include "sealdec/mesh.h"
+#include "sealdec/part_tet_mesh.h"
 #include "sealdec/surface_repair.h"
 #include "sealdec/tet_mesh.h"
 
@@ -90,6 +91,9 @@ struct DecomposeOptions {
   /// does not check that mesh again (it does when the fingerprint differs). Must outlive
   /// the call.
   const CheckedSurface* checked = nullptr;
+  /// Keep the final tet mesh in Decomposition::tetMesh (for --tets, sealdec/tet_mesh_io.h).
+  /// Off by default: the mesh is about 50 bytes per tet beyond what the parts need.
+  bool keepTetMesh = false;
 };
 
 /// One closed part of the decomposition.
@@ -172,6 +176,9 @@ struct Decomposition {
   /// rebuilt); empty when the input was decomposed as given. Part::inputFaces index the
   /// faces of the surface decomposed.
   TriMesh surface;
+  /// The final tet mesh with each tet's part, when DecomposeOptions::keepTetMesh was set;
+  /// empty otherwise.
+  PartTetMesh tetMesh;
 };
 
 }  // namespace sealdec
