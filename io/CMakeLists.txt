@@ -11,6 +11,8 @@ sealdec_warnings(sealdec_io)
 # PNG pictures of decompositions (png_io.cpp): Debian's libpng-dev.
 find_package(PNG REQUIRED)
 target_link_libraries(sealdec_io PRIVATE PNG::PNG)
+# glTF binary files (gltf.cpp): Debian's libtinygltf-dev, a shared library with tinygltf's code.
+target_link_libraries(sealdec_io PRIVATE TinyGLTF::TinyGLTF)
 
 # Installed as sealdec::io.
 include(GNUInstallDirs)

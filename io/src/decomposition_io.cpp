@@ -30,6 +30,40 @@ const char* toString(SurfaceBoundary rule) { return rule == SurfaceBoundary::Fre
 /// A JSON number, or null for NaN and infinities (which JSON cannot hold).
 nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
+/// Each part's hull (file, vertices, volume, convexity) and the whole's figures: the sum of
+/// the hulls' volumes over the input's volume, which is what convex decomposition tools
+/// (V-HACD, CoACD) are compared by.
+void reportHulls(const Decomposition& d, const RunInfo& info, nlohmann::json& parts, nlohmann::json& report) {
+  const std::vector<ConvexHull>& hulls = *info.hulls;
+  const PartFileOptions& output = info.output;
+  double hullVolume = 0, partsVolume = 0, least = 1;
+  std::size_t leastPart = 0, exact = 0;
+  for (std::size_t p = 0; p < d.parts.size() && p < hulls.size(); ++p) {
+    const double c = convexity(d.parts[p], hulls[p]);
+    hullVolume += hulls[p].volume;
+    partsVolume += d.parts[p].volume;
+    exact += hulls[p].exact;
+    if (c < least) least = c, leastPart = p;
+    parts[p]["hull"] = {{"file", output.singleFile ? hullsFileName(output.format) : hullFileName(p, output.format)},
+                        {"name", hullName(p)},
+                        {"vertices", hulls[p].mesh.numVertices()},
+                        {"faces", hulls[p].mesh.numFaces()},
+                        {"volume", number(hulls[p].volume)},
+                        {"exact", hulls[p].exact},
+                        {"convexity", number(c)}};
+  }
+  // The input's volume as read; the parts' when the input's is not known (a library caller).
+  const double inputVolume = info.inputVolume > 0 ? info.inputVolume : partsVolume;
+  report["hulls"] = {{"count", hulls.size()},
+                     {"max_vertices", info.hullOptions.maxVertices},
+                     {"exact", exact},
+                     {"volume", number(hullVolume)},
+                     {"volume_over_input", number(inputVolume > 0 ? hullVolume / inputVolume : 0)},
+                     {"least_convexity", number(least)},
+                     {"least_convex_part", leastPart},
+                     {"seconds", info.hullSeconds}};
+}
+
 }  // namespace
 
 std::string decompositionReport(const Decomposition& d, const RunInfo& info, double writeSeconds) {
@@ -57,11 +91,13 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                        {"threads", o.threads}};
   json parts = json::array();
   double volume = 0;
+  const PartFileOptions& output = info.output;
   for (std::size_t p = 0; p < d.parts.size(); ++p) {
     const Part& part = d.parts[p];
     volume += part.volume;
     parts.push_back({{"index", p},
-                     {"file", partFileName(p)},
+                     {"file", output.singleFile ? partsFileName(output.format) : partFileName(p, output.format)},
+                     {"name", partName(p)},
                      {"volume", number(part.volume)},
                      {"area", number(part.area)},
                      {"cut_area", number(part.cutArea)},
@@ -70,8 +106,10 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                      {"vertices", part.mesh.numVertices()},
                      {"tets", part.tets}});
   }
+  if (info.hulls) reportHulls(d, info, parts, report);
   report["parts"] = parts;
   report["parts_volume"] = number(volume);
+  report["format"] = {{"parts", toString(output.format)}, {"single_file", output.singleFile}};
   json cuts = json::array();
   for (const CutRecord& c : d.cuts)
     cuts.push_back({{"region_a", c.regionA},
@@ -99,6 +137,7 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                        {"repair", t.repair},
                        {"extract", t.extract},
                        {"smooth", t.smooth},
+                       {"hulls", info.hullSeconds},
                        {"write", writeSeconds}};
   report["repair"] = {{"method", info.repair},
                       {"faces_touched", info.repairFacesTouched},
@@ -161,7 +200,8 @@ void writeDecomposition(const fs::path& dir, const Decomposition& d, const RunIn
   if (!fs::create_directory(staging, ec) || ec)
     throw Error(ErrorCode::WriteFailed, "cannot create " + staging.string() + (ec ? ": " + ec.message() : ""));
   try {
-    for (std::size_t p = 0; p < d.parts.size(); ++p) writeMesh(staging / partFileName(p), d.parts[p].mesh);
+    writePartFiles(staging, d, info.hulls ? std::span<const ConvexHull>(*info.hulls) : std::span<const ConvexHull>(),
+                   info.output);
     std::vector<std::int32_t> labels(d.facePart.begin(), d.facePart.end());
     writeSeg(staging / "faces.seg", labels);
     if (info.decomposedSurface) writeMesh(staging / "surface.obj", *info.decomposedSurface);

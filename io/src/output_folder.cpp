@@ -160,12 +160,24 @@ bool isMesh(const fs::path& file) {
   }
 }
 
+/// A tet mesh or labelled PLY of sealdec's: its comment near the start says so.
+bool isSealdecTetMesh(const fs::path& file) {
+  const std::string bytes = head(file, 512);
+  return bytes.find("sealdec") != std::string::npos &&
+         (bytes.rfind("<?xml", 0) == 0 || bytes.rfind("$MeshFormat", 0) == 0);
+}
+bool isSealdecLabelsPly(const fs::path& file) {
+  return head(file, 256).rfind("ply\nformat binary_little_endian 1.0\ncomment written by sealdec: faces coloured by part\n", 0) == 0;
+}
+
 const char* describe(OutputFileKind kind) {
   switch (kind) {
     case OutputFileKind::Png: return "a PNG image";
     case OutputFileKind::Html: return "a page sealdec wrote";
     case OutputFileKind::Labels: return "a label file";
     case OutputFileKind::Mesh: return "a mesh file";
+    case OutputFileKind::TetMesh: return "a tet mesh sealdec wrote";
+    case OutputFileKind::LabelsPly: return "a labelled PLY sealdec wrote";
   }
   return "?";
 }
@@ -180,7 +192,8 @@ std::string lowerExtension(const fs::path& file) {
 
 bool isDecompositionFileName(const std::string& name) {
   static const std::regex own(
-      R"((part|hull)-[0-9]{3,}\.(obj|off|ply|stl|glb)|faces\.seg|report\.json|surface\.obj|preview\.png)");
+      R"((part|hull)-[0-9]{3,}\.(obj|off|ply|stl|glb)|(parts|hulls)\.(obj|mtl|glb)|faces\.seg|report\.json|)"
+      R"(surface\.obj|preview\.png)");
   return std::regex_match(name, own);
 }
 
@@ -215,6 +228,11 @@ void checkOutputFile(const fs::path& file, OutputFileKind kind, const std::vecto
   if (kind == OutputFileKind::Mesh && !meshFormatFromPath(file))
     throw Error(ErrorCode::InvalidArgument,
                 file.string() + ": cannot tell the mesh format from the extension (expected .off, .obj, .ply or .stl)");
+  if (kind == OutputFileKind::TetMesh && ext != ".vtu" && ext != ".msh")
+    throw Error(ErrorCode::InvalidArgument,
+                file.string() + ": the tet mesh is written as VTK (.vtu) or Gmsh (.msh); name the file so");
+  if (kind == OutputFileKind::LabelsPly && ext != ".ply")
+    throw Error(ErrorCode::InvalidArgument, file.string() + ": the labelled mesh is a PLY file; name the file .ply");
   const fs::path target = resolved(file);
   for (const fs::path& input : inputs)
     if (!input.empty() && resolved(input) == target)
@@ -226,10 +244,12 @@ void checkOutputFile(const fs::path& file, OutputFileKind kind, const std::vecto
   if (!fs::is_regular_file(status))
     throw Error(ErrorCode::WriteFailed, file.string() + " exists and is not a regular file; name another file");
   if (force || fs::file_size(file, ec) == 0) return;
-  const bool same = kind == OutputFileKind::Png    ? isPng(file)
-                    : kind == OutputFileKind::Html ? isSealdecPage(file)
-                    : kind == OutputFileKind::Labels ? isLabels(file)
-                                                     : isMesh(file);
+  const bool same = kind == OutputFileKind::Png         ? isPng(file)
+                    : kind == OutputFileKind::Html      ? isSealdecPage(file)
+                    : kind == OutputFileKind::Labels    ? isLabels(file)
+                    : kind == OutputFileKind::TetMesh   ? isSealdecTetMesh(file)
+                    : kind == OutputFileKind::LabelsPly ? isSealdecLabelsPly(file)
+                                                        : isMesh(file);
   if (!same)
     throw Error(ErrorCode::WriteFailed, "refusing to write over " + file.string() + ": it exists and is not " +
                                             describe(kind) + "; choose another name, or --force to replace it");

@@ -1,12 +1,15 @@
 #pragma once
 /// @file decomposition_io.h
-/// @brief A decomposition's output folder: one OBJ per part, the part of every input
-/// face, and a JSON report.
+/// @brief A decomposition's output folder: the parts (one file each, or one file for all,
+/// sealdec/part_files.h), their hulls when asked for, the part of every input face, and a
+/// JSON report.
 
 #include <filesystem>
 #include <string>
 
 #include "sealdec/decompose.h"
+#include "sealdec/hulls.h"
+#include "sealdec/part_files.h"
 
 namespace sealdec {
 
@@ -32,17 +35,27 @@ struct RunInfo {
   /// The surface decomposed, when it is not the input (a voxel repair rebuilt it): written
   /// as DIR/surface.obj, so that `sealdec check` can verify the parts against it.
   const TriMesh* decomposedSurface = nullptr;
+  /// How the parts (and hulls) are written: format, one file per part or one for all.
+  PartFileOptions output;
+  /// The parts' collision hulls (computeHulls), one per part, written beside them and
+  /// reported (convexity, vertices, the sum of their volumes over the input's); null: none.
+  /// Must outlive the write.
+  const std::vector<ConvexHull>* hulls = nullptr;
+  HullOptions hullOptions;  ///< what the hulls were made with, for the report
+  double hullSeconds = 0;
 };
 
-/// The name of part i's file: "part-000.obj", "part-001.obj", ...
+/// The name of part i's OBJ file: "part-000.obj", "part-001.obj", ... (other formats:
+/// partFileName(part, format) in sealdec/part_files.h).
 std::string partFileName(std::size_t part);
 
 /// The report as JSON text: input, options, parts (volume, area, cut area, faces),
 /// cuts (regions, α), statistics and seconds per stage.
 std::string decompositionReport(const Decomposition& decomposition, const RunInfo& info, double writeSeconds);
 
-/// Writes DIR/part-NNN.obj, DIR/faces.seg and DIR/report.json (and DIR/surface.obj when
-/// the surface decomposed was rebuilt from the input). The files go into a
+/// Writes the parts as `info.output` says (DIR/part-NNN.obj by default), their hulls when
+/// `info.hulls` is set, DIR/faces.seg and DIR/report.json (and DIR/surface.obj when the
+/// surface decomposed was rebuilt from the input). The files go into a
 /// temporary folder beside DIR first, which replaces DIR only once everything is written,
 /// so a failed run leaves DIR as it was (and no half-written output).
 ///

@@ -69,12 +69,15 @@ enum class OutputFileKind {
   Html,      ///< view -o: a page sealdec wrote
   Labels,    ///< .seg files: one integer a line
   Mesh,      ///< shape -o: a mesh file in a format sealdec reads
+  TetMesh,   ///< decompose --tets: a .vtu or .msh tet mesh sealdec wrote
+  LabelsPly, ///< decompose --labels-ply: a .ply of faces coloured by part that sealdec wrote
 };
 
 /// The checks before any work on a single-file target: the extension must name the kind
-/// (".png" for Png, ".html"/".htm" for Html, a mesh extension for Mesh; Labels takes any
-/// name), an existing file must hold that kind unless `force`, and it must not be one of
-/// `inputs`.
+/// (".png" for Png, ".html"/".htm" for Html, a mesh extension for Mesh, ".vtu"/".msh" for
+/// TetMesh, ".ply" for LabelsPly; Labels takes any name), an existing file must hold that
+/// kind unless `force` (for TetMesh and LabelsPly: be a file of that kind sealdec wrote, as
+/// its comment says), and it must not be one of `inputs`.
 /// @throw Error(InvalidArgument) for a wrong extension, Error(WriteFailed) for a refused
 ///        existing file or a target that is an input or a folder.
 void checkOutputFile(const std::filesystem::path& file, OutputFileKind kind,
