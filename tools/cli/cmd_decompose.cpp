@@ -20,6 +20,7 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
   struct Args {
     std::string mesh, seg, out;
     MeshRunArgs run;
+    FileOutputArgs files;
     unsigned threads = 0;
     bool quiet = false, preview = false;
   };
@@ -31,6 +32,7 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
   cmd->add_option("--seg", args->seg, "Surface segmentation R, one label per face (.seg); default: VSA");
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str();
   addMeshRunOptions(*cmd, args->run);
+  addFileOutputOptions(*cmd, args->files);
   cmd->add_flag("--preview", args->preview, "Also write DIR/preview.png, an exploded view of the parts");
   cmd->add_flag("-q,--quiet", args->quiet, "No summary on stdout");
   cmd->callback([args] {
@@ -38,8 +40,10 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     DecomposeOptions options = settings.decompose;
     options.threads = args->threads;
     options.cancel = &cancelOnInterrupt();
+    options.keepTetMesh = !args->files.tets.empty();
     // Before any work: the output folder must be one sealdec may write (output_folder.h).
     checkOutputFolder(args->out, OutputKind::Decomposition, {args->mesh, args->seg}, settings.force);
+    checkFileOutputs(args->files, args->out, {args->mesh, args->seg}, settings.force);
     PreparedMesh prepared;
     prepareMesh(args->mesh, args->seg, settings, prepared);
     printWarnings(prepared.info.warnings);
@@ -59,7 +63,8 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     // The repair's account, which only the decomposition knows.
     printWarnings({prepared.info.warnings.begin() + static_cast<std::ptrdiff_t>(warned), prepared.info.warnings.end()});
     if (interrupted()) throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
-    writeMeshOutput(args->out, d, prepared, settings.force);
+    writeMeshOutput(args->out, d, prepared, settings);
+    writeFileOutputs(args->files, d, prepared.read.mesh, trianglePartsOf(d, prepared));
     if (args->preview) {
       const TriMesh& surface = d.surface.faces.empty() ? prepared.read.mesh : d.surface;
       const auto png = writeDecompositionPreview(args->out, d, surface);

@@ -99,6 +99,7 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
   cmd.add_flag("--force", args.force,
                "Write into an output folder that holds files sealdec did not write: sealdec's own files are "
                "replaced, every other file is left alone");
+  addFolderOutputOptions(cmd, args.output);
 }
 
 MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
@@ -124,6 +125,7 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   repair.thickness = thickness;
   repair.tryLocal = args.repair != "voxel";
   s.force = args.force;
+  s.output = resolveFolderOutputs(args.output);
   return s;
 }
 
@@ -196,18 +198,35 @@ Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& s
   return d;
 }
 
+std::vector<Index> trianglePartsOf(const Decomposition& d, const PreparedMesh& prepared) {
+  const std::vector<Index>& polygon = prepared.read.polygonOfTriangle;
+  if (polygon.empty()) return d.facePart;
+  std::vector<Index> parts(polygon.size());
+  for (std::size_t t = 0; t < polygon.size(); ++t) parts[t] = d.facePart[polygon[t]];
+  return parts;
+}
+
 void printWarnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::cerr << "sealdec: warning: " << w << '\n';
 }
 
 void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& d, const PreparedMesh& prepared,
-                     bool force) {
+                     const MeshRunSettings& settings) {
   RunInfo info = prepared.info;
+  info.output = settings.output.parts;
+  std::vector<ConvexHull> hulls;
+  if (settings.output.hulls) {
+    const auto start = std::chrono::steady_clock::now();
+    hulls = computeHulls(d, settings.output.hullOptions);
+    info.hullSeconds = secondsSince(start);
+    info.hulls = &hulls;
+    info.hullOptions = settings.output.hullOptions;
+  }
   // `sealdec check` verifies the parts against the surface they were made from.
   if (d.repair.method == RepairMethod::Local || d.repair.method == RepairMethod::Voxel ||
       d.repair.method == RepairMethod::Thickened)
     info.decomposedSurface = &d.surface;
-  writeDecomposition(dir, d, info, force);
+  writeDecomposition(dir, d, info, settings.force);
 }
 
 }  // namespace sealdec::cli

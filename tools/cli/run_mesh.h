@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sealdec/decompose.h"
+#include "output_options.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/segment.h"
@@ -28,10 +29,12 @@ struct MeshRunArgs {
   bool force = false;  ///< --force: write into a folder that holds files sealdec did not write
   /// The options registered directly (λ, concavity, TetGen's switches).
   DecomposeOptions options;
+  FolderOutputArgs output;  ///< --format, --single-file, --hulls, --hull-vertices
 };
 
 /// Registers --proxies, --metric, --surface-boundary, --lambda, --concavity,
-/// --tet-quality, --max-tet-volume, --no-smooth, --repair, --max-memory and --force on `cmd`.
+/// --tet-quality, --max-tet-volume, --no-smooth, --repair, --max-memory, --force and the
+/// folder's output options (output_options.h) on `cmd`.
 /// `args` must outlive the parse.
 void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args);
 
@@ -42,6 +45,7 @@ struct MeshRunSettings {
   VsaOptions vsa;              ///< used when a mesh has no --seg
   std::string segmentationSource;  ///< how VSA was run, for the report
   bool force = false;
+  FolderOutputSettings output;
 };
 /// @throw Error(InvalidArgument) for values the parser's checks cannot catch.
 MeshRunSettings resolveMeshRun(const MeshRunArgs& args);
@@ -81,12 +85,17 @@ void recordRun(const Decomposition& decomposition, PreparedMesh& prepared);
 /// part holding most of its area); does nothing for a file of triangles.
 void labelFileFaces(Decomposition& decomposition, const PreparedMesh& prepared);
 
+/// The part of each triangle of the mesh as read (facePart labels the file's faces, which
+/// may be polygons).
+std::vector<Index> trianglePartsOf(const Decomposition& decomposition, const PreparedMesh& prepared);
+
 /// Prints each warning as a `sealdec: warning: ...` line on stderr.
 void printWarnings(const std::vector<std::string>& warnings);
 
 /// Writes the output folder of one mesh (see writeDecomposition for the rules on `dir` and
-/// `force`); the surface decomposed is saved beside the parts when the repair rebuilt it.
+/// settings.force) in the format settings.output asks for, with the parts' hulls when it asks
+/// for them; the surface decomposed is saved beside the parts when the repair rebuilt it.
 void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& decomposition,
-                     const PreparedMesh& prepared, bool force);
+                     const PreparedMesh& prepared, const MeshRunSettings& settings);
 
 }  // namespace sealdec::cli
