@@ -122,26 +122,25 @@ std::vector<ReadNamedMesh> readObjScene(std::string_view obj, std::string_view m
       objectOfFace.push_back(static_cast<Index>(objects.size() - 1));
     }
   }
-  // Each object's triangles, with its own vertices numbered from 0 in order of use (one
-  // object after the other, so that a vertex two objects share is copied into each).
+  // Each object's triangles, with the vertices it uses numbered from 0 in file order (a
+  // vertex two objects share is copied into each).
   std::vector<std::vector<Index>> trianglesOf(objects.size());
   for (Index t = 0; t < read.mesh.numFaces(); ++t)
     trianglesOf[objectOfFace.at(read.polygonOfTriangle.empty() ? t : read.polygonOfTriangle[t])].push_back(t);
-  std::vector<Index> slot(read.mesh.points.size(), kInvalid), owner(read.mesh.points.size(), kInvalid);
+  std::vector<Index> slot(read.mesh.points.size(), kInvalid);
   for (Index o = 0; o < objects.size(); ++o) {
+    std::vector<Index> used;
+    for (Index t : trianglesOf[o]) used.insert(used.end(), read.mesh.faces[t].begin(), read.mesh.faces[t].end());
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
     TriMesh& mesh = objects[o].mesh;
+    for (Index v : used) {
+      slot[v] = mesh.numVertices();
+      mesh.points.push_back(read.mesh.points[v]);
+    }
     for (Index t : trianglesOf[o]) {
-      Triangle local;
-      for (int k = 0; k < 3; ++k) {
-        const Index v = read.mesh.faces[t][k];
-        if (owner[v] != o) {
-          owner[v] = o;
-          slot[v] = mesh.numVertices();
-          mesh.points.push_back(read.mesh.points[v]);
-        }
-        local[k] = slot[v];
-      }
-      mesh.faces.push_back(local);
+      const Triangle& f = read.mesh.faces[t];
+      mesh.faces.push_back({slot[f[0]], slot[f[1]], slot[f[2]]});
     }
   }
   for (std::size_t o = 0; o < objects.size(); ++o)
