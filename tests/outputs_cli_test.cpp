@@ -181,4 +181,29 @@ TEST_CASE("cli outputs: --tets and --labels-ply never overwrite a file sealdec d
   CHECK(readTetMesh(s.dir / "mine.vtu").tets.size() == readTetMesh(s.dir / "t.vtu").tets.size());
 }
 
+TEST_CASE("cli outputs: check, render and view read the parts in every format and from single files") {
+  Scratch s;
+  writeDumbbell(s);
+  for (const char* options : {"--format off", "--format ply", "--format stl", "--format glb", "--single-file",
+                              "--single-file --format glb"}) {
+    CAPTURE(options);
+    Run r = sealdecCli(decompose(s) + "-o " + s.path("out") + " -q " + options, s.dir);
+    REQUIRE(r.status == 0);
+    r = sealdecCli("check " + s.path("out") + " --input " + s.path("d.off"), s.dir);
+    INFO(r.out);
+    CHECK(r.status == 0);
+    CHECK(r.out.find("PASSED") != std::string::npos);
+    CHECK(sealdecCli("render " + s.path("out") + " -o " + s.path("out.png"), s.dir).status == 0);
+    CHECK(sealdecCli("view " + s.path("out") + " -o " + s.path("out.html"), s.dir).status == 0);
+  }
+  // A part missing from the single file is named, and the check fails.
+  REQUIRE(sealdecCli(decompose(s) + "-o " + s.path("out") + " -q --single-file", s.dir).status == 0);
+  std::string obj = slurpFile(s.dir / "out" / "parts.obj");
+  obj.resize(obj.find("o part-002"));
+  std::ofstream(s.dir / "out" / "parts.obj", std::ios::binary) << obj;
+  const Run r = sealdecCli("check " + s.path("out") + " --input " + s.path("d.off"), s.dir);
+  CHECK(r.status == 1);
+  CHECK(r.out.find("part-002: missing") != std::string::npos);
+}
+
 #endif  // SEALDEC_CLI

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "sealdec/error.h"
+#include "sealdec/mesh_io.h"
 #include "sealdec/scene_io.h"
 
 namespace sealdec {
@@ -111,6 +112,45 @@ std::vector<OutputFile> encodePartFiles(const Decomposition& d, std::span<const 
 void writePartFiles(const std::filesystem::path& dir, const Decomposition& d, std::span<const ConvexHull> hulls,
                     const PartFileOptions& options) {
   forEachPartFile(d, hulls, options, [&](OutputFile file) { writeFileBytes(dir / file.name, file.bytes); });
+}
+
+OutputParts readOutputParts(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  OutputParts out;
+  std::error_code ec;
+  for (PartFormat format : {PartFormat::Obj, PartFormat::Off, PartFormat::Ply, PartFormat::Stl, PartFormat::Glb}) {
+    if (!fs::is_regular_file(dir / partFileName(0, format), ec)) continue;
+    for (std::size_t p = 0; fs::is_regular_file(dir / partFileName(p, format), ec); ++p) {
+      const std::string name = partFileName(p, format);
+      const fs::path file = dir / name;
+      if (format == PartFormat::Glb) {
+        std::vector<ReadNamedMesh> read = readGlb(readFileBytes(file), file.string());
+        if (read.size() != 1) throw Error(ErrorCode::ParseError, file.string() + ": a part file holds one mesh");
+        out.meshes.push_back(std::move(read[0].mesh));
+      } else {
+        out.meshes.push_back(readMesh(file));
+      }
+      out.names.push_back(name);
+    }
+    return out;
+  }
+  for (PartFormat format : {PartFormat::Obj, PartFormat::Glb}) {
+    const std::string name = partsFileName(format);
+    const fs::path file = dir / name;
+    if (!fs::is_regular_file(file, ec)) continue;
+    const fs::path mtl = dir / "parts.mtl";
+    std::vector<ReadNamedMesh> read =
+        format == PartFormat::Glb
+            ? readGlb(readFileBytes(file), file.string())
+            : readObjScene(readFileBytes(file), fs::is_regular_file(mtl, ec) ? readFileBytes(mtl) : "", file.string());
+    for (ReadNamedMesh& m : read) {
+      out.names.push_back(name + ":" + m.name);
+      out.meshes.push_back(std::move(m.mesh));
+    }
+    return out;
+  }
+  throw Error(ErrorCode::FileNotFound, (dir / partFileName(0, PartFormat::Obj)).string() +
+                                           ": no such file, nor parts in another format (not a sealdec output folder?)");
 }
 
 }  // namespace sealdec

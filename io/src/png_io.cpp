@@ -63,19 +63,7 @@ std::string encodePng(const Image& image) {
 
 void writePng(const fs::path& path, const Image& image) { writeFileBytes(path, encodePng(image)); }
 
-std::vector<TriMesh> readPartMeshes(const fs::path& dir) {
-  std::vector<TriMesh> parts;
-  for (std::size_t p = 0;; ++p) {
-    const fs::path file = dir / partFileName(p);
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) {
-      if (p == 0) throw Error(ErrorCode::FileNotFound, (dir / partFileName(0)).string() + ": no such file (not a sealdec output folder?)");
-      break;
-    }
-    parts.push_back(readMesh(file, MeshFormat::Obj));
-  }
-  return parts;
-}
+std::vector<TriMesh> readPartMeshes(const fs::path& dir) { return readOutputParts(dir).meshes; }
 
 RenderResult renderDecompositionFolder(const fs::path& dir, const RenderOptions& options, const TriMesh* input) {
   const std::vector<TriMesh> parts = readPartMeshes(dir);

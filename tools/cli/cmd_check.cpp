@@ -21,6 +21,7 @@
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/scene_io.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/verify.h"
 
@@ -37,9 +38,13 @@ struct CheckArgs {
   bool noTopology = false;
 };
 
-/// The part number of a file named part-NNN.obj, or -1.
-long partNumber(const std::string& name) {
-  if (name.size() < 10 || name.rfind("part-", 0) != 0 || name.substr(name.size() - 4) != ".obj") return -1;
+/// The part number of a file named part-NNN.EXT (EXT a part format: obj, off, ply, stl,
+/// glb), or -1; `format` is set to EXT's.
+long partNumber(const std::string& name, PartFormat& format) {
+  if (name.size() < 10 || name.rfind("part-", 0) != 0 || name[name.size() - 4] != '.') return -1;
+  const std::optional<PartFormat> f = partFormatFromName(name.substr(name.size() - 3));
+  if (!f) return -1;
+  format = *f;
   const std::string digits = name.substr(5, name.size() - 9);
   if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return -1;
@@ -55,13 +60,48 @@ struct FolderContents {
   std::vector<std::string> missingFiles;
   std::vector<std::string> names;  ///< of the parts read, in part order
   std::vector<TriMesh> parts;
+  std::vector<std::string> expectedNames;  ///< per part the folder should hold, what it is called
+  /// The parts' files store 32-bit floats (STL, glTF): the input is compared with its
+  /// coordinates rounded the same way, so that their faces still match bit for bit.
+  bool floatCoordinates = false;
 };
+
+/// A part file read back: a mesh file, or a glTF binary of one mesh.
+TriMesh readPartFile(const fs::path& path, PartFormat format) {
+  if (format != PartFormat::Glb) return readMesh(path);
+  std::vector<ReadNamedMesh> read = readGlb(readFileBytes(path), path.string());
+  if (read.size() != 1) throw Error(ErrorCode::ParseError, path.string() + ": a part file holds one mesh");
+  return std::move(read[0].mesh);
+}
+
+/// The parts of a folder written with --single-file (parts.obj or parts.glb), named
+/// FILE:part-NNN; false when it has no such file.
+bool readSingleFile(const fs::path& dir, FolderContents& c) {
+  if (!fs::exists(dir / "parts.obj") && !fs::exists(dir / "parts.glb")) return false;
+  c.floatCoordinates = !fs::exists(dir / "parts.obj");
+  try {
+    OutputParts read = readOutputParts(dir);
+    c.names = std::move(read.names);
+    c.parts = std::move(read.meshes);
+  } catch (const Error& e) {
+    c.failures.push_back(std::string("the parts' file cannot be read: ") + e.what());
+  }
+  c.expectedNames = c.names;
+  for (std::size_t i = c.names.size(); i < c.expected; ++i) {
+    c.expectedNames.push_back(partName(i));
+    c.missingFiles.push_back(partName(i));
+    c.failures.push_back(partName(i) + ": missing from the parts' file (" + c.expectedFrom + " counts " +
+                         std::to_string(c.expected) + " parts)");
+  }
+  return true;
+}
 
 FolderContents readFolder(const fs::path& dir, Index inputFaces) {
   FolderContents c;
   long highest = -1;
+  PartFormat format = PartFormat::Obj;
   for (const auto& entry : fs::directory_iterator(dir)) {
-    highest = std::max(highest, partNumber(entry.path().filename().string()));
+    highest = std::max(highest, partNumber(entry.path().filename().string(), format));
   }
   c.expected = static_cast<std::size_t>(highest + 1);
   c.expectedFrom = "the part files present";
@@ -93,8 +133,14 @@ FolderContents readFolder(const fs::path& dir, Index inputFaces) {
       c.failures.push_back(std::string("faces.seg: ") + e.what());
     }
   }
+  if (highest < 0 && readSingleFile(dir, c)) {
+    if (c.expected == 0 && c.parts.empty()) c.failures.push_back(dir.string() + ": no parts");
+    return c;
+  }
+  c.floatCoordinates = format == PartFormat::Stl || format == PartFormat::Glb;
   for (std::size_t i = 0; i < c.expected; ++i) {
-    const std::string name = partFileName(i);
+    const std::string name = partFileName(i, format);
+    c.expectedNames.push_back(name);
     const fs::path path = dir / name;
     if (!fs::exists(path)) {
       c.missingFiles.push_back(name);
@@ -103,7 +149,7 @@ FolderContents readFolder(const fs::path& dir, Index inputFaces) {
       continue;
     }
     try {
-      c.parts.push_back(readMesh(path));
+      c.parts.push_back(readPartFile(path, format));
       c.names.push_back(name);
     } catch (const Error& e) {
       c.failures.push_back(name + ": cannot be read: " + e.what());
@@ -177,8 +223,8 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
   // One row per part the folder should hold, in part order; a file absent or unreadable
   // gets a row of its own.
   std::size_t next = 0;
-  for (std::size_t i = 0; i < folder.expected; ++i) {
-    const std::string name = partFileName(i);
+  for (std::size_t i = 0; i < folder.expectedNames.size(); ++i) {
+    const std::string& name = folder.expectedNames[i];
     if (next >= r.parts.size() || r.parts[next].name != name) {
       const bool missing = std::find(folder.missingFiles.begin(), folder.missingFiles.end(), name) !=
                            folder.missingFiles.end();
@@ -229,10 +275,12 @@ void addCheckCommand(CLI::App& app, int& status) {
     const TriMesh original = readMesh(args->input);
     const fs::path rebuilt = args->dir / "surface.obj";
     const bool wasRebuilt = fs::exists(rebuilt);
-    const TriMesh input = wasRebuilt ? readMesh(rebuilt) : original;
+    TriMesh input = wasRebuilt ? readMesh(rebuilt) : original;
     if (wasRebuilt && !args->json)
       std::printf("the input was rebuilt before decomposing: checking the parts against %s\n", rebuilt.string().c_str());
     FolderContents folder = readFolder(args->dir, original.numFaces());
+    if (folder.floatCoordinates)
+      for (Vec3& p : input.points) p = {double{static_cast<float>(p.x)}, double{static_cast<float>(p.y)}, double{static_cast<float>(p.z)}};
     VerifyOptions options;
     options.voxelSize = args->voxelSize;
     options.topology = !args->noTopology;

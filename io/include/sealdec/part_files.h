@@ -77,4 +77,15 @@ std::vector<OutputFile> encodePartFiles(const Decomposition& decomposition, std:
 void writePartFiles(const std::filesystem::path& dir, const Decomposition& decomposition,
                     std::span<const ConvexHull> hulls, const PartFileOptions& options);
 
+/// The parts of an output folder, in part order, whatever format writeDecomposition wrote
+/// them in: part-000.EXT, part-001.EXT, ... up to the first missing number (EXT the first
+/// of obj, off, ply, stl, glb for which part-000 exists), else the objects of parts.obj (with
+/// parts.mtl) or the nodes of parts.glb.
+struct OutputParts {
+  std::vector<std::string> names;  ///< the file, or "FILE:NAME" for a part in a single file
+  std::vector<TriMesh> meshes;
+};
+/// @throw Error FileNotFound when DIR holds no part files; ParseError for a file that cannot be read.
+OutputParts readOutputParts(const std::filesystem::path& dir);
+
 }  // namespace sealdec

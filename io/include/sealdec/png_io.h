@@ -23,8 +23,8 @@ std::string encodePng(const Image& image);
 void writePng(const std::filesystem::path& path, const Image& image);
 
 /// The part meshes of an output folder: DIR/part-000.obj, part-001.obj, … up to the
-/// first missing number.
-/// @throw Error FileNotFound when DIR has no part-000.obj; ParseError for a bad OBJ.
+/// first missing number, or the parts in another format (readOutputParts, part_files.h).
+/// @throw Error FileNotFound when DIR has no part files; ParseError for a bad one.
 std::vector<TriMesh> readPartMeshes(const std::filesystem::path& dir);
 
 /// Renders an output folder's parts (renderParts). With `input`, the parts move away from
