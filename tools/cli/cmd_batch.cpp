@@ -159,7 +159,10 @@ std::vector<MeshOutcome> runInThisProcess(const std::vector<fs::path>& meshes, c
   stages.store = [&](std::size_t i, const BatchItem&, const Decomposition& d) {
     recordRun(d, prepared[i]);
     const fs::path out = outDir / meshes[i].stem();
-    if (prepared[i].read.polygonOfTriangle.empty()) return writeMeshOutput(out, d, prepared[i], settings);
+    if (prepared[i].read.polygonOfTriangle.empty()) {
+      writeMeshOutput(out, d, prepared[i], settings);
+      return;
+    }
     Decomposition labelled = d;
     labelFileFaces(labelled, prepared[i]);
     writeMeshOutput(out, labelled, prepared[i], settings);

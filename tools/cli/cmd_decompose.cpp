@@ -63,7 +63,7 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
     // The repair's account, which only the decomposition knows.
     printWarnings({prepared.info.warnings.begin() + static_cast<std::ptrdiff_t>(warned), prepared.info.warnings.end()});
     if (interrupted()) throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
-    writeMeshOutput(args->out, d, prepared, settings);
+    const std::vector<ConvexHull> hulls = writeMeshOutput(args->out, d, prepared, settings);
     writeFileOutputs(args->files, d, prepared.read.mesh, trianglePartsOf(d, prepared));
     if (args->preview) {
       const TriMesh& surface = d.surface.faces.empty() ? prepared.read.mesh : d.surface;
@@ -71,13 +71,28 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
       if (!args->quiet) std::printf("preview: %s\n", png.string().c_str());
     }
     if (args->quiet) return;
+    if (!args->files.labelsPly.empty()) std::printf("labelled input: %s\n", args->files.labelsPly.c_str());
+    if (!args->files.tets.empty())
+      std::printf("tet mesh: %s (%zu tets)\n", args->files.tets.c_str(), d.tetMesh.tets.size());
     const RunInfo& info = prepared.info;
     const StageSeconds& s = d.stats.seconds;
     std::printf("%s: %u faces, %u regions, %u tets, %zu cuts, %zu parts -> %s\n", args->mesh.c_str(),
                 d.stats.inputFaces, d.stats.regions, d.stats.tets, d.cuts.size(), d.parts.size(), args->out.c_str());
-    for (std::size_t p = 0; p < d.parts.size(); ++p)
-      std::printf("  %s  volume %.6g  area %.6g  cut area %.6g  faces %u\n", partFileName(p).c_str(),
-                  d.parts[p].volume, d.parts[p].area, d.parts[p].cutArea, d.parts[p].mesh.numFaces());
+    const PartFileOptions& files = settings.output.parts;
+    for (std::size_t p = 0; p < d.parts.size(); ++p) {
+      const std::string name =
+          files.singleFile ? partsFileName(files.format) + ":" + partName(p) : partFileName(p, files.format);
+      std::printf("  %s  volume %.6g  area %.6g  cut area %.6g  faces %u", name.c_str(), d.parts[p].volume,
+                  d.parts[p].area, d.parts[p].cutArea, d.parts[p].mesh.numFaces());
+      if (!hulls.empty())
+        std::printf("  hull: %u vertices, convexity %.3f", hulls[p].mesh.numVertices(), convexity(d.parts[p], hulls[p]));
+      std::printf("\n");
+    }
+    if (!hulls.empty()) {
+      double volume = 0;
+      for (const ConvexHull& h : hulls) volume += h.volume;
+      std::printf("  hulls: %zu, their volume %.4g times the input's\n", hulls.size(), volume / prepared.info.inputVolume);
+    }
     std::printf("  seconds: read %.3f, segment %.3f, check %.3f, tetrahedralize %.3f, decompose %.3f, repair %.3f, "
                 "smooth %.3f, extract %.3f\n",
                 info.readSeconds, info.segmentationSeconds, s.check, s.tetrahedralize, s.decompose, s.repair, s.smooth,

@@ -210,8 +210,8 @@ void printWarnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::cerr << "sealdec: warning: " << w << '\n';
 }
 
-void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& d, const PreparedMesh& prepared,
-                     const MeshRunSettings& settings) {
+std::vector<ConvexHull> writeMeshOutput(const std::filesystem::path& dir, const Decomposition& d,
+                                        const PreparedMesh& prepared, const MeshRunSettings& settings) {
   RunInfo info = prepared.info;
   info.output = settings.output.parts;
   std::vector<ConvexHull> hulls;
@@ -227,6 +227,7 @@ void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& d, c
       d.repair.method == RepairMethod::Thickened)
     info.decomposedSurface = &d.surface;
   writeDecomposition(dir, d, info, settings.force);
+  return hulls;
 }
 
 }  // namespace sealdec::cli

@@ -94,8 +94,9 @@ void printWarnings(const std::vector<std::string>& warnings);
 
 /// Writes the output folder of one mesh (see writeDecomposition for the rules on `dir` and
 /// settings.force) in the format settings.output asks for, with the parts' hulls when it asks
-/// for them; the surface decomposed is saved beside the parts when the repair rebuilt it.
-void writeMeshOutput(const std::filesystem::path& dir, const Decomposition& decomposition,
+/// for them (which it returns; none otherwise); the surface decomposed is saved beside the
+/// parts when the repair rebuilt it.
+std::vector<ConvexHull> writeMeshOutput(const std::filesystem::path& dir, const Decomposition& decomposition,
                      const PreparedMesh& prepared, const MeshRunSettings& settings);
 
 }  // namespace sealdec::cli
