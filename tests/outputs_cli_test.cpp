@@ -195,6 +195,10 @@ TEST_CASE("cli outputs: check, render and view read the parts in every format an
     CHECK(r.out.find("PASSED") != std::string::npos);
     CHECK(sealdecCli("render " + s.path("out") + " -o " + s.path("out.png"), s.dir).status == 0);
     CHECK(sealdecCli("view " + s.path("out") + " -o " + s.path("out.html"), s.dir).status == 0);
+    // The page names each part by its file, and within a single file by its name there.
+    const std::string page = slurpFile(s.dir / "out.html");
+    const bool single = std::string(options).find("single") != std::string::npos;
+    CHECK(page.find(single ? ":part-002" : "part-002.") != std::string::npos);
   }
   // A part missing from the single file is named, and the check fails.
   REQUIRE(sealdecCli(decompose(s) + "-o " + s.path("out") + " -q --single-file", s.dir).status == 0);

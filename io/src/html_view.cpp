@@ -354,6 +354,9 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
     const nlohmann::json* row = reportParts && p < reportParts->size() ? &(*reportParts)[p] : nullptr;
     std::string name = "part " + std::to_string(p);
     if (row && row->contains("file") && (*row)["file"].is_string()) name = (*row)["file"].get<std::string>();
+    // A part in a single file (--single-file) is named within it.
+    if (row && row->contains("name") && (*row)["name"].is_string() && name.rfind((*row)["name"].get<std::string>(), 0) != 0)
+      name.append(":").append((*row)["name"].get<std::string>());
     nlohmann::json entry = {{"name", htmlEscape(name)},
                             {"colour", {rgb.r, rgb.g, rgb.b}},
                             {"centroid", {c.x - origin.x, c.y - origin.y, c.z - origin.z}},
