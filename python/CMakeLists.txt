@@ -31,7 +31,8 @@ set(SEALDEC_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python)
 pybind11_add_module(sealdec_python MODULE NO_EXTRAS
   src/module.cpp src/convert.cpp src/errors.cpp src/run.cpp
   ${PROJECT_SOURCE_DIR}/tools/cli/run_mesh.cpp ${PROJECT_SOURCE_DIR}/tools/cli/batch_run.cpp
-  ${PROJECT_SOURCE_DIR}/tools/cli/memory_limit.cpp ${PROJECT_SOURCE_DIR}/tools/cli/exit_status.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/cli/memory_limit.cpp ${PROJECT_SOURCE_DIR}/tools/cli/exit_status.cpp
+  ${PROJECT_SOURCE_DIR}/tools/cli/output_options.cpp)
 target_link_libraries(sealdec_python PRIVATE sealdec_parallel sealdec_io sealdec_core CLI11::CLI11
   nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(sealdec_python PRIVATE SEALDEC_VERSION="${PROJECT_VERSION}")

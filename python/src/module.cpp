@@ -353,7 +353,9 @@ void bindResult(py::module_& m) {
       .def("write",
            [](const Result& r, const fs::path& dir, bool force) {
              const py::gil_scoped_release release;
-             cli::writeMeshOutput(dir, r.decomposition, r.prepared, force);
+             cli::MeshRunSettings settings;  // the parts as OBJ files, as `sealdec decompose` writes them
+             settings.force = force;
+             cli::writeMeshOutput(dir, r.decomposition, r.prepared, settings);
            },
            py::arg("out_dir"), py::arg("force") = false)
       .def("_verify", &verifyResult)
@@ -405,7 +407,7 @@ PYBIND11_MODULE(_core, m) {
     return py::dict(py::arg("openvdb_module") = openVdbModulePath(), py::arg("tetgen_worker") = tetgenWorkerPath());
   });
   m.def("read_seg", [](const std::filesystem::path& path) { return labelsCopy(readSeg(path)); }, py::arg("path"));
-  m.def("part_file_name", &partFileName, py::arg("index"));
+  m.def("part_file_name", [](std::size_t part) { return partFileName(part); }, py::arg("index"));
   py::dict codes;
   for (ErrorCode c : {ErrorCode::InvalidArgument, ErrorCode::FileNotFound, ErrorCode::ParseError,
                       ErrorCode::WriteFailed, ErrorCode::OpenMesh, ErrorCode::NonManifold, ErrorCode::BadOrientation,
