@@ -1,12 +1,16 @@
 # sealdec_io: mesh, label and report files in and out.
-file(GLOB SEALDEC_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# Mesh formats in src/, pictures in src/picture/ (the rasterizer, PNG), the HTML viewer in
+# src/viewer/.
+file(GLOB_RECURSE SEALDEC_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sealdec_io ${SEALDEC_IO_SOURCES})
 add_library(sealdec::io ALIAS sealdec_io)
 target_include_directories(sealdec_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 # nlohmann_json is header-only: a build-tree dependency only, so the installed package needs no JSON package.
-target_link_libraries(sealdec_io PUBLIC sealdec_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(sealdec_io PUBLIC sealdec_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+  $<BUILD_INTERFACE:sealdec_core_internal>)
+target_include_directories(sealdec_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 sealdec_warnings(sealdec_io)
 # PNG pictures of decompositions (png_io.cpp): Debian's libpng-dev.
 find_package(PNG REQUIRED)

@@ -5,15 +5,22 @@ add_library(sealdec::parallel ALIAS sealdec_parallel)
 target_include_directories(sealdec_parallel PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(sealdec_parallel PUBLIC sealdec_core PRIVATE TBB::tbb)
+target_link_libraries(sealdec_parallel PUBLIC sealdec_core PRIVATE TBB::tbb $<BUILD_INTERFACE:sealdec_core_internal>)
+
+# sealdec::sealdec: all three libraries, for sealdec/sealdec.h (the whole public API).
+add_library(sealdec_sealdec INTERFACE)
+add_library(sealdec::sealdec ALIAS sealdec_sealdec)
+target_link_libraries(sealdec_sealdec INTERFACE sealdec_parallel sealdec_io sealdec_core)
 sealdec_warnings(sealdec_parallel)
 
 # Installed as sealdec::parallel, with the export set of all three libraries and the package
-# config: find_package(sealdec) then gives sealdec::core, sealdec::io and sealdec::parallel.
+# config: find_package(sealdec) then gives sealdec::core, sealdec::io, sealdec::parallel and
+# sealdec::sealdec (all three).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(sealdec_parallel PROPERTIES EXPORT_NAME parallel)
-install(TARGETS sealdec_parallel EXPORT sealdecTargets
+set_target_properties(sealdec_sealdec PROPERTIES EXPORT_NAME sealdec)
+install(TARGETS sealdec_parallel sealdec_sealdec EXPORT sealdecTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,8 +2,10 @@ find_package(doctest REQUIRED)
 include(doctest)
 file(GLOB SEALDEC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(sealdec_tests main.cpp ${SEALDEC_TEST_SOURCES})
-target_link_libraries(sealdec_tests PRIVATE sealdec_parallel sealdec_io sealdec_core
+# Tests may reach core's internals (sealdec_core_internal) and io's (io/src).
+target_link_libraries(sealdec_tests PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal
   doctest::doctest TBB::tbb nlohmann_json::nlohmann_json)
+target_include_directories(sealdec_tests PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
 # Tests that read the Princeton meshes look here and skip when the folder is absent.
 target_compile_definitions(sealdec_tests PRIVATE
   SEALDEC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
@@ -41,7 +43,7 @@ endif()
 option(SEALDEC_BROWSER_TESTS "Test the HTML viewer in headless Chromium (installs chromium if missing)" OFF)
 if(SEALDEC_BROWSER_TESTS)
   add_executable(sealdec_view_page browser/make_view_page.cpp)
-  target_link_libraries(sealdec_view_page PRIVATE sealdec_parallel sealdec_io sealdec_core TBB::tbb)
+  target_link_libraries(sealdec_view_page PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal TBB::tbb)
   sealdec_warnings(sealdec_view_page)
   add_test(NAME browser_view
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:sealdec_view_page>

@@ -20,7 +20,7 @@
 
 #include "sealdec/batch.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"

@@ -6,9 +6,9 @@
 #include <algorithm>
 
 #include "sealdec/geometry.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/shapes.h"
-#include "sealdec/solid_components.h"
+#include "check/solid_components.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
 

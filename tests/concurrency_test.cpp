@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sealdec/error.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
 

@@ -9,12 +9,13 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/decompose_steps.h"
-#include "sealdec/parallel_decompose.h"
+#include "decompose_steps.h"
+#include "sealdec/decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
-#include "sealdec/solid_components.h"
-#include "sealdec/tet_mesh.h"
+#include "check/solid_components.h"
+#include "sealdec/helper_programs.h"
+#include "tet/tet_mesh.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
 

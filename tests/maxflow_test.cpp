@@ -5,7 +5,7 @@
 #include <queue>
 #include <random>
 
-#include "sealdec/maxflow.h"
+#include "cut/maxflow.h"
 
 using namespace sealdec;
 

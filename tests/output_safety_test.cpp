@@ -18,7 +18,7 @@
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/output_folder.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/shapes.h"
 #include "test_meshes.h"

@@ -6,7 +6,7 @@
 
 #include "sealdec/point_location.h"
 #include "sealdec/shapes.h"
-#include "sealdec/solid_components.h"
+#include "check/solid_components.h"
 #include "test_meshes.h"
 
 using namespace sealdec;

@@ -12,7 +12,7 @@
 
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/png_io.h"
 #include "sealdec/render.h"
 #include "sealdec/shapes.h"

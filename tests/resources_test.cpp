@@ -5,7 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "sealdec/error.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/resources.h"
 #include "test_meshes.h"
 

@@ -14,7 +14,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/predicates.h"
+#include "check/predicates.h"
 #include "sealdec/self_intersect.h"
 
 using namespace sealdec;

@@ -17,7 +17,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/shapes.h"

@@ -1,12 +1,12 @@
 file(GLOB SEALDEC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(sealdec ${SEALDEC_CLI_SOURCES})
-target_link_libraries(sealdec PRIVATE sealdec_parallel sealdec_io sealdec_core
+target_link_libraries(sealdec PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal
   CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 sealdec_warnings(sealdec)
 
 # Benchmarks that write the README's tables (not run by the test suite).
 add_executable(sealdec_bench bench/psb_bench.cpp)
-target_link_libraries(sealdec_bench PRIVATE sealdec_parallel sealdec_io sealdec_core
+target_link_libraries(sealdec_bench PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal
   CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 sealdec_warnings(sealdec_bench)
 add_executable(sealdec_subdivide bench/subdivide.cpp)
@@ -15,7 +15,7 @@ sealdec_warnings(sealdec_subdivide)
 
 # TetGen alone, the floor the decomposition's time is measured against (large_meshes.py).
 add_executable(sealdec_tetgen_floor bench/tetgen_floor.cpp)
-target_link_libraries(sealdec_tetgen_floor PRIVATE sealdec_io sealdec_core sealdec_tetgen CLI11::CLI11
+target_link_libraries(sealdec_tetgen_floor PRIVATE sealdec_io sealdec_core sealdec_core_internal sealdec_tetgen CLI11::CLI11
   nlohmann_json::nlohmann_json)
 sealdec_warnings(sealdec_tetgen_floor)
 
@@ -35,7 +35,8 @@ if(Boost_FOUND AND TARGET Boost::headers
    AND EXISTS "${SEALDEC_BOOST_GRAPH_INCLUDE_DIR}/boost/graph/boykov_kolmogorov_max_flow.hpp")
   add_executable(sealdec_maxflow_bench bench/maxflow_bench.cpp)
   target_include_directories(sealdec_maxflow_bench SYSTEM PRIVATE ${SEALDEC_BOOST_GRAPH_INCLUDE_DIR})
-  target_link_libraries(sealdec_maxflow_bench PRIVATE sealdec_io sealdec_core CLI11::CLI11 Boost::headers)
+  target_link_libraries(sealdec_maxflow_bench PRIVATE sealdec_io sealdec_core sealdec_core_internal CLI11::CLI11
+    Boost::headers)
   sealdec_warnings(sealdec_maxflow_bench)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # Once inlined, GCC takes the edge iterator Boost keeps in a boost::optional for

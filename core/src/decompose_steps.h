@@ -9,7 +9,8 @@
 #include <optional>
 
 #include "sealdec/decompose.h"
-#include "sealdec/maxflow.h"
+#include "cut/maxflow.h"
+#include "tet/tet_mesh.h"
 #include "sealdec/topology.h"
 
 namespace sealdec {

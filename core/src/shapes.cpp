@@ -8,7 +8,7 @@
 #include <string>
 
 
-#include "openvdb_api.h"
+#include "openvdb/openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/topology.h"

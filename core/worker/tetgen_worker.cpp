@@ -18,8 +18,8 @@
 #include <cstring>
 #include <vector>
 
-#include "../src/tetgen_input.h"
-#include "../src/tetgen_protocol.h"
+#include "tet/tetgen_input.h"
+#include "tet/tetgen_protocol.h"
 
 using namespace sealdec::tetgen_protocol;
 

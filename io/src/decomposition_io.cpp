@@ -12,7 +12,7 @@
 #include "sealdec/mesh_io.h"
 #include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 
 namespace sealdec {
 namespace fs = std::filesystem;

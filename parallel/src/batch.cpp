@@ -16,8 +16,8 @@
 #include <new>
 #include <numeric>
 
-#include "sealdec/parallel_decompose.h"
-#include "sealdec/timing.h"
+#include "sealdec/decompose.h"
+#include "util/timing.h"
 
 namespace sealdec {
 namespace {

@@ -16,14 +16,14 @@
 #include <exception>
 #include <memory>
 
-#include "sealdec/decompose_steps.h"
+#include "decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/resources.h"
-#include "sealdec/solid_components.h"
+#include "check/solid_components.h"
 #include "sealdec/surface_repair.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 #include "sealdec/verify.h"
 
 namespace sealdec {

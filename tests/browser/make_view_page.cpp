@@ -8,7 +8,7 @@
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
 #include "sealdec/html_view.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/shapes.h"
 
 int main(int argc, char** argv) {

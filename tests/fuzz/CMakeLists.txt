@@ -3,7 +3,7 @@
 # seed corpus in corpus/<name>/.
 foreach(name off obj ply stl seg repair decompose)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE sealdec_parallel sealdec_io sealdec_core)
+  target_link_libraries(fuzz_${name} PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   sealdec_warnings(fuzz_${name})

@@ -20,7 +20,7 @@
 #include "sealdec/geometry.h"
 #include "sealdec/local_repair.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/topology.h"

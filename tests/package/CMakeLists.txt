@@ -7,11 +7,11 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(sealdec 0.1 REQUIRED)
-foreach(target sealdec::core sealdec::io sealdec::parallel)
+foreach(target sealdec::core sealdec::io sealdec::parallel sealdec::sealdec)
   if(NOT TARGET ${target})
     message(FATAL_ERROR "find_package(sealdec) did not define ${target}")
   endif()
 endforeach()
 
 add_executable(package_example main.cpp)
-target_link_libraries(package_example PRIVATE sealdec::parallel sealdec::io)
+target_link_libraries(package_example PRIVATE sealdec::sealdec)

@@ -10,14 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sealdec/batch.h"
-#include "sealdec/geometry.h"
-#include "sealdec/mesh_io.h"
-#include "sealdec/openvdb_module.h"
-#include "sealdec/parallel_decompose.h"
-#include "sealdec/shapes.h"
-#include "sealdec/tet_mesh.h"
-#include "sealdec/topology.h"
+#include "sealdec/sealdec.h"
 
 namespace {
 

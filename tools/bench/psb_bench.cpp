@@ -46,11 +46,11 @@
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/metrics.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/surface_repair.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 #include "sealdec/topology.h"
 
 namespace fs = std::filesystem;

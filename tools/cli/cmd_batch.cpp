@@ -36,7 +36,7 @@
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/output_folder.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 #include "worker_processes.h"
 
 namespace sealdec::cli {

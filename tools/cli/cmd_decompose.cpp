@@ -10,7 +10,7 @@
 #include "run_mesh.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/output_folder.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/png_io.h"
 
 namespace sealdec::cli {

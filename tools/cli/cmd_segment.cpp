@@ -20,7 +20,7 @@
 #include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 
 namespace sealdec::cli {
 namespace {

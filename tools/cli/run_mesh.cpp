@@ -10,10 +10,10 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 
 namespace sealdec::cli {
 namespace {

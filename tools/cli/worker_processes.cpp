@@ -14,7 +14,7 @@
 #include <cstring>
 
 #include "sealdec/error.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 
 extern char** environ;
 

@@ -1,9 +1,9 @@
 #pragma once
 /// @file decompose.h
-/// @brief Sealed decomposition: options, results, and the steps the task tree runs.
+/// @brief Sealed decomposition: `sealdec::decompose()`, its options and its results.
 ///
-/// The call itself, `sealdec::decompose()`, lives in the parallel module
-/// (sealdec/parallel_decompose.h), which runs these steps as a oneTBB task tree.
+/// decompose() is implemented in the parallel module (link sealdec::parallel), which runs
+/// the steps of core as a oneTBB task tree.
 
 #include <atomic>
 #include <cstdint>
@@ -14,8 +14,8 @@
 
 #include "sealdec/checked_surface.h"
 #include "sealdec/mesh.h"
+#include "sealdec/segment.h"
 #include "sealdec/surface_repair.h"
-#include "sealdec/tet_mesh.h"
 
 namespace sealdec {
 
@@ -28,6 +28,21 @@ enum class SurfaceBoundary {
   /// surface anywhere, priced by the dihedral angle of the edges it crosses.
   Free,
 };
+
+/// TetGen's quality and size switches, exposed as options.
+struct TetOptions {
+  /// Radius–edge ratio bound for TetGen's -q (adds interior Steiner points only, the
+  /// surface is kept). 0 = no quality refinement. TetGen accepts values above ~1.1.
+  /// The default (TetGen's own -q default) puts interior points on the cut surfaces, so
+  /// that smoothing has vertices to move; without them every cut vertex is a surface vertex.
+  double quality = 2.0;
+  /// Maximum tet volume for TetGen's -a, in the input's units cubed. 0 = no bound.
+  double maxVolume = 0;
+};
+
+/// The TetGen switch string for the options: always p (PLC), Y (keep every input
+/// triangle), z (0-based), Q (quiet), n (neighbours).
+std::string tetgenSwitches(const TetOptions& options);
 
 struct CutOptions {
   /// λ of eq. 4: weight of the cut-area term against the distance term. Paper: 100.
@@ -173,5 +188,31 @@ struct Decomposition {
   /// faces of the surface decomposed.
   TriMesh surface;
 };
+
+/// Splits a closed solid into closed parts along the concave boundaries of a surface
+/// segmentation.
+/// @param mesh     closed, oriented (outward), manifold, not self-intersecting
+/// @param regions  one label per face of `mesh`, any integers; faces with one label that
+///                 are connected form a region
+/// @return parts numbered by the smallest input face each holds; the same input and
+///         options give the same result whatever the thread count.
+/// Runs in the caller's task arena (honouring tbb::global_control), or in an arena of
+/// `options.threads` threads when that is non-zero. Thread-safe; prints nothing.
+/// @throw Error with a code saying what is wrong with the input or options,
+///        ErrorCode::ResourceLimit (before any work) when the estimated peak memory is
+///        above `options.maxMemoryBytes`, or ErrorCode::Cancelled when `options.cancel`
+///        was set. Before returning, the result is held to verifyParts (sealdec/verify.h):
+///        parts that are not closed solids or whose volumes do not add up to the input's
+///        are never returned (ErrorCode::Internal, a bug).
+Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regions,
+                        const DecomposeOptions& options = {});
+
+/// The same from the bare mesh: segments the surface with VSA (segmentSurface in
+/// sealdec/segment.h) while the input is checked and tetrahedralized, then cuts along the
+/// VSA regions. The result equals decompose(mesh, segmentSurface(mesh, vsa).labels,
+/// options). `segmentation`, when given, receives the VSA result; the VSA seconds are in
+/// stats.seconds.segment.
+Decomposition decompose(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options = {},
+                        VsaResult* segmentation = nullptr);
 
 }  // namespace sealdec

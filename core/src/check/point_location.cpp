@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "sealdec/geometry.h"
-#include "sealdec/predicates.h"
+#include "check/predicates.h"
 
 namespace sealdec {
 namespace {

@@ -6,7 +6,7 @@
 /// expansions drop zero components, so it stays short in the common case where the
 /// coordinate differences are themselves exact.
 
-#include "sealdec/predicates.h"
+#include "check/predicates.h"
 
 #include <cmath>
 

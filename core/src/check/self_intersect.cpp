@@ -21,7 +21,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/predicates.h"
+#include "check/predicates.h"
 
 namespace sealdec {
 namespace {

@@ -5,7 +5,7 @@
 // that, and makes the thresholds that are fractions of the input's area and volume those
 // of the solid itself.
 
-#include "sealdec/solid_components.h"
+#include "check/solid_components.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "surface_check.h"
+#include "check/surface_check.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sealdec/maxflow.h"
+#include "cut/maxflow.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,11 +9,11 @@
 #include <queue>
 #include <sstream>
 
-#include "sealdec/decompose_steps.h"
+#include "decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/maxflow.h"
-#include "sealdec/timing.h"
+#include "cut/maxflow.h"
+#include "util/timing.h"
 
 namespace sealdec {
 

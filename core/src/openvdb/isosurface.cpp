@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "openvdb_api.h"
+#include "openvdb/openvdb_api.h"
 
 namespace sealdec::openvdb_module {
 namespace {

@@ -13,7 +13,7 @@
 #include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
-#include "openvdb_api.h"
+#include "openvdb/openvdb_api.h"
 
 namespace sealdec::openvdb_module {
 

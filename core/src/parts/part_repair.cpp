@@ -7,10 +7,10 @@
 #include <numeric>
 #include <tuple>
 
-#include "sealdec/decompose_steps.h"
+#include "decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 
 namespace sealdec {
 namespace {

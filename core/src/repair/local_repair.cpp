@@ -9,7 +9,7 @@
 #include <unordered_set>
 #include <utility>
 
-#include "surface_check.h"
+#include "check/surface_check.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"

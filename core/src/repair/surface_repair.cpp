@@ -10,12 +10,12 @@
 #include <utility>
 
 
-#include "openvdb_api.h"
-#include "surface_check.h"
+#include "openvdb/openvdb_api.h"
+#include "check/surface_check.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 #include "sealdec/topology.h"
 
 namespace sealdec {

@@ -1,11 +1,12 @@
 #pragma once
-#include <atomic>
 /// @file tet_mesh.h
 /// @brief The tetrahedral mesh of a solid, with the adjacency the cuts walk over.
 
+#include <atomic>
 #include <span>
 #include <string>
 
+#include "sealdec/decompose.h"
 #include "sealdec/mesh.h"
 
 namespace sealdec {
@@ -44,41 +45,18 @@ struct TetMesh {
   double faceArea(Index t, int k) const;
 };
 
-/// TetGen's quality and size switches, exposed as options.
-struct TetOptions {
-  /// Radius–edge ratio bound for TetGen's -q (adds interior Steiner points only, the
-  /// surface is kept). 0 = no quality refinement. TetGen accepts values above ~1.1.
-  /// The default (TetGen's own -q default) puts interior points on the cut surfaces, so
-  /// that smoothing has vertices to move; without them every cut vertex is a surface vertex.
-  double quality = 2.0;
-  /// Maximum tet volume for TetGen's -a, in the input's units cubed. 0 = no bound.
-  double maxVolume = 0;
-};
-
-/// The TetGen switch string for the options: always p (PLC), Y (keep every input
-/// triangle), z (0-based), Q (quiet), n (neighbours).
-std::string tetgenSwitches(const TetOptions& options);
-
 /// Tetrahedralizes the solid bounded by `surface` (a closed, oriented, manifold,
 /// non-self-intersecting mesh: the caller checks), keeping every input triangle as a
 /// surface triangle, and verifies that the tet mesh's surface is exactly the input.
 /// The void of a cavity (an inner surface facing into the solid) is left without tets.
-/// TetGen runs in its worker process when there is one (tetgenWorkerPath()); when `cancel`
+/// TetGen runs in its worker process when there is one (tetgenWorkerPath() in
+/// sealdec/helper_programs.h); when `cancel`
 /// becomes true while it runs there, the worker is killed and the call ends with
 /// ErrorCode::Cancelled (TetGen in this process cannot be stopped).
 /// @throw Error TetgenFailed (no tets, TetGen's own error, TetGen crashed), BoundaryMismatch,
 ///        Cancelled.
 TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {},
                        const std::atomic<bool>* cancel = nullptr);
-
-/// The TetGen worker (sealdec-tetgen) tetrahedralize() runs TetGen in: the first helper
-/// folder that holds it (the library's search path, then <libdir>/sealdec), or empty
-/// when none does. Debian's TetGen ends its process on some inputs that pass every check
-/// made before it (an assertion on nearly degenerate point sets); in the worker that ends
-/// the worker, tetrahedralize() tries once more with TetGen's random insertion order, and
-/// throws TetgenFailed when that crashes too. Without a worker TetGen runs in the calling
-/// process, one call at a time (its exact predicates keep static state).
-std::string tetgenWorkerPath();
 
 /// Splits every tet with two or more surface faces 1-to-4 at its centroid, so that each
 /// tet holds at most one input face. Returns the number of tets split.

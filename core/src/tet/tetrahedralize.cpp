@@ -24,10 +24,11 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "helper_folders.h"
-#include "sealdec/tet_mesh.h"
-#include "tetgen_input.h"
-#include "tetgen_protocol.h"
+#include "util/helper_folders.h"
+#include "sealdec/helper_programs.h"
+#include "tet/tet_mesh.h"
+#include "tet/tetgen_input.h"
+#include "tet/tetgen_protocol.h"
 
 namespace sealdec {
 

@@ -1,4 +1,4 @@
-#include "helper_folders.h"
+#include "util/helper_folders.h"
 
 #include <dlfcn.h>
 #include <link.h>

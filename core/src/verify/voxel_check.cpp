@@ -16,12 +16,12 @@
 #include <unordered_map>
 #include <vector>
 
-#include "openvdb_api.h"
+#include "openvdb/openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/point_location.h"
-#include "sealdec/solid_components.h"
-#include "sealdec/timing.h"
+#include "check/solid_components.h"
+#include "util/timing.h"
 #include "sealdec/topology.h"
 #include "sealdec/verify.h"
 
