@@ -1,65 +1,24 @@
-// Preparing a decomposition and cutting one sub-mesh (§3.2 and §3.3.1 of the paper, with
-// the typo in eq. 3 corrected: the sink's t-link of a fuzzy tet is d0 / (d0 + d1)).
+// The regions R of the input surface (connected faces with one label, the small ones merged
+// into a neighbour), their pieces in a sub-mesh, and the choice of the next cut: the
+// concave boundary between two pieces with the smallest mean exterior dihedral angle α_ij
+// (eq. 1, §3.2 of the paper).
+
+#include "cut/regions.h"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <limits>
 #include <numbers>
-#include <queue>
 #include <sstream>
 
-#include "decompose_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "cut/maxflow.h"
-#include "util/timing.h"
 
 namespace sealdec {
-
-void runBothInOrder(const std::function<void()>& a, const std::function<void()>& b) {
-  a();
-  b();
-}
-
-void forEachInOrder(Index n, const std::function<void(Index)>& body) {
-  for (Index i = 0; i < n; ++i) body(i);
-}
-
-// tetLocal entries are written only by the sub-mesh holding the tet, but a sub-mesh also
-// reads the entries of neighbouring tets that another live sub-mesh may be writing:
-// relaxed atomic access makes those reads well defined, and contains() is exact whatever
-// value it reads.
-void SubMesh::claim(const DecompositionProblem& problem) const {
-  for (Index i = 0; i < tets.size(); ++i) std::atomic_ref<Index>(problem.tetLocal[tets[i]]).store(i, std::memory_order_relaxed);
-}
-
-namespace {
-
-void checkOptions(const DecomposeOptions& options) {
-  const CutOptions& c = options.cut;
-  auto fail = [](const std::string& what) { throw Error(ErrorCode::InvalidArgument, what); };
-  if (!(c.lambda >= 0)) fail("lambda must be >= 0");
-  if (!(c.concavity > 0 && c.concavity < 2)) fail("concavity must lie in (0, 2) (units of pi)");
-  if (!(c.surfaceEdgeWeight >= 0)) fail("the surface edge weight must be >= 0");
-  if (!(c.surfaceEdgeSpread > 0 && c.surfaceEdgeSpread <= 1)) fail("the surface edge spread must lie in (0, 1]");
-  if (!(c.surfaceEdgeFloor > 0 && c.surfaceEdgeFloor <= 1)) fail("the surface edge floor must lie in (0, 1]");
-  if (!(c.minSeedAreaFraction >= 0 && c.minSeedAreaFraction < 1)) fail("the minimum seed area must lie in [0, 1)");
-  if (!(options.tet.quality >= 0) || !(options.tet.maxVolume >= 0)) fail("tet quality and maximum volume must be >= 0");
-  if (!(options.smooth.tolerance > 0) || options.smooth.maxIterations < 0) fail("smoothing tolerance must be > 0");
-}
 
 void checkLabelCount(const TriMesh& surface, std::span<const std::int32_t> labels) {
   if (labels.size() == surface.faces.size()) return;
   std::ostringstream msg;
   msg << "the segmentation has " << labels.size() << " labels but the mesh has " << surface.faces.size() << " faces";
   throw Error(ErrorCode::InvalidArgument, msg.str());
-}
-
-/// Index of face f in a sub-mesh's face list (which is sorted), or kInvalid.
-Index faceSlot(const SubMesh& sub, Index f) {
-  const auto it = std::lower_bound(sub.faces.begin(), sub.faces.end(), f);
-  return it != sub.faces.end() && *it == f ? static_cast<Index>(it - sub.faces.begin()) : kInvalid;
 }
 
 /// Groups a sub-mesh's faces into connected pieces of input regions, numbered by their
@@ -98,46 +57,7 @@ void buildPieces(const DecompositionProblem& p, SubMesh& sub) {
   }
 }
 
-/// A distance field and the nodes in the order Dijkstra settled them (ascending
-/// distance; unreached nodes are left out).
-struct DistanceField {
-  std::vector<double> distance;
-  std::vector<Index> order;
-};
-
-/// Multi-source Dijkstra over the tets of a sub-mesh, edges weighted by the distance
-/// between tet centroids (the paper's d(u, N)).
-DistanceField distanceField(const std::vector<Index>& adjacencyStart, const std::vector<Index>& adjacency,
-                            const std::vector<double>& adjacencyLength, const std::vector<Index>& sources) {
-  const std::size_t n = adjacencyStart.size() - 1;
-  DistanceField field;
-  std::vector<double>& dist = field.distance;
-  dist.assign(n, std::numeric_limits<double>::infinity());
-  field.order.reserve(n);
-  using Item = std::pair<double, Index>;
-  std::vector<Item> storage;
-  storage.reserve(n);
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue(std::greater<Item>{}, std::move(storage));
-  for (Index s : sources) {
-    dist[s] = 0;
-    queue.push({0.0, s});
-  }
-  while (!queue.empty()) {
-    const auto [d, u] = queue.top();
-    queue.pop();
-    if (d > dist[u]) continue;
-    field.order.push_back(u);
-    for (Index a = adjacencyStart[u]; a < adjacencyStart[u + 1]; ++a) {
-      const Index v = adjacency[a];
-      const double nd = d + adjacencyLength[a];
-      if (nd < dist[v]) {
-        dist[v] = nd;
-        queue.push({nd, v});
-      }
-    }
-  }
-  return field;
-}
+namespace {
 
 /// Merges every region smaller than `minArea` into the neighbour it shares the longest
 /// boundary with, smallest first. Such regions cannot seed a cut; left alone, a thin
@@ -208,62 +128,6 @@ Index mergeSmallRegions(DecompositionProblem& p, double minArea) {
 }
 
 }  // namespace
-
-std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
-                                                     const DecomposeOptions& options, DecomposeStats& stats) {
-  checkOptions(options);
-  checkLabelCount(surface, labels);  // before TetGen, not only in setRegions after it
-  std::unique_ptr<DecompositionProblem> problem = prepareSolid(surface, options, stats);
-  setRegions(*problem, labels, stats);
-  return problem;
-}
-
-std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
-                                                   DecomposeStats& stats) {
-  checkOptions(options);
-  auto start = std::chrono::steady_clock::now();
-  stats.surfaceChecked = !(options.checked && options.checked->matches(surface));
-  if (stats.surfaceChecked) checkSurface(surface);
-  stats.seconds.check = secondsSince(start);
-
-  auto problem = std::make_unique<DecompositionProblem>();
-  DecompositionProblem& p = *problem;
-  p.surface = &surface;
-  p.cut = options.cut;
-  stats.inputFaces = surface.numFaces();
-
-  start = std::chrono::steady_clock::now();
-  p.tets = tetrahedralize(surface, options.tet, options.cancel);
-  stats.tetgenTets = p.tets.numTets();
-  stats.splitTets = splitMultiSurfaceTets(p.tets);
-  stats.tets = p.tets.numTets();
-  stats.seconds.tetrahedralize = secondsSince(start);
-
-  start = std::chrono::steady_clock::now();
-  p.tetLocal = std::make_unique<Index[]>(p.tets.numTets());
-  p.edges = buildEdgeTable(surface);
-  p.faceNeighbours = faceNeighbours(p.edges);
-  p.faceArea = faceAreas(surface);
-  for (double a : p.faceArea) p.totalArea += a;
-
-  const Index ne = p.edges.numEdges();
-  p.edgeAngle.resize(ne);
-  p.edgeLength.resize(ne);
-  double lengthSum = 0;
-  for (Index e = 0; e < ne; ++e) {
-    const Index f0 = p.edges.edgeFaces[p.edges.faceOffsets[e]];
-    const Index f1 = p.edges.edgeFaces[p.edges.faceOffsets[e] + 1];
-    const Triangle& t = surface.faces[f0];
-    int k = 0;
-    while (p.edges.faceEdges[3 * std::size_t{f0} + k] != e) ++k;
-    const Vec3 a = surface.points[t[k]], b = surface.points[t[(k + 1) % 3]];
-    p.edgeAngle[e] = exteriorDihedralAngle(a, b, faceNormal(surface, f0), faceNormal(surface, f1));
-    p.edgeLength[e] = norm(b - a);
-    lengthSum += p.edgeLength[e];
-  }
-  p.meanEdgeLength = ne ? lengthSum / ne : 0;
-  return problem;
-}
 
 void setRegions(DecompositionProblem& p, std::span<const std::int32_t> labels, DecomposeStats& stats) {
   const TriMesh& surface = *p.surface;
@@ -363,177 +227,6 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     if (!best || alpha < best->alpha) best = CutChoice{a, b, alpha};
   }
   return best;
-}
-
-namespace {
-
-/// Tet adjacency inside a sub-mesh (CSR over local indices), with centroid distances for
-/// Dijkstra and the mean area of the triangles its tets share (eq. 4's normalizer).
-struct TetAdjacency {
-  std::vector<Index> start, next;
-  std::vector<double> length;
-  double meanSharedArea = 1;
-};
-
-TetAdjacency tetAdjacency(const DecompositionProblem& p, const SubMesh& sub) {
-  const TetMesh& T = p.tets;
-  const Index n = static_cast<Index>(sub.tets.size());
-  std::vector<Vec3> centroid(n);
-  for (Index u = 0; u < n; ++u) centroid[u] = T.centroid(sub.tets[u]);
-  TetAdjacency adj;
-  adj.start.assign(std::size_t{n} + 1, 0);
-  adj.next.reserve(4 * std::size_t{n});
-  adj.length.reserve(4 * std::size_t{n});
-  double sharedArea = 0;
-  Index sharedFaces = 0;
-  for (Index u = 0; u < n; ++u) {
-    for (int k = 0; k < 4; ++k) {
-      const Index t = T.neighbour(sub.tets[u], k);
-      if (t == kInvalid || !sub.contains(p, t)) continue;
-      const Index v = p.tetLocal[t];
-      adj.next.push_back(v);
-      adj.length.push_back(norm(centroid[v] - centroid[u]));
-      if (v > u) sharedArea += T.faceArea(sub.tets[u], k), ++sharedFaces;
-    }
-    adj.start[u + 1] = static_cast<Index>(adj.next.size());
-  }
-  if (sharedFaces) adj.meanSharedArea = sharedArea / sharedFaces;
-  return adj;
-}
-
-/// The free rule's price of cutting the surface across edge e.
-double surfaceEdgeCapacity(const DecompositionProblem& p, Index e) {
-  const double pi = std::numbers::pi, c0 = p.cut.surfaceEdgeSpread;
-  const double shape = std::clamp((p.edgeAngle[e] - pi * (1 - c0)) / (pi * c0), p.cut.surfaceEdgeFloor, 1.0);
-  return p.cut.surfaceEdgeWeight * (p.cut.lambda / 2) * (p.edgeLength[e] / p.meanEdgeLength) * shape;
-}
-
-}  // namespace
-
-CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
-                       const RunBoth& runBoth) {
-  const TetMesh& T = p.tets;
-  const Index n = static_cast<Index>(sub.tets.size());
-  sub.claim(p);
-  auto local = [&](Index t) { return p.tetLocal[t]; };
-  CutGraph graph;
-  graph.nodes = n;
-
-  // Seeds: the tets holding the faces of the two seed pieces.
-  std::vector<std::uint8_t> seed(n, 0);  // 1 = N0 (source), 2 = N1 (sink)
-  std::vector<Index> sources, sinks;
-  for (Index s = 0; s < sub.faces.size(); ++s) {
-    const Index piece = sub.facePiece[s];
-    if (piece != choice.pieceA && piece != choice.pieceB) continue;
-    const Index u = local(T.faceTet[sub.faces[s]]);
-    seed[u] = piece == choice.pieceA ? 1 : 2;
-    (piece == choice.pieceA ? sources : sinks).push_back(u);
-  }
-  DistanceField field0, field1;
-  double meanShared = 1;
-  {
-    const TetAdjacency adj = tetAdjacency(p, sub);
-    meanShared = adj.meanSharedArea;
-    runBoth([&] { field0 = distanceField(adj.start, adj.next, adj.length, sources); },
-            [&] { field1 = distanceField(adj.start, adj.next, adj.length, sinks); });
-  }
-
-  // Arcs between tets: E1 (shared triangles), E3 (surface tets tied within a region) and,
-  // for the free rule, priced surface edges. ∞ is a capacity above the sum of all
-  // finite ones, patched in once that sum is known.
-  std::vector<FlowEdge>& arcs = graph.arcs;
-  arcs.reserve(2 * std::size_t{n} + sub.faces.size());
-  std::vector<std::array<Index, 2>> infinite;
-  double finiteSum = 0;
-  const double lambda = p.cut.lambda;
-  for (Index u = 0; u < n; ++u) {
-    for (int k = 0; k < 4; ++k) {
-      const Index t = T.neighbour(sub.tets[u], k);
-      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
-      const double a = T.faceArea(sub.tets[u], k);
-      const double c = lambda * a / (a + meanShared);
-      arcs.push_back({u, local(t), c, c});
-      finiteSum += 2 * c;
-    }
-  }
-  const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
-  for (Index s = 0; s < sub.faces.size(); ++s) {
-    const Index f = sub.faces[s];
-    for (int k = 0; k < 3; ++k) {
-      const Index g = p.faceNeighbours[3 * std::size_t{f} + k];
-      if (g == kInvalid || g < f) continue;
-      const Index gs = faceSlot(sub, g);
-      if (gs == kInvalid) continue;
-      const Index u = local(T.faceTet[f]), v = local(T.faceTet[g]);
-      const Index pf = sub.facePiece[s], pg = sub.facePiece[gs];
-      bool tie;
-      if (!free) tie = p.faceRegion[f] == p.faceRegion[g];
-      else tie = pf == pg && (pf == choice.pieceA || pf == choice.pieceB);
-      if (tie) {
-        infinite.push_back({u, v});
-      } else if (free && p.cut.surfaceEdgeWeight > 0) {
-        const double w = surfaceEdgeCapacity(p, p.edges.faceEdges[3 * std::size_t{f} + k]);
-        arcs.push_back({u, v, w, w});
-        finiteSum += 2 * w;
-      }
-    }
-  }
-  graph.terminals.resize(n);
-  for (Index u = 0; u < n; ++u) {
-    if (seed[u]) continue;
-    const double a = field0.distance[u], b = field1.distance[u];
-    if (std::isinf(a) && std::isinf(b)) graph.terminals[u] = {0.5, 0.5};
-    else if (std::isinf(a)) graph.terminals[u] = {0, 1};
-    else if (std::isinf(b)) graph.terminals[u] = {1, 0};
-    else graph.terminals[u] = {b / (a + b), a / (a + b)};
-    finiteSum += 1;
-  }
-  const double inf = 2 * finiteSum + 1;
-  for (const auto& [u, v] : infinite) arcs.push_back({u, v, inf, inf});
-  for (Index u = 0; u < n; ++u) {
-    if (seed[u] == 1) graph.terminals[u] = {inf, 0};
-    else if (seed[u] == 2) graph.terminals[u] = {0, inf};
-  }
-  graph.towardSink = std::move(field1.distance);
-  graph.towardSource = std::move(field0.distance);
-  graph.sinkOrder = std::move(field1.order);
-  graph.sourceOrder = std::move(field0.order);
-  return graph;
-}
-
-MaxFlow toMaxFlow(CutGraph graph) {
-  MaxFlow flow(graph.nodes);
-  flow.addEdges(std::move(graph.arcs));
-  for (Index u = 0; u < graph.nodes; ++u) flow.addTerminal(u, graph.terminals[u][0], graph.terminals[u][1]);
-  flow.setHints(std::move(graph.towardSink), std::move(graph.towardSource), std::move(graph.sinkOrder),
-                std::move(graph.sourceOrder));
-  return flow;
-}
-
-CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice, const RunBoth& runBoth) {
-  const TetMesh& T = p.tets;
-  const Index n = static_cast<Index>(sub.tets.size());
-  MaxFlow flow = toMaxFlow(buildCutGraph(p, sub, choice, runBoth));  // claims sub: local() below
-  auto local = [&](Index t) { return p.tetLocal[t]; };
-  const double cost = flow.solve();
-
-  CutResult result;
-  for (SubMesh* half : {&result.source, &result.sink}) {
-    half->depth = sub.depth + 1;
-    half->cutRegionPairs = sub.cutRegionPairs;
-    const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
-    half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
-  }
-  for (Index u = 0; u < n; ++u) (flow.sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
-  for (Index f : sub.faces) (flow.sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
-  runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
-  result.record.regionA = p.regionLabel[sub.pieces[choice.pieceA].region];
-  result.record.regionB = p.regionLabel[sub.pieces[choice.pieceB].region];
-  result.record.alpha = choice.alpha;
-  result.record.cost = cost;
-  result.record.tets = n;
-  result.record.depth = sub.depth;
-  return result;
 }
 
 }  // namespace sealdec

@@ -1,34 +1,19 @@
-// From the leaves of the cut tree to closed parts: repair (every part a solid), the
-// umbrella smoothing of the cut surfaces (eq. 5), and the extraction of Tri(T_i).
+// Part repair: every part one face-connected solid with a manifold boundary. Islands (the
+// face-connected components a part holds besides its main one) move to a neighbour; pinches
+// (edges with more than two of a part's boundary faces, vertices where they form several
+// fans) are resolved by moving tets in or out; parts below the minimum volume merge into
+// the neighbour they share the most area with.
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <numeric>
 #include <tuple>
 
-#include "decompose_steps.h"
+#include "parts/parts.h"
 #include "sealdec/error.h"
-#include "sealdec/geometry.h"
-#include "util/timing.h"
 
 namespace sealdec {
 namespace {
-
-/// The tets around each vertex (CSR).
-struct VertexTets {
-  std::vector<Index> start, tets;
-  VertexTets(const TetMesh& mesh) : start(mesh.points.size() + 1, 0) {
-    for (const Tet& t : mesh.tets)
-      for (Index v : t) ++start[v + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    tets.resize(start.back());
-    std::vector<Index> cursor(start.begin(), start.end() - 1);
-    for (Index t = 0; t < mesh.numTets(); ++t)
-      for (Index v : mesh.tets[t]) tets[cursor[v]++] = t;
-  }
-  std::span<const Index> of(Index v) const { return {tets.data() + start[v], tets.data() + start[v + 1]}; }
-};
 
 /// Union–find over dense indices.
 struct DisjointSets {
@@ -358,10 +343,8 @@ std::vector<Pinch> findPinches(const TetMesh& mesh, const VertexTets& vertexTets
   return all;
 }
 
-/// Makes every part one face-connected solid with a manifold boundary. The first pass
-/// looks at every vertex; later passes only at the vertices of tets moved since and of
-/// pinches still open, since a pinch is decided by the tets around its vertex. Fills the
-/// repair figures of `stats`.
+}  // namespace
+
 void repairParts(const TetMesh& mesh, std::vector<Index>& tetPart, Index& numParts, double minPartVolume,
                  const ForEach& forEach, DecomposeStats& stats) {
   const VertexTets vertexTets(mesh);
@@ -419,187 +402,6 @@ void repairParts(const TetMesh& mesh, std::vector<Index>& tetPart, Index& numPar
   numParts = renumberParts(mesh, tetPart, numParts);
   stats.repairMoves = moves.total;
   stats.repairRounds = static_cast<Index>(round + 1);
-}
-
-/// Umbrella smoothing of the cut surfaces (eq. 5), Gauss–Seidel, in place on the shared
-/// tet mesh points: O (surface) vertices stay; I vertices (on curves where three or more
-/// parts meet) move to the mean of their two curve neighbours, or stay where several
-/// curves meet; R vertices move to the mean of their cut-surface neighbours. A move that
-/// would leave any tet around the vertex without positive volume is halved, up to four
-/// times, then skipped.
-Index smoothCuts(TetMesh& mesh, const std::vector<Index>& tetPart, const SmoothOptions& options) {
-  const VertexTets vertexTets(mesh);
-  // Cut faces and, per edge of the cut surfaces, how many cut faces meet there.
-  std::vector<std::array<Index, 2>> cutEdges;
-  for (Index t = 0; t < mesh.numTets(); ++t)
-    for (int k = 0; k < 4; ++k) {
-      const Index n = mesh.neighbour(t, k);
-      if (n == kInvalid || n < t || tetPart[n] == tetPart[t]) continue;
-      const auto f = mesh.faceVertices(t, k);
-      for (int c = 0; c < 3; ++c) cutEdges.push_back({std::min(f[c], f[(c + 1) % 3]), std::max(f[c], f[(c + 1) % 3])});
-    }
-  if (cutEdges.empty()) return 0;
-  std::sort(cutEdges.begin(), cutEdges.end());
-  struct Edge {
-    Index a, b, faces;
-  };
-  std::vector<Edge> edges;
-  for (std::size_t i = 0; i < cutEdges.size();) {
-    std::size_t j = i;
-    while (j < cutEdges.size() && cutEdges[j] == cutEdges[i]) ++j;
-    edges.push_back({cutEdges[i][0], cutEdges[i][1], static_cast<Index>(j - i)});
-    i = j;
-  }
-  cutEdges.clear();
-  cutEdges.shrink_to_fit();
-
-  // Neighbours of each movable vertex: along junction curves for I, over the cut
-  // surface for R.
-  const Index nv = static_cast<Index>(mesh.points.size());
-  std::vector<std::vector<Index>> surfaceNbrs, junctionNbrs;
-  std::vector<Index> slot(nv, kInvalid), movable;
-  auto slotOf = [&](Index v) {
-    if (slot[v] == kInvalid) {
-      slot[v] = static_cast<Index>(movable.size());
-      movable.push_back(v);
-      surfaceNbrs.emplace_back();
-      junctionNbrs.emplace_back();
-    }
-    return slot[v];
-  };
-  double lengthSum = 0;
-  for (const Edge& e : edges) {
-    lengthSum += norm(mesh.points[e.a] - mesh.points[e.b]);
-    for (auto [v, w] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-      if (v < mesh.inputPoints) continue;
-      const Index s = slotOf(v);
-      surfaceNbrs[s].push_back(w);
-      if (e.faces >= 3) junctionNbrs[s].push_back(w);
-    }
-  }
-  const double meanEdge = lengthSum / static_cast<double>(edges.size());
-  const double minVolume = 1e-12 * meanEdge * meanEdge * meanEdge;
-  std::vector<std::uint8_t> fixed(movable.size(), 0);
-  for (Index s = 0; s < movable.size(); ++s)
-    if (!junctionNbrs[s].empty()) {
-      if (junctionNbrs[s].size() == 2) surfaceNbrs[s] = junctionNbrs[s];
-      else fixed[s] = 1;
-    }
-
-  auto positiveAround = [&](Index v) {
-    for (Index t : vertexTets.of(v))
-      if (!(mesh.volume(t) > minVolume)) return false;
-    return true;
-  };
-  Index iteration = 0;
-  for (; iteration < static_cast<Index>(options.maxIterations); ++iteration) {
-    double largest = 0;
-    for (Index s = 0; s < movable.size(); ++s) {
-      if (fixed[s]) continue;
-      const Index v = movable[s];
-      Vec3 mean{};
-      for (Index w : surfaceNbrs[s]) mean += mesh.points[w];
-      mean = mean / static_cast<double>(surfaceNbrs[s].size());
-      const Vec3 from = mesh.points[v];
-      Vec3 step = mean - from;
-      for (int halving = 0; halving <= 4; ++halving, step *= 0.5) {
-        mesh.points[v] = from + step;
-        if (positiveAround(v)) break;
-        mesh.points[v] = from;
-      }
-      largest = std::max(largest, norm(mesh.points[v] - from));
-    }
-    if (largest < options.tolerance * meanEdge) {
-      ++iteration;
-      break;
-    }
-  }
-  return iteration;
-}
-
-/// Tri(T_i): the boundary of one part as a compact mesh. Input faces keep the input's
-/// vertex order; cut faces are oriented out of the part.
-Part extractPart(const TetMesh& mesh, const TriMesh& surface, const std::vector<Index>& tetPart,
-                 std::span<const Index> partTets, Index part) {
-  Part out;
-  out.tets = static_cast<Index>(partTets.size());
-  std::vector<Triangle> faces;
-  std::vector<std::uint8_t> isCut;
-  for (Index t : partTets) {
-    out.volume += mesh.volume(t);
-    for (int k = 0; k < 4; ++k) {
-      const Index n = mesh.neighbour(t, k);
-      if (n != kInvalid && tetPart[n] == part) continue;
-      const Index f = mesh.surface(t, k);
-      if (f != kInvalid) out.inputFaces.push_back(f);
-      faces.push_back(f != kInvalid ? surface.faces[f] : mesh.faceVertices(t, k));
-      isCut.push_back(f == kInvalid);
-    }
-  }
-  std::sort(out.inputFaces.begin(), out.inputFaces.end());
-  std::vector<Index> ids;
-  ids.reserve(3 * faces.size());
-  for (const Triangle& t : faces) ids.insert(ids.end(), t.begin(), t.end());
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  out.mesh.points.reserve(ids.size());
-  for (Index v : ids) out.mesh.points.push_back(mesh.points[v]);
-  out.mesh.faces.reserve(faces.size());
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    Triangle t;
-    for (int c = 0; c < 3; ++c)
-      t[c] = static_cast<Index>(std::lower_bound(ids.begin(), ids.end(), faces[i][c]) - ids.begin());
-    out.mesh.faces.push_back(t);
-    const double a = faceArea(out.mesh, out.mesh.numFaces() - 1);
-    out.area += a;
-    if (isCut[i]) out.cutArea += a;
-  }
-  return out;
-}
-
-}  // namespace
-
-Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMesh> leaves,
-                            const DecomposeOptions& options, const ForEach& forEach, DecomposeStats& stats) {
-  TetMesh& mesh = problem.tets;
-  const TriMesh& surface = *problem.surface;
-  std::vector<Index> tetPart(mesh.numTets(), kInvalid);
-  Index numParts = static_cast<Index>(leaves.size());
-  for (Index part = 0; part < numParts; ++part)
-    for (Index t : leaves[part].tets) tetPart[t] = part;
-  for (Index p : tetPart)
-    if (p == kInvalid) throw Error(ErrorCode::Internal, "a tet belongs to no leaf of the cut tree");
-
-  auto start = std::chrono::steady_clock::now();
-  double totalVolume = 0;
-  for (Index t = 0; t < mesh.numTets(); ++t) totalVolume += mesh.volume(t);
-  repairParts(mesh, tetPart, numParts, options.cut.minPartVolumeFraction * totalVolume, forEach, stats);
-  stats.seconds.repair = secondsSince(start);
-
-  start = std::chrono::steady_clock::now();
-  if (options.smooth.enabled) stats.smoothIterations = smoothCuts(mesh, tetPart, options.smooth);
-  stats.invertedTets = 0;
-  for (Index t = 0; t < mesh.numTets(); ++t) stats.invertedTets += !(mesh.volume(t) > 0);
-  stats.seconds.smooth = secondsSince(start);
-  if (stats.invertedTets) throw Error(ErrorCode::Internal, "smoothing inverted a tet");
-
-  start = std::chrono::steady_clock::now();
-  std::vector<Index> partStart(std::size_t{numParts} + 1, 0), partTets(mesh.numTets());
-  for (Index p : tetPart) ++partStart[p + 1];
-  std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());
-  {
-    std::vector<Index> cursor(partStart.begin(), partStart.end() - 1);
-    for (Index t = 0; t < mesh.numTets(); ++t) partTets[cursor[tetPart[t]]++] = t;
-  }
-  Decomposition result;
-  result.parts.resize(numParts);
-  forEach(numParts, [&](Index p) {
-    result.parts[p] = extractPart(mesh, surface, tetPart, {partTets.data() + partStart[p], partTets.data() + partStart[p + 1]}, p);
-  });
-  result.facePart.resize(surface.faces.size());
-  for (Index f = 0; f < surface.numFaces(); ++f) result.facePart[f] = tetPart[mesh.faceTet[f]];
-  stats.seconds.extract = secondsSince(start);
-  return result;
 }
 
 }  // namespace sealdec

@@ -1,0 +1,159 @@
+// The flow graph of one cut (§3.3.1 of the paper, eq. 2–4, with the typo in eq. 3
+// corrected: the sink's t-link of a fuzzy tet is d0 / (d0 + d1)).
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "cut/distance_field.h"
+#include "cut/maxflow.h"
+#include "cut/regions.h"
+#include "decompose_steps.h"
+
+namespace sealdec {
+namespace {
+
+/// Tet adjacency inside a sub-mesh (CSR over local indices), with centroid distances for
+/// Dijkstra and the mean area of the triangles its tets share (eq. 4's normalizer).
+struct TetAdjacency {
+  std::vector<Index> start, next;
+  std::vector<double> length;
+  double meanSharedArea = 1;
+};
+
+TetAdjacency tetAdjacency(const DecompositionProblem& p, const SubMesh& sub) {
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  std::vector<Vec3> centroid(n);
+  for (Index u = 0; u < n; ++u) centroid[u] = T.centroid(sub.tets[u]);
+  TetAdjacency adj;
+  adj.start.assign(std::size_t{n} + 1, 0);
+  adj.next.reserve(4 * std::size_t{n});
+  adj.length.reserve(4 * std::size_t{n});
+  double sharedArea = 0;
+  Index sharedFaces = 0;
+  for (Index u = 0; u < n; ++u) {
+    for (int k = 0; k < 4; ++k) {
+      const Index t = T.neighbour(sub.tets[u], k);
+      if (t == kInvalid || !sub.contains(p, t)) continue;
+      const Index v = p.tetLocal[t];
+      adj.next.push_back(v);
+      adj.length.push_back(norm(centroid[v] - centroid[u]));
+      if (v > u) sharedArea += T.faceArea(sub.tets[u], k), ++sharedFaces;
+    }
+    adj.start[u + 1] = static_cast<Index>(adj.next.size());
+  }
+  if (sharedFaces) adj.meanSharedArea = sharedArea / sharedFaces;
+  return adj;
+}
+
+/// The free rule's price of cutting the surface across edge e.
+double surfaceEdgeCapacity(const DecompositionProblem& p, Index e) {
+  const double pi = std::numbers::pi, c0 = p.cut.surfaceEdgeSpread;
+  const double shape = std::clamp((p.edgeAngle[e] - pi * (1 - c0)) / (pi * c0), p.cut.surfaceEdgeFloor, 1.0);
+  return p.cut.surfaceEdgeWeight * (p.cut.lambda / 2) * (p.edgeLength[e] / p.meanEdgeLength) * shape;
+}
+
+}  // namespace
+
+CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
+                       const RunBoth& runBoth) {
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  sub.claim(p);
+  auto local = [&](Index t) { return p.tetLocal[t]; };
+  CutGraph graph;
+  graph.nodes = n;
+
+  // Seeds: the tets holding the faces of the two seed pieces.
+  std::vector<std::uint8_t> seed(n, 0);  // 1 = N0 (source), 2 = N1 (sink)
+  std::vector<Index> sources, sinks;
+  for (Index s = 0; s < sub.faces.size(); ++s) {
+    const Index piece = sub.facePiece[s];
+    if (piece != choice.pieceA && piece != choice.pieceB) continue;
+    const Index u = local(T.faceTet[sub.faces[s]]);
+    seed[u] = piece == choice.pieceA ? 1 : 2;
+    (piece == choice.pieceA ? sources : sinks).push_back(u);
+  }
+  DistanceField field0, field1;
+  double meanShared = 1;
+  {
+    const TetAdjacency adj = tetAdjacency(p, sub);
+    meanShared = adj.meanSharedArea;
+    runBoth([&] { field0 = distanceField(adj.start, adj.next, adj.length, sources); },
+            [&] { field1 = distanceField(adj.start, adj.next, adj.length, sinks); });
+  }
+
+  // Arcs between tets: E1 (shared triangles), E3 (surface tets tied within a region) and,
+  // for the free rule, priced surface edges. ∞ is a capacity above the sum of all
+  // finite ones, patched in once that sum is known.
+  std::vector<FlowEdge>& arcs = graph.arcs;
+  arcs.reserve(2 * std::size_t{n} + sub.faces.size());
+  std::vector<std::array<Index, 2>> infinite;
+  double finiteSum = 0;
+  const double lambda = p.cut.lambda;
+  for (Index u = 0; u < n; ++u) {
+    for (int k = 0; k < 4; ++k) {
+      const Index t = T.neighbour(sub.tets[u], k);
+      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
+      const double a = T.faceArea(sub.tets[u], k);
+      const double c = lambda * a / (a + meanShared);
+      arcs.push_back({u, local(t), c, c});
+      finiteSum += 2 * c;
+    }
+  }
+  const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
+  for (Index s = 0; s < sub.faces.size(); ++s) {
+    const Index f = sub.faces[s];
+    for (int k = 0; k < 3; ++k) {
+      const Index g = p.faceNeighbours[3 * std::size_t{f} + k];
+      if (g == kInvalid || g < f) continue;
+      const Index gs = faceSlot(sub, g);
+      if (gs == kInvalid) continue;
+      const Index u = local(T.faceTet[f]), v = local(T.faceTet[g]);
+      const Index pf = sub.facePiece[s], pg = sub.facePiece[gs];
+      bool tie;
+      if (!free) tie = p.faceRegion[f] == p.faceRegion[g];
+      else tie = pf == pg && (pf == choice.pieceA || pf == choice.pieceB);
+      if (tie) {
+        infinite.push_back({u, v});
+      } else if (free && p.cut.surfaceEdgeWeight > 0) {
+        const double w = surfaceEdgeCapacity(p, p.edges.faceEdges[3 * std::size_t{f} + k]);
+        arcs.push_back({u, v, w, w});
+        finiteSum += 2 * w;
+      }
+    }
+  }
+  graph.terminals.resize(n);
+  for (Index u = 0; u < n; ++u) {
+    if (seed[u]) continue;
+    const double a = field0.distance[u], b = field1.distance[u];
+    if (std::isinf(a) && std::isinf(b)) graph.terminals[u] = {0.5, 0.5};
+    else if (std::isinf(a)) graph.terminals[u] = {0, 1};
+    else if (std::isinf(b)) graph.terminals[u] = {1, 0};
+    else graph.terminals[u] = {b / (a + b), a / (a + b)};
+    finiteSum += 1;
+  }
+  const double inf = 2 * finiteSum + 1;
+  for (const auto& [u, v] : infinite) arcs.push_back({u, v, inf, inf});
+  for (Index u = 0; u < n; ++u) {
+    if (seed[u] == 1) graph.terminals[u] = {inf, 0};
+    else if (seed[u] == 2) graph.terminals[u] = {0, inf};
+  }
+  graph.towardSink = std::move(field1.distance);
+  graph.towardSource = std::move(field0.distance);
+  graph.sinkOrder = std::move(field1.order);
+  graph.sourceOrder = std::move(field0.order);
+  return graph;
+}
+
+MaxFlow toMaxFlow(CutGraph graph) {
+  MaxFlow flow(graph.nodes);
+  flow.addEdges(std::move(graph.arcs));
+  for (Index u = 0; u < graph.nodes; ++u) flow.addTerminal(u, graph.terminals[u][0], graph.terminals[u][1]);
+  flow.setHints(std::move(graph.towardSink), std::move(graph.towardSource), std::move(graph.sinkOrder),
+                std::move(graph.sourceOrder));
+  return flow;
+}
+
+}  // namespace sealdec

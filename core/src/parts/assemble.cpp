@@ -1,0 +1,56 @@
+// From the leaves of the cut tree to closed parts: repair (every part a solid), the
+// umbrella smoothing of the cut surfaces (eq. 5), and the extraction of Tri(T_i).
+
+#include <chrono>
+#include <numeric>
+
+#include "parts/parts.h"
+#include "sealdec/error.h"
+#include "util/timing.h"
+
+namespace sealdec {
+
+Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMesh> leaves,
+                            const DecomposeOptions& options, const ForEach& forEach, DecomposeStats& stats) {
+  TetMesh& mesh = problem.tets;
+  const TriMesh& surface = *problem.surface;
+  std::vector<Index> tetPart(mesh.numTets(), kInvalid);
+  Index numParts = static_cast<Index>(leaves.size());
+  for (Index part = 0; part < numParts; ++part)
+    for (Index t : leaves[part].tets) tetPart[t] = part;
+  for (Index p : tetPart)
+    if (p == kInvalid) throw Error(ErrorCode::Internal, "a tet belongs to no leaf of the cut tree");
+
+  auto start = std::chrono::steady_clock::now();
+  double totalVolume = 0;
+  for (Index t = 0; t < mesh.numTets(); ++t) totalVolume += mesh.volume(t);
+  repairParts(mesh, tetPart, numParts, options.cut.minPartVolumeFraction * totalVolume, forEach, stats);
+  stats.seconds.repair = secondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  if (options.smooth.enabled) stats.smoothIterations = smoothCuts(mesh, tetPart, options.smooth);
+  stats.invertedTets = 0;
+  for (Index t = 0; t < mesh.numTets(); ++t) stats.invertedTets += !(mesh.volume(t) > 0);
+  stats.seconds.smooth = secondsSince(start);
+  if (stats.invertedTets) throw Error(ErrorCode::Internal, "smoothing inverted a tet");
+
+  start = std::chrono::steady_clock::now();
+  std::vector<Index> partStart(std::size_t{numParts} + 1, 0), partTets(mesh.numTets());
+  for (Index p : tetPart) ++partStart[p + 1];
+  std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());
+  {
+    std::vector<Index> cursor(partStart.begin(), partStart.end() - 1);
+    for (Index t = 0; t < mesh.numTets(); ++t) partTets[cursor[tetPart[t]]++] = t;
+  }
+  Decomposition result;
+  result.parts.resize(numParts);
+  forEach(numParts, [&](Index p) {
+    result.parts[p] = extractPart(mesh, surface, tetPart, {partTets.data() + partStart[p], partTets.data() + partStart[p + 1]}, p);
+  });
+  result.facePart.resize(surface.faces.size());
+  for (Index f = 0; f < surface.numFaces(); ++f) result.facePart[f] = tetPart[mesh.faceTet[f]];
+  stats.seconds.extract = secondsSince(start);
+  return result;
+}
+
+}  // namespace sealdec
