@@ -24,6 +24,7 @@
 /// yields exactly the same regions; the same input gives the same output on every run.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sealdec/mesh.h"
@@ -95,5 +96,17 @@ int autoProxyCount(Index faceCount);
 /// @throw Error InvalidArgument for a mesh without faces, a face index out of range,
 ///        proxies < 0, maxIterations < 0, iterationsPerInsertion < 0 or insertionGrowth < 0.
 VsaResult segmentSurface(const TriMesh& mesh, const VsaOptions& options = {});
+
+/// An over-segmentation of a labelled mesh, finer than its labels, as a surface segmentation
+/// of a real mesh would be: each label's faces are clustered by normal (spherical k-means with
+/// `patchesPerLabel` clusters, deterministic farthest-point seeds, area weighted), each cluster
+/// is split into face-connected components, and components of fewer than
+/// max(4, labelFaces / (20 · patchesPerLabel)) faces are merged into the same-label
+/// neighbouring patch they share most edges with. Every patch is connected (across manifold
+/// edges) and lies within one label. Patches are numbered 0.. in order of their smallest face.
+/// @param labels  one per face, ≥ 0
+/// @throw Error(InvalidArgument) for mismatched sizes, a negative label or patchesPerLabel < 1.
+std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::int32_t> labels,
+                                      int patchesPerLabel = 4);
 
 }  // namespace sealdec

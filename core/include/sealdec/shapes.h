@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "sealdec/mesh.h"
+#include "sealdec/segment.h"
 
 namespace sealdec {
 
@@ -90,17 +91,7 @@ Shape makeShape(const std::string& name, const ShapeOptions& options = {});
 /// union (a lower bound of the true distance there), exact outside.
 double signedDistance(const Shape& shape, Vec3 p);
 
-/// An over-segmentation of a labelled mesh, finer than its labels, as a surface segmentation
-/// of a real mesh would be: each label's faces are clustered by normal (spherical k-means with
-/// `patchesPerLabel` clusters, deterministic farthest-point seeds, area weighted), each cluster
-/// is split into face-connected components, and components of fewer than
-/// max(4, labelFaces / (20 · patchesPerLabel)) faces are merged into the same-label
-/// neighbouring patch they share most edges with. Every patch is connected (across manifold
-/// edges) and lies within one label. Patches are numbered 0.. in order of their smallest face.
-/// @param labels  one per face, ≥ 0
-/// @throw Error(InvalidArgument) for mismatched sizes, a negative label or patchesPerLabel < 1.
-std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::int32_t> labels,
-                                      int patchesPerLabel = 4);
+/// The over-segmentation of a shape's primitive labels (overSegment in sealdec/segment.h).
 inline std::vector<std::int32_t> overSegment(const Shape& shape, int patchesPerPrimitive = 4) {
   return overSegment(shape.mesh, shape.labels, patchesPerPrimitive);
 }

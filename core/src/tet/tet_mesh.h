@@ -58,6 +58,18 @@ struct TetMesh {
 TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {},
                        const std::atomic<bool>* cancel = nullptr);
 
+/// Matches every surface face of the tet mesh to the input face on the same three
+/// vertices, by sorting both lists: Tri(T) = M holds when the match is a bijection.
+void mapSurfaceFaces(const TriMesh& surface, TetMesh& mesh);
+
+/// TetGen carves away the tets outside the outer surface only (it is given no hole
+/// points): the void of a cavity, a closed surface of the input inside the solid, comes
+/// back filled with tets. Every input face the tets hold inside has the solid behind it
+/// and the void in front (its normal points out of the solid). So the tets in front of
+/// such a face, and all tets reached from them without crossing an input face, are the
+/// voids' tets: they are removed, with the Steiner points only they used.
+void removeCavityTets(const TriMesh& surface, TetMesh& mesh);
+
 /// Splits every tet with two or more surface faces 1-to-4 at its centroid, so that each
 /// tet holds at most one input face. Returns the number of tets split.
 Index splitMultiSurfaceTets(TetMesh& mesh);

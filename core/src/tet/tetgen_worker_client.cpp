@@ -1,0 +1,227 @@
+// The calling side of TetGen's worker process (sealdec-tetgen, worker/tetgen_worker.cpp):
+// the worker is spawned for each call, sent the surface and the switches over a socket
+// (tetgen_protocol.h), and its reply read back; a crash ends the worker only.
+
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <optional>
+#include <string_view>
+
+#include "sealdec/error.h"
+#include "sealdec/helper_programs.h"
+#include "tet/tetgen_protocol.h"
+#include "tet/tetgen_run.h"
+#include "util/helper_folders.h"
+
+namespace sealdec {
+
+const std::string& workerPath() {
+  static const std::string path = [] {
+    for (const std::string& folder : detail::helperFolders()) {
+      const std::string candidate = folder + "/" + tetgen_protocol::kWorkerName;
+      if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    }
+    return std::string();
+  }();
+  return path;
+}
+
+namespace {
+
+/// Closes a file descriptor when it goes out of scope.
+struct FileDescriptor {
+  int fd = -1;
+  FileDescriptor() = default;
+  explicit FileDescriptor(int f) : fd(f) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor() { reset(); }
+  void reset() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+};
+
+/// The last line the worker wrote to its standard error (an assertion, say), if any.
+std::string lastLine(int fd) {
+  std::string text;
+  char buffer[4096];
+  ::lseek(fd, 0, SEEK_SET);
+  for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(n));
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  const std::size_t start = text.find_last_of('\n');
+  return start == std::string::npos ? text : text.substr(start + 1);
+}
+
+/// The caller's environment with glibc's malloc told to back its heap with transparent
+/// huge pages (GLIBC_TUNABLES glibc.malloc.hugetlb=1, added to any tunables already set).
+/// TetGen allocates its mesh in pools that a fresh process faults in page by page: on
+/// Hand 189 its run took 0.78 s in the worker without this and 0.64 s with it (medians of
+/// 5), where a warm heap in the calling process gave 0.72 s.
+struct WorkerEnvironment {
+  std::vector<std::string> entries;
+  std::vector<char*> pointers;
+  WorkerEnvironment() {
+    constexpr std::string_view key = "GLIBC_TUNABLES=", tunable = "glibc.malloc.hugetlb=1";
+    bool found = false;
+    for (char** e = environ; *e; ++e) {
+      std::string entry = *e;
+      if (entry.starts_with(key)) {
+        found = true;
+        entry += entry.size() > key.size() ? ":" : "";
+        entry += tunable;
+      }
+      entries.push_back(std::move(entry));
+    }
+    if (!found) entries.push_back(std::string(key) + std::string(tunable));
+    for (std::string& entry : entries) pointers.push_back(entry.data());
+    pointers.push_back(nullptr);
+  }
+};
+
+/// Waits until the worker's reply starts (or it ends) while `cancel` stays false, looking
+/// every 50 ms; false when cancelled first.
+bool awaitReply(int fd, const std::atomic<bool>& cancel) {
+  pollfd reply{fd, POLLIN, 0};
+  for (;;) {
+    if (cancel.load(std::memory_order_relaxed)) return false;
+    const int ready = ::poll(&reply, 1, 50);
+    if (ready > 0 || (ready < 0 && errno != EINTR)) return true;
+  }
+}
+
+/// TetGen in the worker process (sealdec-tetgen), with the request's flags
+/// (tetgen_protocol.h). Nothing when the worker crashed, with `crash` saying how.
+std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriMesh& surface,
+                                           const std::string& switches, std::uint32_t flags,
+                                           const std::atomic<bool>* cancel, std::string& crash) {
+  using namespace tetgen_protocol;
+  auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
+  int pair[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) fail(std::string("no socket: ") + std::strerror(errno));
+  FileDescriptor ours(pair[0]), theirs(pair[1]);
+  FileDescriptor errors(::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC));
+  if (errors.fd < 0) fail(std::string("no file for its messages: ") + std::strerror(errno));
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, theirs.fd, 0);
+  posix_spawn_file_actions_adddup2(&actions, theirs.fd, 1);
+  posix_spawn_file_actions_adddup2(&actions, errors.fd, 2);
+  char* argv[] = {const_cast<char*>(worker.c_str()), nullptr};
+  // The worker starts with no signal blocked and every signal at its default, whatever
+  // the calling thread and program have set (an ignored SIGPIPE, a blocked SIGCHLD).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setsigdefault(&attributes, &all);
+  // A process group of its own: a terminal's Ctrl-C goes to the caller, which decides
+  // (cancel), instead of killing TetGen under it, which would read as a crash.
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+  const WorkerEnvironment environment;
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, worker.c_str(), &actions, &attributes, argv, environment.pointers.data());
+  posix_spawnattr_destroy(&attributes);
+  posix_spawn_file_actions_destroy(&actions);
+  // A worker that cannot be started (a sandbox that forbids it, no processes left) is
+  // no reason to refuse the input: TetGen runs here instead.
+  if (spawned != 0) return tetgenInProcess(surface, switches);
+  theirs.reset();
+
+  // The reply is read in full before the worker is waited for; a worker that ends early
+  // just ends the reply.
+  TetGenOutput result;
+  bool complete = false;
+  std::int32_t status = 0;
+  int wstatus = 0;
+  auto reap = [&] {
+    ours.reset();
+    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    }
+  };
+  try {
+    const std::uint32_t length = static_cast<std::uint32_t>(switches.size());
+    const std::uint64_t points = surface.points.size(), faces = surface.faces.size();
+    bool sent = writeAll(ours.fd, kRequestTag, sizeof kRequestTag) && writeAll(ours.fd, &flags, sizeof flags) &&
+                writeAll(ours.fd, &length, sizeof length) &&
+                writeAll(ours.fd, switches.data(), length) && writeAll(ours.fd, &points, sizeof points) &&
+                writeAll(ours.fd, surface.points.data(), points * sizeof(Vec3)) &&
+                writeAll(ours.fd, &faces, sizeof faces);
+    sent = sent && writeAll(ours.fd, surface.faces.data(), faces * sizeof(Triangle));
+    ::shutdown(ours.fd, SHUT_WR);
+    if (sent && cancel && !awaitReply(ours.fd, *cancel)) {
+      ::kill(pid, SIGKILL);  // reaped below, as on every way out
+      throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
+    }
+    char tag[8];
+    std::uint64_t outPoints = 0, tets = 0;
+    if (sent && readAll(ours.fd, tag, sizeof tag) && std::memcmp(tag, kReplyTag, sizeof tag) == 0 &&
+        readAll(ours.fd, &status, sizeof status)) {
+      if (status != 0) {
+        complete = true;
+      } else if (readAll(ours.fd, &outPoints, sizeof outPoints)) {
+        result.points.resize(outPoints);
+        if (readAll(ours.fd, result.points.data(), outPoints * sizeof(Vec3)) && readAll(ours.fd, &tets, sizeof tets) &&
+            readAll(ours.fd, &result.corners, sizeof result.corners)) {
+          if (tets == 0 || result.corners <= 0) {
+            complete = true;
+          } else {
+            result.tets.resize(tets * static_cast<std::uint64_t>(result.corners));
+            result.neighbours.resize(4 * tets);
+            complete = readAll(ours.fd, result.tets.data(), result.tets.size() * sizeof(int)) &&
+                       readAll(ours.fd, result.neighbours.data(), result.neighbours.size() * sizeof(int));
+          }
+        }
+      }
+    }
+  } catch (...) {
+    reap();  // no worker is left behind unwaited for (an allocation of the reply failed)
+    throw;
+  }
+  reap();
+  // A worker that ends without its whole reply died in TetGen: by a signal, or by an exit
+  // of its own (a sanitizer's report of TetGen's double free, say).
+  if (WIFSIGNALED(wstatus) || !complete) {
+    std::string how;
+    if (WIFSIGNALED(wstatus)) {
+      const char* signal = sigdescr_np(WTERMSIG(wstatus));
+      how = signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus));
+    } else {
+      how = "its worker ended with exit status " + std::to_string(WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
+    }
+    const std::string said = lastLine(errors.fd);
+    crash = "TetGen crashed on this input (" + how + ")" + (said.empty() ? "" : ": " + said);
+    return std::nullopt;
+  }
+  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("its worker " + worker + " failed after replying");
+  if (status != 0) tetgenThrew(status);
+  return result;
+}
+
+}  // namespace
+
+TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches, const std::atomic<bool>* cancel) {
+  std::string crash, again;
+  if (std::optional<TetGenOutput> out = tetgenInWorker(workerPath(), surface, switches, 0, cancel, crash))
+    return *std::move(out);
+  std::optional<TetGenOutput> out =
+      tetgenInWorker(workerPath(), surface, switches, tetgen_protocol::kUnsortedInsertion, cancel, again);
+  if (!out) throw Error(ErrorCode::TetgenFailed, crash);
+  return *std::move(out);
+}
+
+std::string tetgenWorkerPath() { return workerPath(); }
+
+}  // namespace sealdec
