@@ -12,6 +12,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/topology.h"
+#include "util/compaction.h"
 
 namespace sealdec {
 
@@ -323,26 +324,11 @@ openvdb_module::Isosurface sampleAndMesh(std::span<const ShapePrimitive> primiti
 
 /// The isosurface as an outward triangle mesh without unused points.
 TriMesh shapeMesh(const openvdb_module::Isosurface& surface) {
-  TriMesh mesh = openvdb_module::triangulate(surface);
-
-  // Drop points no face uses, keeping the order of the rest.
-  std::vector<Index> remap(mesh.points.size(), kInvalid);
-  for (const Triangle& t : mesh.faces)
-    for (Index v : t) remap[v] = 0;
-  Index next = 0;
-  for (Index v = 0; v < remap.size(); ++v)
-    if (remap[v] == 0) {
-      mesh.points[next] = mesh.points[v];
-      remap[v] = next++;
-    }
-  mesh.points.resize(next);
-  for (Triangle& t : mesh.faces)
-    for (Index& v : t) v = remap[v];
-
+  const TriMesh meshed = openvdb_module::triangulate(surface);
+  TriMesh mesh = compactMesh(meshed.points, meshed.faces);
   // Orientation follows from the sign of the enclosed volume rather than from OpenVDB's
   // winding convention, so the result is outward whatever that convention is.
-  if (signedVolume(mesh) < 0)
-    for (Triangle& t : mesh.faces) std::swap(t[1], t[2]);
+  orientOutward(mesh);
   return mesh;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // Private helpers shared by the readers and writers of sealdec_io: error messages that
 // name file and line, a text cursor over a whole file held in memory, number
-// formatting that round-trips, and fan triangulation.
+// formatting that round-trips, the lines and bytes the writers share, and fan triangulation.
 
+#include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -216,6 +218,37 @@ inline void appendUint(std::string& out, std::uint64_t v) {
   char buf[24];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
+}
+
+/// Appends "x y z\n", each coordinate as appendDouble writes it: a vertex line of the text
+/// formats (after its keyword, if the format has one).
+inline void appendPointLine(std::string& out, const Vec3& p) {
+  appendDouble(out, p.x);
+  out += ' ';
+  appendDouble(out, p.y);
+  out += ' ';
+  appendDouble(out, p.z);
+  out += '\n';
+}
+
+/// Appends "a b c\n", the corners of t plus `base` (0 for OFF and PLY, 1 for OBJ): a face
+/// line of the text formats (after its keyword or count).
+inline void appendTriangleLine(std::string& out, const Triangle& t, std::uint64_t base) {
+  appendUint(out, t[0] + base);
+  out += ' ';
+  appendUint(out, t[1] + base);
+  out += ' ';
+  appendUint(out, t[2] + base);
+  out += '\n';
+}
+
+/// Appends v's bytes in little-endian order (the binary PLY and STL layouts).
+template <class T>
+void putLittle(std::string& out, T v) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
+  out.append(reinterpret_cast<const char*>(b), sizeof(T));
 }
 
 /// Appends the fan v0 v1 v2, v0 v2 v3, ... of a polygon with n >= 3 corners.

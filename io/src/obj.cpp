@@ -128,21 +128,11 @@ std::string encodeObj(const TriMesh& mesh) {
   out.reserve(mesh.points.size() * 40 + mesh.faces.size() * 24 + 64);
   for (const Vec3& p : mesh.points) {
     out += "v ";
-    detail::appendDouble(out, p.x);
-    out += ' ';
-    detail::appendDouble(out, p.y);
-    out += ' ';
-    detail::appendDouble(out, p.z);
-    out += '\n';
+    detail::appendPointLine(out, p);
   }
   for (const Triangle& t : mesh.faces) {
     out += "f ";
-    detail::appendUint(out, std::uint64_t{t[0]} + 1);
-    out += ' ';
-    detail::appendUint(out, std::uint64_t{t[1]} + 1);
-    out += ' ';
-    detail::appendUint(out, std::uint64_t{t[2]} + 1);
-    out += '\n';
+    detail::appendTriangleLine(out, t, 1);
   }
   return out;
 }

@@ -133,22 +133,10 @@ std::string encodeOff(const TriMesh& mesh) {
   out += ' ';
   detail::appendUint(out, mesh.faces.size());
   out += " 0\n";
-  for (const Vec3& p : mesh.points) {
-    detail::appendDouble(out, p.x);
-    out += ' ';
-    detail::appendDouble(out, p.y);
-    out += ' ';
-    detail::appendDouble(out, p.z);
-    out += '\n';
-  }
+  for (const Vec3& p : mesh.points) detail::appendPointLine(out, p);
   for (const Triangle& t : mesh.faces) {
     out += "3 ";
-    detail::appendUint(out, t[0]);
-    out += ' ';
-    detail::appendUint(out, t[1]);
-    out += ' ';
-    detail::appendUint(out, t[2]);
-    out += '\n';
+    detail::appendTriangleLine(out, t, 0);
   }
   return out;
 }

@@ -509,17 +509,6 @@ void readBinaryBody(std::string_view body, const Header& h, const Layout& l, Rea
   polygons.finish(result, name, "face");
 }
 
-// ---------------------------------------------------------------------------------
-// Writer helpers
-
-template <class T>
-void putLittle(std::string& out, T v) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
-  out.append(reinterpret_cast<const char*>(b), sizeof(T));
-}
-
 }  // namespace
 
 ReadResult readPly(std::string_view data, const std::string& name) {
@@ -563,32 +552,20 @@ std::string encodePly(const TriMesh& mesh, Encoding encoding) {
   if (binary) {
     out.reserve(out.size() + mesh.points.size() * 24 + mesh.faces.size() * 13);
     for (const Vec3& p : mesh.points) {
-      putLittle(out, p.x);
-      putLittle(out, p.y);
-      putLittle(out, p.z);
+      detail::putLittle(out, p.x);
+      detail::putLittle(out, p.y);
+      detail::putLittle(out, p.z);
     }
     for (const Triangle& t : mesh.faces) {
       out += static_cast<char>(3);
-      for (Index v : t) putLittle(out, v);
+      for (Index v : t) detail::putLittle(out, v);
     }
   } else {
     out.reserve(out.size() + mesh.points.size() * 40 + mesh.faces.size() * 24);
-    for (const Vec3& p : mesh.points) {
-      detail::appendDouble(out, p.x);
-      out += ' ';
-      detail::appendDouble(out, p.y);
-      out += ' ';
-      detail::appendDouble(out, p.z);
-      out += '\n';
-    }
+    for (const Vec3& p : mesh.points) detail::appendPointLine(out, p);
     for (const Triangle& t : mesh.faces) {
       out += "3 ";
-      detail::appendUint(out, t[0]);
-      out += ' ';
-      detail::appendUint(out, t[1]);
-      out += ' ';
-      detail::appendUint(out, t[2]);
-      out += '\n';
+      detail::appendTriangleLine(out, t, 0);
     }
   }
   return out;

@@ -203,14 +203,6 @@ ReadResult readAsciiStl(std::string_view data, const std::string& name) {
   return result;
 }
 
-template <class T>
-void putLittle(std::string& out, T v) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
-  out.append(reinterpret_cast<const char*>(b), sizeof(T));
-}
-
 }  // namespace
 
 ReadResult readStl(std::string_view data, const std::string& name) {
@@ -240,15 +232,15 @@ std::string encodeStl(const TriMesh& mesh, Encoding encoding) {
     std::string header = "binary STL written by sealdec";
     header.resize(80, ' ');
     out += header;
-    putLittle(out, static_cast<std::uint32_t>(mesh.faces.size()));
+    detail::putLittle(out, static_cast<std::uint32_t>(mesh.faces.size()));
     for (const Triangle& t : mesh.faces) {
       const Vec3 a = mesh.points[t[0]], b = mesh.points[t[1]], c = mesh.points[t[2]];
       const Vec3 nrm = normalized(cross(b - a, c - a));
-      for (int k = 0; k < 3; ++k) putLittle(out, static_cast<float>(nrm[k]));
+      for (int k = 0; k < 3; ++k) detail::putLittle(out, static_cast<float>(nrm[k]));
       for (const Vec3& p : {a, b, c}) {
-        for (int k = 0; k < 3; ++k) putLittle(out, static_cast<float>(p[k]));
+        for (int k = 0; k < 3; ++k) detail::putLittle(out, static_cast<float>(p[k]));
       }
-      putLittle(out, std::uint16_t{0});
+      detail::putLittle(out, std::uint16_t{0});
     }
     return out;
   }

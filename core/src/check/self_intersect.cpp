@@ -22,6 +22,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "check/predicates.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 namespace {
@@ -359,19 +360,11 @@ class Detector {
     }
     if (options_.contactTolerance > 0) {
       // Pieces joined through shared vertices (union-find, the lowest vertex the root).
-      std::vector<Index> root(nv);
-      for (Index v = 0; v < nv; ++v) root[v] = v;
-      auto find = [&](Index v) {
-        while (root[v] != v) v = root[v] = root[root[v]];
-        return v;
-      };
+      DisjointSets pieces(nv);
       for (const Triangle& t : mesh_.faces)
-        for (int k = 1; k < 3; ++k) {
-          const Index a = find(t[0]), b = find(t[k]);
-          if (a != b) root[std::max(a, b)] = std::min(a, b);
-        }
+        for (int k = 1; k < 3; ++k) pieces.unite(t[0], t[k]);
       slotPiece_.resize(n);
-      for (Index s = 0; s < n; ++s) slotPiece_[s] = find(slotFaces_[s][0]);
+      for (Index s = 0; s < n; ++s) slotPiece_[s] = pieces.find(slotFaces_[s][0]);
     }
     nodes_.reserve(2 * (n / kLeafSize + 1));
     build(0, n);

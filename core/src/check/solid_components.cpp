@@ -14,6 +14,7 @@
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/topology.h"
+#include "util/compaction.h"
 
 namespace sealdec {
 namespace {
@@ -40,21 +41,10 @@ double windingNumber(const TriMesh& mesh, std::span<const Index> faces, Vec3 p) 
 }
 
 TriMesh extractFaces(const TriMesh& mesh, std::span<const Index> faces) {
-  std::vector<Index> used;
-  used.reserve(3 * faces.size());
-  for (Index f : faces) used.insert(used.end(), mesh.faces[f].begin(), mesh.faces[f].end());
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  TriMesh part;
-  part.points.reserve(used.size());
-  for (Index v : used) part.points.push_back(mesh.points[v]);
-  part.faces.reserve(faces.size());
-  auto local = [&](Index v) { return static_cast<Index>(std::lower_bound(used.begin(), used.end(), v) - used.begin()); };
-  for (Index f : faces) {
-    const Triangle& t = mesh.faces[f];
-    part.faces.push_back({local(t[0]), local(t[1]), local(t[2])});
-  }
-  return part;
+  std::vector<Triangle> triangles;
+  triangles.reserve(faces.size());
+  for (Index f : faces) triangles.push_back(mesh.faces[f]);
+  return compactMesh(mesh.points, triangles);
 }
 
 std::vector<std::vector<Index>> separateSolids(const TriMesh& mesh) {

@@ -5,24 +5,11 @@
 #include <sstream>
 
 #include "sealdec/geometry.h"
+#include "util/disjoint_sets.h"
+#include "util/csr.h"
 
 namespace sealdec {
 namespace {
-
-/// Union–find over dense indices, with path halving.
-struct DisjointSets {
-  std::vector<Index> parent;
-  explicit DisjointSets(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), Index{0}); }
-  Index find(Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 }  // namespace
 
@@ -31,19 +18,15 @@ EdgeTable buildEdgeTable(const TriMesh& mesh) {
   const Index nf = mesh.numFaces();
   // Bucket the 3F half-edges by their lower vertex (counting sort), then sort each small
   // bucket by the upper vertex: linear in practice, and deterministic.
-  std::vector<Index> bucketStart(static_cast<std::size_t>(nv) + 1, 0);
-  for (const Triangle& t : mesh.faces)
-    for (int k = 0; k < 3; ++k) ++bucketStart[std::min(t[k], t[(k + 1) % 3]) + 1];
-  std::partial_sum(bucketStart.begin(), bucketStart.end(), bucketStart.begin());
-  std::vector<Index> halfEdges(3 * static_cast<std::size_t>(nf));  // 3f + k
-  {
-    std::vector<Index> cursor(bucketStart.begin(), bucketStart.end() - 1);
+  Csr buckets = buildCsr(nv, [&](auto emit) {
     for (Index f = 0; f < nf; ++f)
       for (int k = 0; k < 3; ++k) {
         const Triangle& t = mesh.faces[f];
-        halfEdges[cursor[std::min(t[k], t[(k + 1) % 3])]++] = 3 * f + k;
+        emit(std::min(t[k], t[(k + 1) % 3]), 3 * f + k);
       }
-  }
+  });
+  const std::vector<Index>& bucketStart = buckets.start;
+  std::vector<Index>& halfEdges = buckets.items;  // 3f + k
   auto upper = [&](Index he) {
     const Triangle& t = mesh.faces[he / 3];
     return std::max(t[he % 3], t[(he % 3 + 1) % 3]);
@@ -108,29 +91,16 @@ std::vector<Index> faceComponents(const TriMesh& mesh, const EdgeTable& edges, I
 
 std::vector<Index> vertexFanCounts(const TriMesh& mesh, const EdgeTable& edges) {
   const Index nv = mesh.numVertices();
-  const Index nf = mesh.numFaces();
   std::vector<Index> fanCount(nv, 0);
-  std::vector<Index> vertexStart(static_cast<std::size_t>(nv) + 1, 0);
-  for (const Triangle& t : mesh.faces)
-    for (Index v : t) ++vertexStart[v + 1];
-  std::partial_sum(vertexStart.begin(), vertexStart.end(), vertexStart.begin());
-  std::vector<Index> vertexFaces(vertexStart.back());
-  {
-    std::vector<Index> cursor(vertexStart.begin(), vertexStart.end() - 1);
-    for (Index f = 0; f < nf; ++f)
-      for (Index v : mesh.faces[f]) vertexFaces[cursor[v]++] = f;
-  }
+  const Csr around = facesAroundVertices(nv, mesh.faces);
+  const std::vector<Index>& vertexStart = around.start;
+  const std::vector<Index>& vertexFaces = around.items;
   const std::vector<Index> neighbours = faceNeighbours(edges);
-  std::vector<Index> localParent;
+  DisjointSets fans;  // of the faces around v, by their slot there
   for (Index v = 0; v < nv; ++v) {
     const Index begin = vertexStart[v], end = vertexStart[v + 1];
     if (begin == end) continue;
-    localParent.resize(end - begin);
-    std::iota(localParent.begin(), localParent.end(), Index{0});
-    auto find = [&](Index x) {
-      while (localParent[x] != x) x = localParent[x] = localParent[localParent[x]];
-      return x;
-    };
+    fans.reset(end - begin);
     for (Index i = begin; i < end; ++i) {
       const Index f = vertexFaces[i];
       for (int k = 0; k < 3; ++k) {
@@ -140,11 +110,11 @@ std::vector<Index> vertexFanCounts(const TriMesh& mesh, const EdgeTable& edges) 
         if (g == kInvalid) continue;
         const auto it = std::find(vertexFaces.begin() + begin, vertexFaces.begin() + end, g);
         if (it == vertexFaces.begin() + end) continue;
-        const Index a = find(i - begin), b = find(static_cast<Index>(it - vertexFaces.begin()) - begin);
-        if (a != b) localParent[a] = b;
+        const Index a = fans.find(i - begin), b = fans.find(static_cast<Index>(it - vertexFaces.begin()) - begin);
+        if (a != b) fans.link(a, b);
       }
     }
-    for (Index i = 0; i < end - begin; ++i) fanCount[v] += find(i) == i;
+    for (Index i = 0; i < end - begin; ++i) fanCount[v] += fans.find(i) == i;
   }
   return fanCount;
 }

@@ -11,6 +11,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 
@@ -68,12 +69,8 @@ Index mergeSmallRegions(DecompositionProblem& p, double minArea) {
   const TriMesh& surface = *p.surface;
   std::vector<std::vector<Index>> members(nr);
   for (Index f = 0; f < surface.numFaces(); ++f) members[p.faceRegion[f]].push_back(f);
-  std::vector<Index> root(nr);
-  for (Index r = 0; r < nr; ++r) root[r] = r;
-  auto find = [&](Index r) {
-    while (root[r] != r) r = root[r] = root[root[r]];
-    return r;
-  };
+  DisjointSets regions(nr);
+  auto find = [&](Index r) { return regions.find(r); };
   std::vector<double> area(p.regionArea);
   std::vector<Index> order(nr);
   for (Index r = 0; r < nr; ++r) order[r] = r;
@@ -102,7 +99,7 @@ Index mergeSmallRegions(DecompositionProblem& p, double minArea) {
       if (length > bestLength) best = shared[i].first, bestLength = length;
       i = j;
     }
-    root[r] = best;
+    regions.link(r, best);
     area[best] += area[r];
     members[best].insert(members[best].end(), members[r].begin(), members[r].end());
     members[r].clear();

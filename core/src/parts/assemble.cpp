@@ -35,17 +35,13 @@ Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMe
   if (stats.invertedTets) throw Error(ErrorCode::Internal, "smoothing inverted a tet");
 
   start = std::chrono::steady_clock::now();
-  std::vector<Index> partStart(std::size_t{numParts} + 1, 0), partTets(mesh.numTets());
-  for (Index p : tetPart) ++partStart[p + 1];
-  std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());
-  {
-    std::vector<Index> cursor(partStart.begin(), partStart.end() - 1);
-    for (Index t = 0; t < mesh.numTets(); ++t) partTets[cursor[tetPart[t]]++] = t;
-  }
+  const Csr partTets = buildCsr(numParts, [&](auto emit) {
+    for (Index t = 0; t < mesh.numTets(); ++t) emit(tetPart[t], t);
+  });
   Decomposition result;
   result.parts.resize(numParts);
   forEach(numParts, [&](Index p) {
-    result.parts[p] = extractPart(mesh, surface, tetPart, {partTets.data() + partStart[p], partTets.data() + partStart[p + 1]}, p);
+    result.parts[p] = extractPart(mesh, surface, tetPart, partTets.of(p), p);
   });
   result.facePart.resize(surface.faces.size());
   for (Index f = 0; f < surface.numFaces(); ++f) result.facePart[f] = tetPart[mesh.faceTet[f]];

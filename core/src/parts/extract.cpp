@@ -4,6 +4,7 @@
 
 #include "parts/parts.h"
 #include "sealdec/geometry.h"
+#include "util/compaction.h"
 
 namespace sealdec {
 
@@ -25,20 +26,9 @@ Part extractPart(const TetMesh& mesh, const TriMesh& surface, const std::vector<
     }
   }
   std::sort(out.inputFaces.begin(), out.inputFaces.end());
-  std::vector<Index> ids;
-  ids.reserve(3 * faces.size());
-  for (const Triangle& t : faces) ids.insert(ids.end(), t.begin(), t.end());
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  out.mesh.points.reserve(ids.size());
-  for (Index v : ids) out.mesh.points.push_back(mesh.points[v]);
-  out.mesh.faces.reserve(faces.size());
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    Triangle t;
-    for (int c = 0; c < 3; ++c)
-      t[c] = static_cast<Index>(std::lower_bound(ids.begin(), ids.end(), faces[i][c]) - ids.begin());
-    out.mesh.faces.push_back(t);
-    const double a = faceArea(out.mesh, out.mesh.numFaces() - 1);
+  out.mesh = compactMesh(mesh.points, faces);
+  for (Index i = 0; i < out.mesh.numFaces(); ++i) {
+    const double a = faceArea(out.mesh, i);
     out.area += a;
     if (isCut[i]) out.cutArea += a;
   }

@@ -11,27 +11,10 @@
 
 #include "parts/parts.h"
 #include "sealdec/error.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 namespace {
-
-/// Union–find over dense indices.
-struct DisjointSets {
-  std::vector<Index> parent;
-  explicit DisjointSets(std::size_t n = 0) { reset(n); }
-  void reset(std::size_t n) {
-    parent.resize(n);
-    std::iota(parent.begin(), parent.end(), Index{0});
-  }
-  Index find(Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 /// A place where a part's boundary is not a 2-manifold: an edge {a, b} with three or more
 /// of the part's boundary faces, or (b == kInvalid) a vertex a whose boundary faces form
@@ -44,7 +27,7 @@ struct Pinch {
 /// The pinches at vertex v, of every part with tets around it, appended to `out`. Only
 /// the tets around v decide them, so after moves only the vertices of moved tets need
 /// looking at again. The edge pinches found are those of edges at v.
-void pinchesAt(const TetMesh& mesh, const VertexTets& vertexTets, const std::vector<Index>& tetPart, Index v,
+void pinchesAt(const TetMesh& mesh, const Csr& vertexTets, const std::vector<Index>& tetPart, Index v,
                std::vector<Pinch>& out) {
   // The boundary faces at v, as (part, the two other vertices), from the faces of the
   // tets around v that contain v (all but the one opposite v).
@@ -185,7 +168,7 @@ void mergeIslands(const TetMesh& mesh, Moves& moves, Index& numParts) {
 /// go to moving in. Tets moved once are not moved again while the other option exists,
 /// which keeps two parts from trading the same tets back and forth. Where the part's tets
 /// around a pinched vertex are one group already, the others' are filled in.
-void resolvePinches(const TetMesh& mesh, const VertexTets& vertexTets, Moves& moves, Index part,
+void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, Index part,
                     std::span<const Pinch> pinches, std::vector<std::uint8_t>& movedBefore) {
   const std::vector<Index>& tetPart = moves.tetPart;
   // A tet set's face-connected groups, as a group id per entry of `tets` (ascending).
@@ -325,7 +308,7 @@ Index renumberParts(const TetMesh& mesh, std::vector<Index>& tetPart, Index numP
 
 /// The pinches at `vertices` (ascending), sorted by part, edge pinches before vertex
 /// pinches, then by vertex; the vertices are looked at through `forEach`.
-std::vector<Pinch> findPinches(const TetMesh& mesh, const VertexTets& vertexTets, const std::vector<Index>& tetPart,
+std::vector<Pinch> findPinches(const TetMesh& mesh, const Csr& vertexTets, const std::vector<Index>& tetPart,
                                std::span<const Index> vertices, const ForEach& forEach) {
   constexpr Index kChunk = 4096;
   const Index chunks = static_cast<Index>((vertices.size() + kChunk - 1) / kChunk);
@@ -347,7 +330,7 @@ std::vector<Pinch> findPinches(const TetMesh& mesh, const VertexTets& vertexTets
 
 void repairParts(const TetMesh& mesh, std::vector<Index>& tetPart, Index& numParts, double minPartVolume,
                  const ForEach& forEach, DecomposeStats& stats) {
-  const VertexTets vertexTets(mesh);
+  const Csr vertexTets = tetsAroundVertices(mesh);
   std::vector<std::uint8_t> movedBefore(mesh.numTets(), 0);
   std::vector<std::uint8_t> keptSmall;  // small separate components, which stay parts
   Moves moves{tetPart, {}, std::vector<std::uint8_t>(numParts, 1)};

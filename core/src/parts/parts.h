@@ -5,28 +5,21 @@
 /// the cut surfaces (smooth.cpp), extraction of each part's boundary (extract.cpp);
 /// assemble.cpp runs them in that order (assembleParts in decompose_steps.h).
 
-#include <numeric>
 #include <span>
 #include <vector>
 
 #include "decompose_steps.h"
+#include "util/csr.h"
 
 namespace sealdec {
 
-/// The tets around each vertex (CSR).
-struct VertexTets {
-  std::vector<Index> start, tets;
-  explicit VertexTets(const TetMesh& mesh) : start(mesh.points.size() + 1, 0) {
-    for (const Tet& t : mesh.tets)
-      for (Index v : t) ++start[v + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    tets.resize(start.back());
-    std::vector<Index> cursor(start.begin(), start.end() - 1);
+/// The tets around each vertex, ascending.
+inline Csr tetsAroundVertices(const TetMesh& mesh) {
+  return buildCsr(mesh.points.size(), [&](auto emit) {
     for (Index t = 0; t < mesh.numTets(); ++t)
-      for (Index v : mesh.tets[t]) tets[cursor[v]++] = t;
-  }
-  std::span<const Index> of(Index v) const { return {tets.data() + start[v], tets.data() + start[v + 1]}; }
-};
+      for (Index v : mesh.tets[t]) emit(v, t);
+  });
+}
 
 /// Makes every part one face-connected solid with a manifold boundary. The first pass
 /// looks at every vertex; later passes only at the vertices of tets moved since and of

@@ -9,7 +9,7 @@
 namespace sealdec {
 
 Index smoothCuts(TetMesh& mesh, const std::vector<Index>& tetPart, const SmoothOptions& options) {
-  const VertexTets vertexTets(mesh);
+  const Csr vertexTets = tetsAroundVertices(mesh);
   // Cut faces and, per edge of the cut surfaces, how many cut faces meet there.
   std::vector<std::array<Index, 2>> cutEdges;
   for (Index t = 0; t < mesh.numTets(); ++t)

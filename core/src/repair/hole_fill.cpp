@@ -5,6 +5,7 @@
 #include <map>
 
 #include "repair/repair_steps.h"
+#include "util/csr.h"
 #include "sealdec/geometry.h"
 #include "sealdec/topology.h"
 
@@ -51,19 +52,15 @@ TriMesh closeHoles(const TriMesh& mesh) {
   TriMesh closed = mesh;
   if (boundary.empty()) return closed;
 
-  // Vertex → incident boundary edges (CSR).
-  const Index nv = mesh.numVertices();
-  std::vector<Index> offsets(nv + 1, 0);
-  for (const auto& e : boundary) ++offsets[e[0] + 1], ++offsets[e[1] + 1];
-  for (Index v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
-  std::vector<Index> incident(offsets[nv]);
-  {
-    std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
+  // Vertex → incident boundary edges.
+  const Csr around = buildCsr(mesh.numVertices(), [&](auto emit) {
     for (Index e = 0; e < boundary.size(); ++e) {
-      incident[fill[boundary[e][0]]++] = e;
-      incident[fill[boundary[e][1]]++] = e;
+      emit(boundary[e][0], e);
+      emit(boundary[e][1], e);
     }
-  }
+  });
+  const std::vector<Index>& offsets = around.start;
+  const std::vector<Index>& incident = around.items;
   std::vector<char> used(boundary.size(), 0);
   std::vector<Index> cursor(offsets.begin(), offsets.end() - 1);
   auto nextEdge = [&](Index v) -> Index {

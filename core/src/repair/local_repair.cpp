@@ -14,6 +14,8 @@
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/topology.h"
+#include "util/compaction.h"
+#include "util/csr.h"
 
 namespace sealdec {
 namespace {
@@ -89,31 +91,14 @@ bool runs(const Triangle& t, Index a, Index b) {
   return false;
 }
 
-/// Vertex → faces, CSR, over the faces flagged in `use` (all when empty).
-struct VertexFaces {
-  std::vector<Index> offsets, faces;
-  VertexFaces(Index nv, const std::vector<Triangle>& tris, const std::vector<char>& drop) {
-    offsets.assign(std::size_t{nv} + 1, 0);
-    for (Index f = 0; f < tris.size(); ++f)
-      if (drop.empty() || !drop[f])
-        for (Index v : tris[f]) ++offsets[v + 1];
-    std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-    faces.resize(offsets.back());
-    std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
-    for (Index f = 0; f < tris.size(); ++f)
-      if (drop.empty() || !drop[f])
-        for (Index v : tris[f]) faces[fill[v]++] = f;
-  }
-};
-
 /// Adds `rings` rings of faces sharing a vertex to `marked`.
-void growRings(std::vector<char>& marked, const std::vector<Triangle>& tris, const VertexFaces& around, int rings) {
+void growRings(std::vector<char>& marked, const std::vector<Triangle>& tris, const Csr& around, int rings) {
   for (int r = 0; r < rings; ++r) {
     std::vector<char> grown = marked;
     for (Index f = 0; f < tris.size(); ++f)
       if (marked[f])
         for (Index v : tris[f])
-          for (Index i = around.offsets[v]; i < around.offsets[v + 1]; ++i) grown[around.faces[i]] = 1;
+          for (Index i = around.start[v]; i < around.start[v + 1]; ++i) grown[around.items[i]] = 1;
     marked = std::move(grown);
   }
 }
@@ -146,10 +131,10 @@ bool dropUntilManifold(const std::vector<Vec3>& points, const std::vector<Triang
     if (changed) continue;  // vertex fans are defined once edges are manifold
     // Every face around a pinched vertex (its faces form more than one fan).
     const std::vector<Index> fans = vertexFanCounts(kept, edges);
-    const VertexFaces around(nv, kept.faces, {});
+    const Csr around = facesAroundVertices(nv, kept.faces);
     for (Index v = 0; v < nv; ++v) {
       if (fans[v] < 2) continue;
-      for (Index i = around.offsets[v]; i < around.offsets[v + 1]; ++i) drop[keptFace[around.faces[i]]] = 1;
+      for (Index i = around.start[v]; i < around.start[v + 1]; ++i) drop[keptFace[around.items[i]]] = 1;
       changed = true;
     }
     if (!changed) return true;
@@ -339,7 +324,7 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
       i = j;
     }
   }
-  const VertexFaces around(nv, tris, {});
+  const Csr around = facesAroundVertices(nv, tris);
 
   // Crossing pairs among the remaining faces, with their rings.
   std::vector<char> marked(nf, 0);
@@ -428,7 +413,7 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
           continue;
         }
         for (Index v : candidate.faces[g])
-          for (Index i = around.offsets[v]; i < around.offsets[v + 1]; ++i) more[around.faces[i]] = 1;
+          for (Index i = around.start[v]; i < around.start[v + 1]; ++i) more[around.items[i]] = 1;
       }
       growRings(more, tris, around, options.intersectionRings);
       for (Index f = 0; f < nf; ++f) drop[f] = drop[f] || more[f];
@@ -465,17 +450,7 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
       }
     }
     // Drop the points no face uses, keeping the order of the rest.
-    std::vector<Index> remap(nv, kInvalid);
-    for (const Triangle& t : candidate.faces)
-      for (Index v : t) remap[v] = 0;
-    Index next = 0;
-    for (Index v = 0; v < nv; ++v)
-      if (remap[v] == 0) {
-        result.mesh.points.push_back(points[v]);
-        remap[v] = next++;
-      }
-    result.mesh.faces.reserve(candidate.faces.size());
-    for (const Triangle& t : candidate.faces) result.mesh.faces.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+    result.mesh = compactMesh(std::span<const Vec3>(points.data(), nv), candidate.faces);
     result.inputToSurface.assign(nf, kInvalid);
     result.surfaceToInput.assign(candidate.faces.size(), kInvalid);
     for (Index g = 0; g < keptCount; ++g) {

@@ -12,6 +12,8 @@
 #include "sealdec/geometry.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/topology.h"
+#include "util/compaction.h"
+#include "util/csr.h"
 
 namespace sealdec {
 
@@ -59,38 +61,14 @@ TriMesh finishIsosurface(TriMesh mesh, Vec3 centre) {
       mesh.faces = std::move(kept);
     }
   }
-  // Drop points no face uses, keeping the order of the rest.
-  std::vector<Index> remap(mesh.points.size(), kInvalid);
-  for (const Triangle& t : mesh.faces)
-    for (Index v : t) remap[v] = 0;
-  Index next = 0;
-  for (Index v = 0; v < remap.size(); ++v)
-    if (remap[v] == 0) {
-      mesh.points[next] = mesh.points[v];
-      remap[v] = next++;
-    }
-  mesh.points.resize(next);
-  for (Triangle& t : mesh.faces)
-    for (Index& v : t) v = remap[v];
-  // Orientation from the sign of the enclosed volume, whatever OpenVDB's winding convention.
-  if (signedVolume(mesh) < 0)
-    for (Triangle& t : mesh.faces) std::swap(t[1], t[2]);
-  return mesh;
+  // Unused points dropped; orientation from the sign of the enclosed volume, whatever
+  // OpenVDB's winding convention.
+  TriMesh compact = compactMesh(mesh.points, mesh.faces);
+  orientOutward(compact);
+  return compact;
 }
 
 namespace {
-
-/// Vertex → faces, CSR.
-void vertexFaces(const TriMesh& mesh, std::vector<Index>& offsets, std::vector<Index>& faces) {
-  offsets.assign(mesh.numVertices() + 1, 0);
-  for (const Triangle& t : mesh.faces)
-    for (Index v : t) ++offsets[v + 1];
-  for (Index v = 0; v < mesh.numVertices(); ++v) offsets[v + 1] += offsets[v];
-  faces.resize(offsets.back());
-  std::vector<Index> fill(offsets.begin(), offsets.end() - 1);
-  for (Index f = 0; f < mesh.numFaces(); ++f)
-    for (Index v : mesh.faces[f]) faces[fill[v]++] = f;
-}
 
 /// Moves each vertex of `mesh` onto the nearest point of `input` when that point is within
 /// `maxMove`, the input face there faces the same way as the vertex (so vertices are not
@@ -99,8 +77,9 @@ void vertexFaces(const TriMesh& mesh, std::vector<Index>& offsets, std::vector<I
 /// area. `only`, when not empty, restricts the moves to the vertices it flags.
 void projectOntoInput(TriMesh& mesh, const TriMesh& original, const TriangleTree& tree, const TriMesh& input,
                       double maxMove, const std::vector<char>& only) {
-  std::vector<Index> offsets, incident;
-  vertexFaces(mesh, offsets, incident);
+  const Csr around = facesAroundVertices(mesh.numVertices(), mesh.faces);
+  const std::vector<Index>& offsets = around.start;
+  const std::vector<Index>& incident = around.items;
   std::vector<Vec3> originalCross(mesh.numFaces());
   for (Index f = 0; f < mesh.numFaces(); ++f) originalCross[f] = faceCross(original, f);
   for (Index v = 0; v < mesh.numVertices(); ++v) {

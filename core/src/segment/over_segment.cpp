@@ -10,19 +10,11 @@
 #include "sealdec/geometry.h"
 #include "sealdec/segment.h"
 #include "sealdec/topology.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 
 namespace {
-
-struct DisjointSets {
-  std::vector<Index> parent;
-  explicit DisjointSets(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), Index{0}); }
-  Index find(Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-};
 
 /// Spherical k-means of the faces' unit normals, area weighted, with farthest-point seeds
 /// starting from the first face: deterministic, and on a primitive's smooth surface the
@@ -100,8 +92,10 @@ std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::
   for (Index f = 0; f < numFaces; ++f)
     for (int k = 0; k < 3; ++k) {
       const Index g = neighbours[3 * f + k];
-      if (g != kInvalid && g > f && sameLabel(f, g) && cluster[f] == cluster[g])
-        sets.parent[sets.find(g)] = sets.find(f);
+      if (g != kInvalid && g > f && sameLabel(f, g) && cluster[f] == cluster[g]) {
+        const Index to = sets.find(f);
+        sets.link(sets.find(g), to);
+      }
     }
 
   // Merge fragments too small to be a patch into the same-label neighbour they share most
@@ -135,7 +129,7 @@ std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::
       for (auto [other, count] : shared)
         if (count > most) target = other, most = count;
       if (target == kInvalid) continue;
-      sets.parent[root] = target;
+      sets.link(root, target);
       size[target] += size[root];
       members[target].insert(members[target].end(), members[root].begin(), members[root].end());
       members[root] = {};

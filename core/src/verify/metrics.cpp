@@ -8,6 +8,7 @@
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "cut/distance_field.h"
 
 namespace sealdec {
 namespace {
@@ -78,32 +79,6 @@ std::vector<Cell> contingencyCells(const DenseLabels& s1, const DenseLabels& s2,
 
 std::uint64_t pairs(std::uint64_t k) { return k * (k - (k > 0 ? 1 : 0)) / 2; }
 
-/// Multi-source shortest distances along edges; +∞ where no source is reachable.
-std::vector<double> distancesFrom(const std::vector<Index>& sources, const std::vector<Index>& offsets,
-                                  const std::vector<Index>& neighbours,
-                                  const std::vector<double>& lengths) {
-  std::vector<double> dist(offsets.size() - 1, kInf);
-  using Item = std::pair<double, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (Index v : sources) {
-    dist[v] = 0.0;
-    heap.push({0.0, v});
-  }
-  while (!heap.empty()) {
-    const auto [d, v] = heap.top();
-    heap.pop();
-    if (d > dist[v]) continue;  // a stale entry
-    for (Index k = offsets[v]; k < offsets[v + 1]; ++k) {
-      const Index w = neighbours[k];
-      const double nd = d + lengths[k];
-      if (nd < dist[w]) {
-        dist[w] = nd;
-        heap.push({nd, w});
-      }
-    }
-  }
-  return dist;
-}
 
 void checkSize(std::span<const std::int32_t> labels, Index faces, const char* what) {
   if (labels.size() != faces)
@@ -247,8 +222,8 @@ SegmentationScores SegmentationEvaluator::compare(std::span<const std::int32_t> 
     const std::vector<Index> cut1 = cutVertices(s1);
     const std::vector<Index> cut2 = cutVertices(s2);
     if (!cut1.empty() && !cut2.empty() && averageRadius_ > 0) {
-      const std::vector<double> to1 = distancesFrom(cut1, adjOffsets_, adjVertices_, adjLengths_);
-      const std::vector<double> to2 = distancesFrom(cut2, adjOffsets_, adjVertices_, adjLengths_);
+      const std::vector<double> to1 = distanceField(adjOffsets_, adjVertices_, adjLengths_, cut1).distance;
+      const std::vector<double> to2 = distanceField(adjOffsets_, adjVertices_, adjLengths_, cut2).distance;
       double sum = 0;
       std::size_t count = 0;
       for (Index v : cut1)
