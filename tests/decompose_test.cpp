@@ -63,7 +63,10 @@ void checkOnePartPerPrimitive(const Shape& shape, const Decomposition& d) {
     double best = 0;
     Index bestPart = 0;
     for (Index p = 0; p < d.parts.size(); ++p)
-      if (shared[{static_cast<int>(prim), p}] > best) best = shared[{static_cast<int>(prim), p}], bestPart = p;
+      if (shared[{static_cast<int>(prim), p}] > best) {
+        best = shared[{static_cast<int>(prim), p}];
+        bestPart = p;
+      }
     CAPTURE(shape.primitives[prim].name);
     CHECK(best / primitiveArea[prim] >= 0.97);
     CHECK(partOwner[bestPart] == -1);
@@ -210,7 +213,10 @@ TEST_CASE("decompose: smoothing moves only cut vertices and keeps the parts seal
   CHECK((a.facePart == b.facePart));
   CHECK(b.stats.smoothIterations > 0);
   double roughArea = 0, smoothArea = 0;
-  for (std::size_t p = 0; p < a.parts.size(); ++p) roughArea += a.parts[p].cutArea, smoothArea += b.parts[p].cutArea;
+  for (std::size_t p = 0; p < a.parts.size(); ++p) {
+    roughArea += a.parts[p].cutArea;
+    smoothArea += b.parts[p].cutArea;
+  }
   // The umbrella operator shrinks the jagged cut surfaces.
   CHECK(smoothArea < roughArea);
   // Input points keep their exact coordinates.

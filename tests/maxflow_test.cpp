@@ -29,12 +29,18 @@ struct Reference {
         const int u = queue.front();
         queue.pop();
         for (int v = 0; v < size; ++v)
-          if (prev[v] < 0 && cap[u][v] > 1e-12) prev[v] = u, queue.push(v);
+          if (prev[v] < 0 && cap[u][v] > 1e-12) {
+            prev[v] = u;
+            queue.push(v);
+          }
       }
       if (prev[t] < 0) return total;
       double b = 1e300;
       for (int v = t; v != s; v = prev[v]) b = std::min(b, cap[prev[v]][v]);
-      for (int v = t; v != s; v = prev[v]) cap[prev[v]][v] -= b, cap[v][prev[v]] += b;
+      for (int v = t; v != s; v = prev[v]) {
+        cap[prev[v]][v] -= b;
+        cap[v][prev[v]] += b;
+      }
       total += b;
     }
   }
@@ -49,7 +55,10 @@ struct Reference {
       const int u = queue.front();
       queue.pop();
       for (int v = 0; v < size; ++v)
-        if (!seen[v] && cap[u][v] > 0) seen[v] = true, queue.push(v);
+        if (!seen[v] && cap[u][v] > 0) {
+          seen[v] = true;
+          queue.push(v);
+        }
     }
     seen.resize(n);
     return seen;
@@ -78,8 +87,10 @@ TEST_CASE("maxflow: agrees with Edmonds-Karp on random graphs, with infinite arc
       const double a = random() % 10 == 0 ? infinite : capacity(random);
       const double b = random() % 3 == 0 ? 0.0 : capacity(random);
       flow.addEdge(u, v, a, b);
-      ref.cap[u][v] += a, ref.cap[v][u] += b;
-      arcs.push_back({u, v, a}), arcs.push_back({v, u, b});
+      ref.cap[u][v] += a;
+      ref.cap[v][u] += b;
+      arcs.push_back({u, v, a});
+      arcs.push_back({v, u, b});
     }
     std::vector<std::array<double, 2>> terminal(n);
     for (int u = 0; u < n; ++u) {
@@ -87,7 +98,8 @@ TEST_CASE("maxflow: agrees with Edmonds-Karp on random graphs, with infinite arc
       const double s = kind == 0 ? infinite : (kind == 1 ? 0.0 : capacity(random));
       const double t = kind == 2 ? infinite : (kind == 3 ? 0.0 : capacity(random));
       flow.addTerminal(u, s, t);
-      ref.cap[n][u] += s, ref.cap[u][n + 1] += t;
+      ref.cap[n][u] += s;
+      ref.cap[u][n + 1] += t;
       terminal[u] = {s, t};
     }
     const double value = flow.solve();
@@ -136,8 +148,10 @@ TEST_CASE("maxflow: a first sweep along distance hints gives the same flow and a
       const int u = static_cast<int>(random() % n), v = static_cast<int>(random() % n);
       if (u == v) continue;
       const double a = capacity(random), b = random() % 3 == 0 ? 0.0 : capacity(random);
-      plain.addEdge(u, v, a, b), ranked.addEdge(u, v, a, b);
-      arcs.push_back({u, v, a}), arcs.push_back({v, u, b});
+      plain.addEdge(u, v, a, b);
+      ranked.addEdge(u, v, a, b);
+      arcs.push_back({u, v, a});
+      arcs.push_back({v, u, b});
     }
     std::vector<std::array<double, 2>> terminal(n);
     std::vector<double> towardSink(n), towardSource(n);
@@ -189,8 +203,14 @@ TEST_CASE("maxflow: the source side is exactly the residual graph's reachable se
     }
     Reference ref(n);
     for (const auto& [u, v, f, b] : arcs)
-      if (u != v) ref.cap[u][v] += f, ref.cap[v][u] += b;
-    for (int u = 0; u < n; ++u) ref.cap[n][u] += terminals[u][0], ref.cap[u][n + 1] += terminals[u][1];
+      if (u != v) {
+        ref.cap[u][v] += f;
+        ref.cap[v][u] += b;
+      }
+    for (int u = 0; u < n; ++u) {
+      ref.cap[n][u] += terminals[u][0];
+      ref.cap[u][n + 1] += terminals[u][1];
+    }
     const double expected = ref.solve();
     const std::vector<bool> reachable = ref.reachable();
     for (const bool hints : {false, true}) {

@@ -62,7 +62,10 @@ int paletteIndexOf(Rgb c) {
     double dh = std::fabs(h - ph);
     dh = std::min(dh, 360 - dh);
     const double score = dh / 15.0 + std::fabs(s - ps) / 0.28;
-    if (score < bestScore) bestScore = score, best = static_cast<int>(i);
+    if (score < bestScore) {
+      bestScore = score;
+      best = static_cast<int>(i);
+    }
   }
   return bestScore < 0.5 ? best : -1;
 }
@@ -84,7 +87,10 @@ std::vector<PixelBox> partBoxes(const RenderResult& r, std::size_t parts) {
       const std::int32_t p = r.partAt[static_cast<std::size_t>(y) * static_cast<std::size_t>(r.image.width) + static_cast<std::size_t>(x)];
       if (p < 0) continue;
       PixelBox& b = boxes[static_cast<std::size_t>(p)];
-      b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
+      b.x0 = std::min(b.x0, x);
+      b.y0 = std::min(b.y0, y);
+      b.x1 = std::max(b.x1, x);
+      b.y1 = std::max(b.y1, y);
     }
   return boxes;
 }

@@ -73,7 +73,10 @@ size_t neighbourOf(const std::vector<TriMesh>& parts, size_t part) {
     if (q == part) continue;
     size_t count = 0;
     for (Vec3 p : parts[q].points) count += mine.count(key(p));
-    if (count > bestCount) best = q, bestCount = count;
+    if (count > bestCount) {
+      best = q;
+      bestCount = count;
+    }
   }
   return best;
 }

@@ -23,7 +23,9 @@ double arithmetic(long steps) {
   std::uint64_t x = 88172645463325252ull;
   double sum = 0;
   for (long i = 0; i < steps; ++i) {
-    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
     sum += static_cast<double>(x & 1023);
   }
   return sum;

@@ -98,7 +98,10 @@ double solveBoost(BoostGraph& g) {
 /// Ours on a copy of the graph (the copy is not timed); without hints when `hints` is false.
 double solveOurs(const CutGraph& graph, bool hints, double& seconds) {
   CutGraph copy = graph;
-  if (!hints) copy.towardSink.clear(), copy.towardSource.clear();
+  if (!hints) {
+    copy.towardSink.clear();
+    copy.towardSource.clear();
+  }
   MaxFlow flow = toMaxFlow(std::move(copy));
   const auto start = Clock::now();
   const double value = flow.solve();
@@ -137,7 +140,8 @@ void measure(const std::string& name, std::size_t cut, const CutGraph& graph, do
     hints.push_back(s);
     if (oursOnly) {
       valueNoHints = valueBoost = valueHints;
-      noHints.push_back(0), boostTimes.push_back(0);
+      noHints.push_back(0);
+      boostTimes.push_back(0);
       continue;
     }
     valueNoHints = solveOurs(graph, false, s);
@@ -256,8 +260,14 @@ int main(int argc, char** argv) {
                   t.nodes, t.maxNodes, t.arcs, t.hints, t.noHints, t.boost, t.boost / t.hints, t.boost / t.noHints,
                   t.boostBuild);
       std::fflush(stdout);
-      all.cuts += t.cuts, all.nodes += t.nodes, all.arcs += t.arcs, all.maxNodes = std::max(all.maxNodes, t.maxNodes);
-      all.hints += t.hints, all.noHints += t.noHints, all.boost += t.boost, all.boostBuild += t.boostBuild;
+      all.cuts += t.cuts;
+      all.nodes += t.nodes;
+      all.arcs += t.arcs;
+      all.maxNodes = std::max(all.maxNodes, t.maxNodes);
+      all.hints += t.hints;
+      all.noHints += t.noHints;
+      all.boost += t.boost;
+      all.boostBuild += t.boostBuild;
       all.mismatches += t.mismatches;
       meshes.emplace_back(name, t);
     } catch (const std::exception& e) {

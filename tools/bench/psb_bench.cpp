@@ -82,7 +82,10 @@ double meanCurvatureMeasure(const TriMesh& mesh) {
     const Triangle& t = mesh.faces[f0];
     Index from = kInvalid, to = kInvalid;
     for (int k = 0; k < 3; ++k)
-      if (edges.faceEdges[3 * f0 + k] == e) from = t[k], to = t[(k + 1) % 3];
+      if (edges.faceEdges[3 * f0 + k] == e) {
+        from = t[k];
+        to = t[(k + 1) % 3];
+      }
     if (from == kInvalid) continue;
     const double psi =
         exteriorDihedralAngle(mesh.points[from], mesh.points[to], faceNormal(mesh, f0), faceNormal(mesh, f1));
@@ -131,7 +134,10 @@ struct ProxyRule {
     };
     r.kind = parts[0];
     if (r.kind == "auto") return r;
-    if (r.kind == "log") r.a = number(1), r.b = number(2);
+    if (r.kind == "log") {
+      r.a = number(1);
+      r.b = number(2);
+    }
     else if (r.kind == "small") r.a = number(1);
     else if (r.kind == "curve") {
       r.a = number(1);
@@ -363,10 +369,19 @@ int main(int argc, char** argv) {
       continue;
     }
     ++n;
-    sumRi += r.scores.randIndex, sumGce += r.scores.gce, sumLce += r.scores.lce;
-    sumParts += static_cast<double>(r.parts), sumTime += r.total;
-    if (std::isfinite(r.scores.cutDiscrepancy)) sumCd += r.scores.cutDiscrepancy, ++nCd;
-    if (paper.count(r.model)) sumRi8 += r.scores.randIndex, ++n8;
+    sumRi += r.scores.randIndex;
+    sumGce += r.scores.gce;
+    sumLce += r.scores.lce;
+    sumParts += static_cast<double>(r.parts);
+    sumTime += r.total;
+    if (std::isfinite(r.scores.cutDiscrepancy)) {
+      sumCd += r.scores.cutDiscrepancy;
+      ++nCd;
+    }
+    if (paper.count(r.model)) {
+      sumRi8 += r.scores.randIndex;
+      ++n8;
+    }
     if (!r.sealed) ++unsealed;
   }
 

@@ -33,18 +33,25 @@ static bool readOff(const char* path, TriMesh& mesh) {
   };
   if (!next(tok) || tok != "OFF") return false;
   std::string a, b, c;
-  next(a), next(b), next(c);
+  next(a);
+  next(b);
+  next(c);
   const long nv = std::stol(a), nf = std::stol(b);
   mesh.points.resize(nv);
   for (auto& p : mesh.points) {
-    next(a), next(b), next(c);
+    next(a);
+    next(b);
+    next(c);
     p = {std::stod(a), std::stod(b), std::stod(c)};
   }
   for (long f = 0; f < nf; ++f) {
     next(a);
     const int k = std::stoi(a);
     std::vector<Index> poly(k);
-    for (auto& v : poly) next(a), v = static_cast<Index>(std::stoul(a));
+    for (auto& v : poly) {
+      next(a);
+      v = static_cast<Index>(std::stoul(a));
+    }
     for (int i = 1; i + 1 < k; ++i) mesh.faces.push_back({poly[0], poly[i], poly[i + 1]});
   }
   return true;

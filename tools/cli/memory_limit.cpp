@@ -59,11 +59,17 @@ std::optional<std::uint64_t> cgroupMemoryLimit() {
     const auto first = line.find(':'), second = line.find(':', first + 1);
     if (first == std::string::npos || second == std::string::npos) continue;
     const std::string controllers = line.substr(first + 1, second - first - 1), path = line.substr(second + 1);
-    if (controllers.empty()) unifiedPath = path, haveUnified = true;
+    if (controllers.empty()) {
+      unifiedPath = path;
+      haveUnified = true;
+    }
     std::size_t start = 0;
     while (start <= controllers.size()) {
       const auto end = std::min(controllers.find(',', start), controllers.size());
-      if (controllers.compare(start, end - start, "memory") == 0) memoryPath = path, haveMemory = true;
+      if (controllers.compare(start, end - start, "memory") == 0) {
+        memoryPath = path;
+        haveMemory = true;
+      }
       start = end + 1;
     }
   }

@@ -245,8 +245,14 @@ double squaredSegmentDistance(const Vec3& p, const Vec3& q, const Vec3& r, const
       const double b = dot(d1, d2), denominator = a * e - b * b;
       t1 = denominator > 0 ? std::clamp((b * f - c * e) / denominator, 0.0, 1.0) : 0.0;
       t2 = (b * t1 + f) / e;
-      if (t2 < 0) t2 = 0, t1 = std::clamp(-c / a, 0.0, 1.0);
-      else if (t2 > 1) t2 = 1, t1 = std::clamp((b - c) / a, 0.0, 1.0);
+      if (t2 < 0) {
+        t2 = 0;
+        t1 = std::clamp(-c / a, 0.0, 1.0);
+      }
+      else if (t2 > 1) {
+        t2 = 1;
+        t1 = std::clamp((b - c) / a, 0.0, 1.0);
+      }
     }
   }
   return squaredNorm(p + d1 * t1 - (r + d2 * t2));

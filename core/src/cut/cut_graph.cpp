@@ -39,7 +39,10 @@ TetAdjacency tetAdjacency(const DecompositionProblem& p, const SubMesh& sub) {
       const Index v = p.tetLocal[t];
       adj.next.push_back(v);
       adj.length.push_back(norm(centroid[v] - centroid[u]));
-      if (v > u) sharedArea += T.faceArea(sub.tets[u], k), ++sharedFaces;
+      if (v > u) {
+        sharedArea += T.faceArea(sub.tets[u], k);
+        ++sharedFaces;
+      }
     }
     adj.start[u + 1] = static_cast<Index>(adj.next.size());
   }
@@ -103,27 +106,21 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
     }
   }
   const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
-  for (Index s = 0; s < sub.faces.size(); ++s) {
-    const Index f = sub.faces[s];
-    for (int k = 0; k < 3; ++k) {
-      const Index g = p.faceNeighbours[3 * std::size_t{f} + k];
-      if (g == kInvalid || g < f) continue;
-      const Index gs = faceSlot(sub, g);
-      if (gs == kInvalid) continue;
-      const Index u = local(T.faceTet[f]), v = local(T.faceTet[g]);
-      const Index pf = sub.facePiece[s], pg = sub.facePiece[gs];
-      bool tie;
-      if (!free) tie = p.faceRegion[f] == p.faceRegion[g];
-      else tie = pf == pg && (pf == choice.pieceA || pf == choice.pieceB);
-      if (tie) {
-        infinite.push_back({u, v});
-      } else if (free && p.cut.surfaceEdgeWeight > 0) {
-        const double w = surfaceEdgeCapacity(p, p.edges.faceEdges[3 * std::size_t{f} + k]);
-        arcs.push_back({u, v, w, w});
-        finiteSum += 2 * w;
-      }
+  forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
+    const Index f = sub.faces[s], g = sub.faces[gs];
+    const Index u = local(T.faceTet[f]), v = local(T.faceTet[g]);
+    const Index pf = sub.facePiece[s], pg = sub.facePiece[gs];
+    bool tie;
+    if (!free) tie = p.faceRegion[f] == p.faceRegion[g];
+    else tie = pf == pg && (pf == choice.pieceA || pf == choice.pieceB);
+    if (tie) {
+      infinite.push_back({u, v});
+    } else if (free && p.cut.surfaceEdgeWeight > 0) {
+      const double w = surfaceEdgeCapacity(p, p.edges.faceEdges[3 * std::size_t{f} + k]);
+      arcs.push_back({u, v, w, w});
+      finiteSum += 2 * w;
     }
-  }
+  });
   graph.terminals.resize(n);
   for (Index u = 0; u < n; ++u) {
     if (seed[u]) continue;

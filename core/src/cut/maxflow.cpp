@@ -32,7 +32,10 @@ void MaxFlow::addTerminal(Index u, double fromSource, double toSink) {
 void MaxFlow::buildArcs() {
   const Index n = numNodes();
   // Counts first (in firstArc of the node after), then prefix sums: CSR offsets.
-  for (const FlowEdge& e : pending_) ++nodes_[e.u + 1].firstArc, ++nodes_[e.v + 1].firstArc;
+  for (const FlowEdge& e : pending_) {
+    ++nodes_[e.u + 1].firstArc;
+    ++nodes_[e.v + 1].firstArc;
+  }
   for (Index i = 0; i < n; ++i) nodes_[i + 1].firstArc += nodes_[i].firstArc;
   arcs_.resize(nodes_[n].firstArc);
   std::vector<Index> cursor(n);
@@ -75,7 +78,8 @@ void MaxFlow::prePush() {
       const Index v = arc.head;
       if (!(towardSink_[v] < towardSink_[u]) || arc.residual <= 0) continue;
       const double x = std::min(excess, arc.residual);
-      arc.residual -= x, arcs_[arc.sister].residual += x;
+      arc.residual -= x;
+      arcs_[arc.sister].residual += x;
       excess -= x;
       flow_ += std::min(x, std::max(0.0, -nodes_[v].terminal));
       nodes_[v].terminal += x;
@@ -91,7 +95,8 @@ void MaxFlow::prePush() {
       const Index v = arc.head;
       if (!(towardSource_[v] < towardSource_[u]) || back.residual <= 0) continue;
       const double x = std::min(-excess, back.residual);
-      back.residual -= x, arc.residual += x;
+      back.residual -= x;
+      arc.residual += x;
       excess += x;
       flow_ += std::min(x, std::max(0.0, nodes_[v].terminal));
       nodes_[v].terminal -= x;
@@ -122,8 +127,10 @@ Index MaxFlow::nextActive() {
 double MaxFlow::solve() {
   buildArcs();
   if (towardSink_.size() == numNodes() && towardSource_.size() == numNodes()) prePush();
-  towardSink_.clear(), towardSource_.clear();
-  sinkOrder_.clear(), sourceOrder_.clear();
+  towardSink_.clear();
+  towardSource_.clear();
+  sinkOrder_.clear();
+  sourceOrder_.clear();
   const Index n = numNodes();
   for (Index i = 0; i < n; ++i) {
     Node& node = nodes_[i];
@@ -154,14 +161,18 @@ double MaxFlow::solve() {
       const Index j = arc.head;
       Node& to = nodes_[j];
       if (to.parent == kNone) {
-        to.sink = sinkTree, to.parent = arc.sister;
-        to.timestamp = from.timestamp, to.distance = from.distance + 1;
+        to.sink = sinkTree;
+        to.parent = arc.sister;
+        to.timestamp = from.timestamp;
+        to.distance = from.distance + 1;
         setActive(j);
       } else if (to.sink != sinkTree) {
         found = sinkTree ? arc.sister : a;
         break;
       } else if (to.timestamp <= from.timestamp && to.distance > from.distance) {
-        to.parent = arc.sister, to.timestamp = from.timestamp, to.distance = from.distance + 1;
+        to.parent = arc.sister;
+        to.timestamp = from.timestamp;
+        to.distance = from.distance + 1;
       }
     }
 
@@ -210,14 +221,20 @@ void MaxFlow::augment(Index middle) {
     const Index a = node.parent;
     if (a == kTerminal) {
       node.terminal -= bottleneck;
-      if (node.terminal <= 0) node.parent = kOrphan, orphans_.push_front(i);
+      if (node.terminal <= 0) {
+        node.parent = kOrphan;
+        orphans_.push_front(i);
+      }
       break;
     }
     Arc& up = arcs_[a];  // i → parent; flow runs parent → i on its sister
     Arc& down = arcs_[up.sister];
     up.residual += bottleneck;
     down.residual -= bottleneck;
-    if (down.residual <= 0) node.parent = kOrphan, orphans_.push_front(i);
+    if (down.residual <= 0) {
+      node.parent = kOrphan;
+      orphans_.push_front(i);
+    }
     i = up.head;
   }
   for (Index i = arcs_[middle].head;;) {
@@ -225,13 +242,19 @@ void MaxFlow::augment(Index middle) {
     const Index a = node.parent;
     if (a == kTerminal) {
       node.terminal += bottleneck;
-      if (node.terminal >= 0) node.parent = kOrphan, orphans_.push_front(i);
+      if (node.terminal >= 0) {
+        node.parent = kOrphan;
+        orphans_.push_front(i);
+      }
       break;
     }
     Arc& up = arcs_[a];  // i → parent, the way flow runs in the sink tree
     arcs_[up.sister].residual += bottleneck;
     up.residual -= bottleneck;
-    if (up.residual <= 0) node.parent = kOrphan, orphans_.push_front(i);
+    if (up.residual <= 0) {
+      node.parent = kOrphan;
+      orphans_.push_front(i);
+    }
     i = up.head;
   }
   flow_ += bottleneck;
@@ -261,7 +284,8 @@ void MaxFlow::adopt(Index i) {
       const Index up = node.parent;
       ++d;
       if (up == kTerminal) {
-        node.timestamp = time_, node.distance = 1;
+        node.timestamp = time_;
+        node.distance = 1;
         break;
       }
       if (up == kOrphan) {
@@ -271,13 +295,20 @@ void MaxFlow::adopt(Index i) {
       j = arcs_[up].head;
     }
     if (d == kInfinite) continue;
-    if (d < bestDistance) best = a, bestDistance = d;
-    for (j = arcs_[a].head; nodes_[j].timestamp != time_; j = arcs_[nodes_[j].parent].head)
-      nodes_[j].timestamp = time_, nodes_[j].distance = d--;
+    if (d < bestDistance) {
+      best = a;
+      bestDistance = d;
+    }
+    for (j = arcs_[a].head; nodes_[j].timestamp != time_; j = arcs_[nodes_[j].parent].head) {
+      nodes_[j].timestamp = time_;
+      nodes_[j].distance = d--;
+    }
   }
   Node& orphan = nodes_[i];
   if (best != kNone) {
-    orphan.parent = best, orphan.timestamp = time_, orphan.distance = bestDistance + 1;
+    orphan.parent = best;
+    orphan.timestamp = time_;
+    orphan.distance = bestDistance + 1;
     return;
   }
   for (Index a = arcsBegin(i); a < arcsEnd(i); ++a) {
@@ -286,7 +317,10 @@ void MaxFlow::adopt(Index i) {
     if (!inTree(child)) continue;
     if (open(a)) setActive(j);
     const Index up = child.parent;
-    if (up != kTerminal && up != kOrphan && arcs_[up].head == i) child.parent = kOrphan, orphans_.push_back(j);
+    if (up != kTerminal && up != kOrphan && arcs_[up].head == i) {
+      child.parent = kOrphan;
+      orphans_.push_back(j);
+    }
   }
   orphan.parent = kNone;
 }

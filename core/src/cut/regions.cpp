@@ -96,7 +96,10 @@ Index mergeSmallRegions(DecompositionProblem& p, double minArea) {
       double length = 0;
       std::size_t j = i;
       for (; j < shared.size() && shared[j].first == shared[i].first; ++j) length += shared[j].second;
-      if (length > bestLength) best = shared[i].first, bestLength = length;
+      if (length > bestLength) {
+        best = shared[i].first;
+        bestLength = length;
+      }
       i = j;
     }
     regions.link(r, best);
@@ -185,19 +188,12 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     double angleLength, length;
   };
   std::vector<Sample> samples;
-  for (Index s = 0; s < sub.faces.size(); ++s) {
-    const Index f = sub.faces[s];
-    for (int k = 0; k < 3; ++k) {
-      const Index g = p.faceNeighbours[3 * std::size_t{f} + k];
-      if (g == kInvalid || g < f) continue;
-      const Index gs = faceSlot(sub, g);
-      if (gs == kInvalid) continue;
-      const Index a = sub.facePiece[s], b = sub.facePiece[gs];
-      if (a == b) continue;
-      const Index e = p.edges.faceEdges[3 * std::size_t{f} + k];
-      samples.push_back({std::min(a, b), std::max(a, b), p.edgeAngle[e] * p.edgeLength[e], p.edgeLength[e]});
-    }
-  }
+  forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
+    const Index a = sub.facePiece[s], b = sub.facePiece[gs];
+    if (a == b) return;
+    const Index e = p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k];
+    samples.push_back({std::min(a, b), std::max(a, b), p.edgeAngle[e] * p.edgeLength[e], p.edgeLength[e]});
+  });
   std::sort(samples.begin(), samples.end(), [](const Sample& x, const Sample& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;
   });
@@ -213,8 +209,10 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
   for (std::size_t i = 0; i < samples.size();) {
     std::size_t j = i;
     double angleLength = 0, length = 0;
-    for (; j < samples.size() && samples[j].a == samples[i].a && samples[j].b == samples[i].b; ++j)
-      angleLength += samples[j].angleLength, length += samples[j].length;
+    for (; j < samples.size() && samples[j].a == samples[i].a && samples[j].b == samples[i].b; ++j) {
+      angleLength += samples[j].angleLength;
+      length += samples[j].length;
+    }
     const Index a = samples[i].a, b = samples[i].b;
     i = j;
     if (length <= 0) continue;

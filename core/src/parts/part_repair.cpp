@@ -56,7 +56,10 @@ void pinchesAt(const TetMesh& mesh, const Csr& vertexTets, const std::vector<Ind
     // Edges at v with their face counts: each face has the edges (v, a) and (v, b).
     thread_local std::vector<std::pair<Index, Index>> ends;  // (other vertex, face)
     ends.clear();
-    for (Index i = 0; i < fan.size(); ++i) ends.push_back({fan[i].a, i}), ends.push_back({fan[i].b, i});
+    for (Index i = 0; i < fan.size(); ++i) {
+      ends.push_back({fan[i].a, i});
+      ends.push_back({fan[i].b, i});
+    }
     std::sort(ends.begin(), ends.end());
     thread_local DisjointSets fans;
     fans.reset(fan.size());
@@ -74,6 +77,28 @@ void pinchesAt(const TetMesh& mesh, const Csr& vertexTets, const std::vector<Ind
   }
 }
 
+/// The part other than `own` that the tets `forEachTet` lists share the most face area with
+/// (the smallest such part on a tie), or kInvalid when they touch no other part.
+/// forEachTet(visit) calls visit(t) for each tet.
+template <class ForEachTet>
+Index mostSharedNeighbour(const TetMesh& mesh, const std::vector<Index>& tetPart, Index own, ForEachTet&& forEachTet) {
+  std::map<Index, double> shared;
+  forEachTet([&](Index t) {
+    for (int k = 0; k < 4; ++k) {
+      const Index n = mesh.neighbour(t, k);
+      if (n != kInvalid && tetPart[n] != own) shared[tetPart[n]] += mesh.faceArea(t, k);
+    }
+  });
+  Index target = kInvalid;
+  double best = -1;
+  for (const auto& [part, area] : shared)
+    if (area > best) {
+      target = part;
+      best = area;
+    }
+  return target;
+}
+
 /// Moves tets from one part to another, keeping the list of tets moved since the
 /// pinches were last looked for and which parts changed.
 struct Moves {
@@ -85,7 +110,8 @@ struct Moves {
   /// `counted`: whether it counts in `total` (moves that merge a whole part do not).
   void move(Index t, Index to, bool counted = true) {
     if (tetPart[t] == to) return;
-    mark(tetPart[t]), mark(to);
+    mark(tetPart[t]);
+    mark(to);
     tetPart[t] = to;
     since.push_back(t);
     total += counted;
@@ -137,21 +163,16 @@ void mergeIslands(const TetMesh& mesh, Moves& moves, Index& numParts) {
   for (Index i = 0; i < tets.size(); ++i) {
     const Index r = sets.find(i);
     if (keep[tetPart[tets[i]]] == r) continue;
-    if (islandOf[r] == kInvalid) islandOf[r] = static_cast<Index>(members.size()), members.emplace_back();
+    if (islandOf[r] == kInvalid) {
+      islandOf[r] = static_cast<Index>(members.size());
+      members.emplace_back();
+    }
     members[islandOf[r]].push_back(tets[i]);
   }
   for (const std::vector<Index>& island : members) {
-    const Index own = tetPart[island.front()];
-    std::map<Index, double> shared;
-    for (Index t : island)
-      for (int k = 0; k < 4; ++k) {
-        const Index n = mesh.neighbour(t, k);
-        if (n != kInvalid && tetPart[n] != own) shared[tetPart[n]] += mesh.faceArea(t, k);
-      }
-    Index target = kInvalid;
-    double best = -1;
-    for (const auto& [part, area] : shared)
-      if (area > best) target = part, best = area;
+    Index target = mostSharedNeighbour(mesh, tetPart, tetPart[island.front()], [&](auto visit) {
+      for (Index t : island) visit(t);
+    });
     if (target == kInvalid) {  // a separate component of the solid: a part of its own
       target = numParts++;
       for (Index t : island) moves.tetPart[t] = target;  // not a move: no pinch can come of it
@@ -198,9 +219,15 @@ void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, In
     for (Index g : group) ++size[g];
     const Index largest = static_cast<Index>(std::max_element(size.begin(), size.end()) - size.begin());
     for (std::size_t i = 0; i < others.size(); ++i)
-      if (group[i] != largest) moves.move(others[i], part), movedBefore[others[i]] = 1;
+      if (group[i] != largest) {
+        moves.move(others[i], part);
+        movedBefore[others[i]] = 1;
+      }
     if (!pinchedAt(v)) return;
-    for (Index t : others) moves.move(t, part), movedBefore[t] = 1;
+    for (Index t : others) {
+      moves.move(t, part);
+      movedBefore[t] = 1;
+    }
   };
   auto resolve = [&](std::vector<Index> around, Index vertex) {
     std::sort(around.begin(), around.end());
@@ -223,18 +250,10 @@ void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, In
     bool outPossible = true;
     for (Index g = 0; g < own.size() && outPossible; ++g) {
       if (groupSize[g] == 0 || g == largest) continue;
-      std::map<Index, double> shared;
-      for (std::size_t i = 0; i < own.size(); ++i) {
-        if (group[i] != g) continue;
-        for (int k = 0; k < 4; ++k) {
-          const Index n = mesh.neighbour(own[i], k);
-          if (n != kInvalid && tetPart[n] != part) shared[tetPart[n]] += mesh.faceArea(own[i], k);
-        }
-      }
-      Index target = kInvalid;
-      double best = -1;
-      for (const auto& [q, area] : shared)
-        if (area > best) target = q, best = area;
+      const Index target = mostSharedNeighbour(mesh, tetPart, part, [&](auto visit) {
+        for (std::size_t i = 0; i < own.size(); ++i)
+          if (group[i] == g) visit(own[i]);
+      });
       if (target == kInvalid) outPossible = false;
       for (std::size_t i = 0; i < own.size(); ++i)
         if (group[i] == g) out.push_back({own[i], target});
@@ -250,9 +269,15 @@ void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, In
     if (fillIn && tabu(others) && outPossible && !tabu(outTets)) fillIn = false;
     else if (!fillIn && tabu(outTets) && !tabu(others)) fillIn = true;
     if (fillIn) {
-      for (Index t : others) moves.move(t, part), movedBefore[t] = 1;
+      for (Index t : others) {
+        moves.move(t, part);
+        movedBefore[t] = 1;
+      }
     } else {
-      for (const auto& [t, target] : out) moves.move(t, target), movedBefore[t] = 1;
+      for (const auto& [t, target] : out) {
+        moves.move(t, target);
+        movedBefore[t] = 1;
+      }
     }
   };
   for (const Pinch& p : pinches) {
@@ -272,20 +297,12 @@ void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, In
 /// none (a separate component of the solid).
 bool mergeIntoNeighbour(const TetMesh& mesh, Moves& moves, Index part) {
   const std::vector<Index>& tetPart = moves.tetPart;
-  std::map<Index, double> shared;
   std::vector<Index> tets;
-  for (Index t = 0; t < mesh.numTets(); ++t) {
-    if (tetPart[t] != part) continue;
-    tets.push_back(t);
-    for (int k = 0; k < 4; ++k) {
-      const Index n = mesh.neighbour(t, k);
-      if (n != kInvalid && tetPart[n] != part) shared[tetPart[n]] += mesh.faceArea(t, k);
-    }
-  }
-  Index target = kInvalid;
-  double best = -1;
-  for (const auto& [p, area] : shared)
-    if (area > best) target = p, best = area;
+  for (Index t = 0; t < mesh.numTets(); ++t)
+    if (tetPart[t] == part) tets.push_back(t);
+  const Index target = mostSharedNeighbour(mesh, tetPart, part, [&](auto visit) {
+    for (Index t : tets) visit(t);
+  });
   if (target == kInvalid) return false;
   for (Index t : tets) moves.move(t, target, false);
   return true;

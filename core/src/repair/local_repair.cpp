@@ -16,6 +16,7 @@
 #include "sealdec/topology.h"
 #include "util/compaction.h"
 #include "util/csr.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 namespace {
@@ -31,16 +32,8 @@ std::uint64_t edgeKey(Index a, Index b) {
 /// the 26 neighbouring cells; O(n log n) unless many points crowd into one cell.
 std::vector<Index> weldMap(const TriMesh& mesh, double tolerance) {
   const Index nv = mesh.numVertices();
-  std::vector<Index> rep(nv);
-  std::iota(rep.begin(), rep.end(), Index{0});
-  auto find = [&](Index v) {
-    while (rep[v] != v) v = rep[v] = rep[rep[v]];
-    return v;
-  };
-  auto join = [&](Index a, Index b) {
-    a = find(a), b = find(b);
-    if (a != b) rep[std::max(a, b)] = std::min(a, b);
-  };
+  DisjointSets clusters(nv);
+  auto join = [&](Index a, Index b) { clusters.unite(a, b); };
   const Box box = boundingBox(mesh);
   // Cells are counted from the box's corner; a tolerance too small for the box (or 0)
   // falls back to identical coordinates.
@@ -81,7 +74,8 @@ std::vector<Index> weldMap(const TriMesh& mesh, double tolerance) {
           }
     }
   }
-  for (Index v = 0; v < nv; ++v) rep[v] = find(v);
+  std::vector<Index> rep(nv);
+  for (Index v = 0; v < nv; ++v) rep[v] = clusters.find(v);
   return rep;
 }
 
@@ -113,7 +107,10 @@ bool dropUntilManifold(const std::vector<Vec3>& points, const std::vector<Triang
     kept.points = points;
     std::vector<Index> keptFace;
     for (Index f = 0; f < tris.size(); ++f)
-      if (!drop[f]) kept.faces.push_back(tris[f]), keptFace.push_back(f);
+      if (!drop[f]) {
+        kept.faces.push_back(tris[f]);
+        keptFace.push_back(f);
+      }
     const EdgeTable edges = buildEdgeTable(kept);
     bool changed = false;
     for (Index e = 0; e < edges.numEdges(); ++e) {
@@ -164,7 +161,11 @@ class LoopFiller {
       for (std::size_t gap = k / 3; gap <= k / 2; ++gap) {
         const std::size_t j = (i + gap) % k;
         const double d = squaredNorm(points_[loop[i]] - points_[loop[j]]);
-        if (d < best && !taken(loop[i], loop[j])) best = d, bi = std::min(i, j), bj = std::max(i, j);
+        if (d < best && !taken(loop[i], loop[j])) {
+          best = d;
+          bi = std::min(i, j);
+          bj = std::max(i, j);
+        }
       }
     if (!(best < std::numeric_limits<double>::infinity())) return false;
     std::vector<Index> a(loop.begin() + bi, loop.begin() + bj + 1);
@@ -207,9 +208,15 @@ class LoopFiller {
           const double c = norm(cross(points_[w[m]] - pi, pj - pi));
           if (!(c > minCross)) continue;
           const double total = sub + 0.5 * c;
-          if (total < best) best = total, bestM = static_cast<Index>(m);
+          if (total < best) {
+            best = total;
+            bestM = static_cast<Index>(m);
+          }
         }
-        if (bestM != kInvalid) cost[i * k + j] = best + chordCost, choice[i * k + j] = bestM;
+        if (bestM != kInvalid) {
+          cost[i * k + j] = best + chordCost;
+          choice[i * k + j] = bestM;
+        }
       }
     if (choice[k - 1] == kInvalid) return false;
     std::vector<std::pair<std::size_t, std::size_t>> stack{{0, k - 1}};
@@ -333,7 +340,10 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
     kept.points = points;
     std::vector<Index> keptFace;
     for (Index f = 0; f < nf; ++f)
-      if (!drop[f]) kept.faces.push_back(tris[f]), keptFace.push_back(f);
+      if (!drop[f]) {
+        kept.faces.push_back(tris[f]);
+        keptFace.push_back(f);
+      }
     SelfIntersectOptions si;
     si.maxPairs = 0;
     si.contactTolerance = contact;

@@ -127,7 +127,10 @@ std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::
       }
       Index target = kInvalid, most = 0;
       for (auto [other, count] : shared)
-        if (count > most) target = other, most = count;
+        if (count > most) {
+          target = other;
+          most = count;
+        }
       if (target == kInvalid) continue;
       sets.link(root, target);
       size[target] += size[root];

@@ -53,9 +53,11 @@ void mapSurfaceFaces(const TriMesh& surface, TetMesh& mesh) {
   std::size_t i = 0, j = 0;
   while (i < input.size() || j < boundary.size()) {
     if (j == boundary.size() || (i < input.size() && input[i].key < boundary[j].key)) {
-      ++unmatchedInput, ++i;
+      ++unmatchedInput;
+      ++i;
     } else if (i == input.size() || boundary[j].key < input[i].key) {
-      ++unmatchedSurface, ++j;
+      ++unmatchedSurface;
+      ++j;
     } else {
       const Index f = input[i].id, t = boundary[j].id / 4;
       const int k = static_cast<int>(boundary[j].id % 4);
@@ -66,7 +68,8 @@ void mapSurfaceFaces(const TriMesh& surface, TetMesh& mesh) {
       if (tf[(r + 1) % 3] != in[1]) ++misoriented;
       mesh.surfaceFace[4 * std::size_t{t} + k] = f;
       mesh.faceTet[f] = t;
-      ++i, ++j;
+      ++i;
+      ++j;
     }
   }
   if (unmatchedSurface || unmatchedInput || misoriented) {
@@ -104,7 +107,10 @@ void removeCavityTets(const TriMesh& surface, TetMesh& mesh) {
       // front of it, in the void.
       const Triangle& in = surface.faces[it->second];
       const int r = static_cast<int>(std::find(tf.begin(), tf.end(), in[0]) - tf.begin());
-      if (tf[(r + 1) % 3] != in[1] && !removed[t]) removed[t] = 1, stack.push_back(static_cast<Index>(t));
+      if (tf[(r + 1) % 3] != in[1] && !removed[t]) {
+        removed[t] = 1;
+        stack.push_back(static_cast<Index>(t));
+      }
     }
   while (!stack.empty()) {
     const Index t = stack.back();

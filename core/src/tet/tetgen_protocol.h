@@ -32,7 +32,8 @@ inline bool readAll(int fd, void* data, std::size_t bytes) {
     const ssize_t n = ::read(fd, p, bytes);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return false;
-    p += n, bytes -= static_cast<std::size_t>(n);
+    p += n;
+    bytes -= static_cast<std::size_t>(n);
   }
   return true;
 }
@@ -44,7 +45,8 @@ inline bool writeAll(int fd, const void* data, std::size_t bytes) {
     const ssize_t n = ::send(fd, p, bytes, MSG_NOSIGNAL);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return false;
-    p += n, bytes -= static_cast<std::size_t>(n);
+    p += n;
+    bytes -= static_cast<std::size_t>(n);
   }
   return true;
 }

@@ -86,7 +86,11 @@ class TriangleTree {
         const Triangle& t = mesh_.faces[order_[i]];
         const Vec3 q = closestPointOnTriangle(p, mesh_.points[t[0]], mesh_.points[t[1]], mesh_.points[t[2]]);
         const double d = squaredNorm(q - p);
-        if (d < best) best = d, point = q, face = order_[i];
+        if (d < best) {
+          best = d;
+          point = q;
+          face = order_[i];
+        }
       }
       return;
     }
@@ -144,7 +148,10 @@ class PointTree {
     const Index mid = begin + (end - begin) / 2;
     const Index i = order_[mid];
     const double d = squaredNorm(points_[i] - p);
-    if (d < best || (d == best && i < index)) best = d, index = i;
+    if (d < best || (d == best && i < index)) {
+      best = d;
+      index = i;
+    }
     if (end - begin == 1) return;
     const int axis = axis_[mid];
     const double delta = p[axis] - points_[i][axis];

@@ -227,9 +227,15 @@ SegmentationScores SegmentationEvaluator::compare(std::span<const std::int32_t> 
       double sum = 0;
       std::size_t count = 0;
       for (Index v : cut1)
-        if (to2[v] < kInf) sum += to2[v], ++count;
+        if (to2[v] < kInf) {
+          sum += to2[v];
+          ++count;
+        }
       for (Index v : cut2)
-        if (to1[v] < kInf) sum += to1[v], ++count;
+        if (to1[v] < kInf) {
+          sum += to1[v];
+          ++count;
+        }
       if (count > 0) s.cutDiscrepancy = sum / static_cast<double>(count) / averageRadius_;
     }
   }
@@ -256,7 +262,10 @@ SegmentationScores meanScores(std::span<const SegmentationScores> scores, std::s
     mean.hamming += s.hamming;
     mean.hammingRm += s.hammingRm;
     mean.hammingRf += s.hammingRf;
-    if (!std::isnan(s.cutDiscrepancy)) cdSum += s.cutDiscrepancy, ++cdCount;
+    if (!std::isnan(s.cutDiscrepancy)) {
+      cdSum += s.cutDiscrepancy;
+      ++cdCount;
+    }
   }
   const double k = scores.empty() ? kNaN : static_cast<double>(scores.size());
   mean.randIndex /= k;

@@ -315,7 +315,10 @@ std::vector<int> partColourIndices(std::span<const TriMesh> parts) {
                                     (usedNearby[c] == usedNearby[best] &&
                                      (usedAnywhere[c] < usedAnywhere[best] ||
                                       (usedAnywhere[c] == usedAnywhere[best] && far && !bestFar))));
-      if (c == 0 || better) best = c, bestFar = far;
+      if (c == 0 || better) {
+        best = c;
+        bestFar = far;
+      }
     }
     colour[p] = static_cast<int>(best);
     ++usedAnywhere[best];
@@ -409,7 +412,10 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
       for (const Vec3& q : parts[p].points) {
         const Vec3 s = q + data[p].offset;
         const double x = dot(s, frame.right), y = dot(s, frame.up);
-        lox = std::min(lox, x), hix = std::max(hix, x), loy = std::min(loy, y), hiy = std::max(hiy, y);
+        lox = std::min(lox, x);
+        hix = std::max(hix, x);
+        loy = std::min(loy, y);
+        hiy = std::max(hiy, y);
       }
     const double margin = 0.05 * std::min(tx1 - tx0, ty1 - ty0);
     const double availW = (tx1 - tx0) - 2 * margin, availH = (ty1 - ty0 - labelHeight) - 2 * margin;
