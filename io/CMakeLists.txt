@@ -2,7 +2,17 @@
 # Mesh formats in src/, pictures in src/picture/ (the rasterizer, PNG), the HTML viewer in
 # src/viewer/.
 file(GLOB_RECURSE SEALDEC_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(sealdec_io ${SEALDEC_IO_SOURCES})
+# The viewer's JavaScript (src/viewer/viewer.js) as a C++ string, written at configure time
+# and again whenever viewer.js changes.
+set(SEALDEC_VIEWER_JS_FILE ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer/viewer.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SEALDEC_VIEWER_JS_FILE})
+file(READ ${SEALDEC_VIEWER_JS_FILE} SEALDEC_VIEWER_JS)
+if(SEALDEC_VIEWER_JS MATCHES "\\)viewer_js\"")
+  message(FATAL_ERROR "viewer.js must not contain the raw string's delimiter )viewer_js\"")
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/viewer/viewer_script.cpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp @ONLY)
+add_library(sealdec_io ${SEALDEC_IO_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp)
 add_library(sealdec::io ALIAS sealdec_io)
 target_include_directories(sealdec_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
