@@ -33,7 +33,7 @@ pybind11_add_module(sealdec_python MODULE NO_EXTRAS
   ${PROJECT_SOURCE_DIR}/tools/cli/run_mesh.cpp ${PROJECT_SOURCE_DIR}/tools/cli/batch_run.cpp
   ${PROJECT_SOURCE_DIR}/tools/cli/memory_limit.cpp ${PROJECT_SOURCE_DIR}/tools/cli/exit_status.cpp
   ${PROJECT_SOURCE_DIR}/tools/cli/output_options.cpp)
-target_link_libraries(sealdec_python PRIVATE sealdec_parallel sealdec_io sealdec_core CLI11::CLI11
+target_link_libraries(sealdec_python PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal CLI11::CLI11
   nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(sealdec_python PRIVATE SEALDEC_VERSION="${PROJECT_VERSION}")
 set_target_properties(sealdec_python PROPERTIES

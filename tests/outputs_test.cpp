@@ -20,12 +20,13 @@
 #include "sealdec/hulls.h"
 #include "sealdec/labels_ply.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/part_files.h"
 #include "sealdec/scene_io.h"
 #include "sealdec/shapes.h"
 #include "sealdec/tet_mesh_io.h"
 #include "sealdec/topology.h"
+#include "tet/tet_mesh.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;

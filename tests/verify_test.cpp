@@ -21,8 +21,8 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/openvdb_module.h"
-#include "sealdec/parallel_decompose.h"
+#include "sealdec/helper_programs.h"
+#include "sealdec/decompose.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "sealdec/verify.h"
@@ -73,7 +73,10 @@ size_t neighbourOf(const std::vector<TriMesh>& parts, size_t part) {
     if (q == part) continue;
     size_t count = 0;
     for (Vec3 p : parts[q].points) count += mine.count(key(p));
-    if (count > bestCount) best = q, bestCount = count;
+    if (count > bestCount) {
+      best = q;
+      bestCount = count;
+    }
   }
   return best;
 }

@@ -18,14 +18,13 @@
 #include "run.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/openvdb_module.h"
+#include "sealdec/helper_programs.h"
 #include "sealdec/metrics.h"
 #include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
 #include "sealdec/surface_repair.h"
-#include "sealdec/tet_mesh.h"
 #include "sealdec/verify.h"
 
 namespace sealdec::python {

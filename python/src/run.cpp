@@ -14,7 +14,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/resources.h"
-#include "sealdec/timing.h"
+#include "util/timing.h"
 
 namespace sealdec::python {
 namespace {
