@@ -51,9 +51,9 @@ class MemoryStream {
   std::string firstLine() {
     if (!file_) return {};
     std::fflush(file_);
-    std::string text(buffer_ ? buffer_ : "", size_);
-    text = text.substr(text.find_first_not_of(" \n") == std::string::npos ? 0 : text.find_first_not_of(" \n"));
-    return text.substr(0, text.find('\n'));
+    const std::string text(buffer_ ? buffer_ : "", size_);
+    const std::size_t begin = std::min(text.find_first_not_of(" \n"), text.size());
+    return text.substr(begin, text.find('\n', begin) - begin);
   }
 
  private:
@@ -87,11 +87,12 @@ QhullHull runQhull(std::span<const Vec3> points) {
       FOREACHvertex_(corners) polygon.push_back(static_cast<Index>(qh_pointid(qh.get(), vertex->point)));
       qh_settempfree(qh.get(), &corners);
       const Vec3 n{facet->normal[0], facet->normal[1], facet->normal[2]};
-      // qh_facet3vertex's order depends on the facet's orientation flag: make it outward.
-      if (polygon.size() >= 3) {
-        const Vec3 a = points[polygon[0]], b = points[polygon[1]], c = points[polygon[2]];
-        if (dot(cross(b - a, c - a), n) < 0) std::reverse(polygon.begin(), polygon.end());
-      }
+      // qh_facet3vertex's order depends on the facet's orientation flag: make it outward,
+      // judged by the polygon's area vector (Newell), which near-collinear corners do not upset.
+      Vec3 area{};
+      for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+        area += cross(points[polygon[k]] - points[polygon[0]], points[polygon[k + 1]] - points[polygon[0]]);
+      if (dot(area, n) < 0) std::reverse(polygon.begin(), polygon.end());
       hull.facets.push_back(std::move(polygon));
       hull.planes.push_back({n, -facet->offset});
     }

@@ -153,6 +153,7 @@ std::vector<T> accessorValues(const tinygltf::Model& model, int index, int compo
   const std::size_t stride = view.byteStride ? view.byteStride : components * sizeof(T);
   if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) fail("a buffer index out of range");
   const std::vector<unsigned char>& data = model.buffers[static_cast<std::size_t>(view.buffer)].data;
+  if (a.count > data.size()) fail("an accessor counts more elements than its buffer has bytes");
   const std::size_t begin = view.byteOffset + a.byteOffset;
   if (a.count > 0 && (begin + (a.count - 1) * stride + components * sizeof(T) > view.byteOffset + view.byteLength ||
                       view.byteOffset + view.byteLength > data.size()))
