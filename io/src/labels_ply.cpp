@@ -17,13 +17,6 @@ constexpr std::string_view kFaceProperties =
     "property list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
     "property int part\nend_header\n";
 
-template <class T>
-void putLittle(std::string& out, T v) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
-  out.append(reinterpret_cast<const char*>(b), sizeof(T));
-}
 
 template <class T>
 T getLittle(const char* p) {
@@ -57,16 +50,20 @@ std::string encodeLabelsPly(const TriMesh& mesh, std::span<const Index> facePart
     throw Error(ErrorCode::InvalidArgument, "cannot write the labelled mesh: too many vertices for int indices");
   std::string out = header(mesh.points.size(), mesh.faces.size());
   out.reserve(out.size() + 24 * mesh.points.size() + 20 * mesh.faces.size());
-  for (const Vec3& p : mesh.points) putLittle(out, p.x), putLittle(out, p.y), putLittle(out, p.z);
+  for (const Vec3& p : mesh.points) {
+    detail::putLittle(out, p.x);
+    detail::putLittle(out, p.y);
+    detail::putLittle(out, p.z);
+  }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     if (facePart[f] >= partColours.size())
       throw Error(ErrorCode::InvalidArgument, "cannot write the labelled mesh: face " + std::to_string(f) +
                                                   " is in part " + std::to_string(facePart[f]) + ", which has no colour");
     out += static_cast<char>(3);
-    for (Index v : mesh.faces[f]) putLittle(out, static_cast<std::int32_t>(v));
+    for (Index v : mesh.faces[f]) detail::putLittle(out, static_cast<std::int32_t>(v));
     const Rgb c = partColours[facePart[f]];
     out += static_cast<char>(c.r), out += static_cast<char>(c.g), out += static_cast<char>(c.b);
-    putLittle(out, static_cast<std::int32_t>(facePart[f]));
+    detail::putLittle(out, static_cast<std::int32_t>(facePart[f]));
   }
   return out;
 }

@@ -46,14 +46,6 @@ Index partCount(const PartTetMesh& m) {
   return parts;
 }
 
-void appendPoint(std::string& out, Vec3 p) {
-  appendDouble(out, p.x);
-  out += ' ';
-  appendDouble(out, p.y);
-  out += ' ';
-  appendDouble(out, p.z);
-  out += '\n';
-}
 
 template <class Cell>
 void appendIndices(std::string& out, const Cell& cell, std::uint64_t add) {
@@ -86,7 +78,7 @@ std::string encodeVtu(const PartTetMesh& m) {
   out += "\" NumberOfCells=\"";
   appendUint(out, cells);
   out += "\">\n<Points>\n<DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const Vec3& p : m.points) appendPoint(out, p);
+  for (const Vec3& p : m.points) detail::appendPointLine(out, p);
   out += "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const Tet& t : m.tets) appendIndices(out, t, 0), out += '\n';
   for (const Triangle& t : m.boundary) appendIndices(out, t, 0), out += '\n';
@@ -198,7 +190,7 @@ std::string encodeGmsh(const PartTetMesh& m) {
   if (n) {
     appendCounts(out, {3, firstVolume, 0, n});
     for (std::size_t v = 0; v < n; ++v) appendUint(out, v + 1), out += '\n';
-    for (const Vec3& p : m.points) appendPoint(out, p);
+    for (const Vec3& p : m.points) detail::appendPointLine(out, p);
   }
   out += "$EndNodes\n$Elements\n";
   const std::size_t elements = m.tets.size() + m.boundary.size();
