@@ -13,6 +13,8 @@
 
 namespace sealdec {
 
+const char* toString(SurfaceBoundary rule) { return rule == SurfaceBoundary::Free ? "free" : "regions"; }
+
 void runBothInOrder(const std::function<void()>& a, const std::function<void()>& b) {
   a();
   b();

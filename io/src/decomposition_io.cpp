@@ -25,8 +25,6 @@ std::string partFileName(std::size_t part) {
 
 namespace {
 
-const char* toString(SurfaceBoundary rule) { return rule == SurfaceBoundary::Free ? "free" : "regions"; }
-
 /// A JSON number, or null for NaN and infinities (which JSON cannot hold).
 nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 

@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "enum_option.h"
 #include "interrupt.h"
 #include "json_text.h"
 #include "run_mesh.h"
@@ -299,6 +300,10 @@ void removeStaleOutput(const fs::path& dir) {
   if (state == FolderState::SealdecOutput || state == FolderState::Empty) fs::remove_all(dir, ec);
 }
 
+/// --workers: where the meshes run.
+enum class Workers { Processes, Threads };
+const char* toString(Workers workers) { return workers == Workers::Processes ? "processes" : "threads"; }
+
 /// batch.json: the run and every mesh's outcome.
 nlohmann::json batchSummary(const std::string& source, const fs::path& outDir, const std::string& workers,
                             unsigned jobs, unsigned threads, const std::vector<fs::path>& meshes,
@@ -388,7 +393,8 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
   auto* cmd = app.add_subcommand("batch", "Decompose many meshes concurrently: one output folder per mesh, a summary "
                                           "table and OUTDIR/batch.json; exits 1 if any mesh failed");
   struct Args {
-    std::string source, out, workers = "processes";
+    std::string source, out;
+    Workers workers = Workers::Processes;
     MeshRunArgs run;
     unsigned jobs = 0, threads = 0;
     bool quiet = false;
@@ -408,11 +414,9 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
                   "Worker threads shared by all meshes (0 = as many as --jobs, or all cores); with worker "
                   "processes each has threads / jobs of them (at least 1)")
       ->capture_default_str();
-  cmd->add_option("--workers", args->workers,
-                  "processes: the meshes in --jobs worker processes, so that a mesh that brings its worker "
-                  "down fails alone; threads: all meshes in this process")
-      ->check(CLI::IsMember({"processes", "threads"}))
-      ->capture_default_str();
+  addEnumOption(*cmd, "--workers", args->workers, {Workers::Processes, Workers::Threads},
+                "processes: the meshes in --jobs worker processes, so that a mesh that brings its worker "
+                "down fails alone; threads: all meshes in this process");
   addMeshRunOptions(*cmd, args->run);
   cmd->add_flag("-q,--quiet", args->quiet, "No summary table on stdout");
   // The worker's side of --workers processes; not for people.
@@ -437,7 +441,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const unsigned jobs = std::min<std::size_t>(args->jobs ? args->jobs : cores, meshes.size());
     const unsigned threads = args->threads ? args->threads : (args->jobs ? args->jobs : 0);
-    const bool inWorkers = args->workers == "processes";
+    const bool inWorkers = args->workers == Workers::Processes;
 
     std::size_t done = 0;
     const bool showProgress = !args->quiet && isatty(STDERR_FILENO);
@@ -467,7 +471,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
       for (const fs::directory_entry& e : fs::directory_iterator(outDir, ec))
         if (e.is_directory() && !written.count(e.path().filename())) removeStaleOutput(e.path());
 
-    const nlohmann::json summary = batchSummary(args->source, outDir, args->workers, jobs, threads ? threads : cores,
+    const nlohmann::json summary = batchSummary(args->source, outDir, toString(args->workers), jobs, threads ? threads : cores,
                                                 meshes, outcomes, wall);
     writeTextAtomically(outDir / "batch.json", jsonText(summary, 2) + "\n");
 

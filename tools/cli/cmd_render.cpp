@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "enum_option.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/output_folder.h"
 #include "sealdec/png_io.h"
@@ -27,7 +28,8 @@ std::pair<int, int> parseSize(const std::string& text) {
 void addRenderCommand(CLI::App& app, int& /*status*/) {
   auto* cmd = app.add_subcommand("render", "Render a decomposition's parts, exploded, to a PNG image");
   struct Args {
-    std::string dir, out, views = "iso", size = "1200x900", input, shading = "smooth";
+    std::string dir, out, views = "iso", size = "1200x900", input;
+    Shading shading = Shading::Smooth;
     double explode = 0.5;
     bool noEdges = false, noLabels = false, force = false;
   };
@@ -40,9 +42,7 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
   cmd->add_option("--views", args->views, "Comma-separated views, tiled: iso, front, top, side")->capture_default_str();
   cmd->add_option("--size", args->size, "Image size WxH in pixels")->capture_default_str();
   cmd->add_option("--input", args->input, "The input mesh, whose centroid the parts move away from");
-  cmd->add_option("--shading", args->shading, "flat or smooth")
-      ->check(CLI::IsMember({"flat", "smooth"}))
-      ->capture_default_str();
+  addEnumOption(*cmd, "--shading", args->shading, {Shading::Flat, Shading::Smooth}, "flat or smooth");
   cmd->add_flag("--no-edges", args->noEdges, "No lines along the cut boundaries");
   cmd->add_flag("--no-labels", args->noLabels, "No view names and part counts");
   cmd->add_flag("--force", args->force, "Replace OUT.png even when it is not a PNG image");
@@ -52,7 +52,7 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
     std::tie(o.width, o.height) = parseSize(args->size);
     o.views = parseRenderViews(args->views);
     o.explode = args->explode;
-    o.shading = args->shading == "flat" ? Shading::Flat : Shading::Smooth;
+    o.shading = args->shading;
     o.edges = !args->noEdges;
     o.labels = !args->noLabels;
     TriMesh input;

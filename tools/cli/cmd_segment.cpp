@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#include "enum_option.h"
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/output_folder.h"
@@ -31,7 +32,7 @@ struct SegmentArgs {
   fs::path mesh;
   fs::path output;
   std::string proxies = "auto";
-  std::string metric = "l21";
+  VsaMetric metric = VsaMetric::L21;
   int maxIterations = VsaOptions{}.maxIterations;
   bool force = false;
 };
@@ -54,7 +55,7 @@ int parseProxies(const std::string& text) {
 void runSegment(const SegmentArgs& args) {
   VsaOptions options;
   options.proxies = parseProxies(args.proxies);
-  options.metric = args.metric == "l2" ? VsaMetric::L2 : VsaMetric::L21;
+  options.metric = args.metric;
   options.maxIterations = args.maxIterations;
   checkOutputFile(args.output, OutputFileKind::Labels, {args.mesh}, args.force);
   const TriMesh mesh = readMesh(args.mesh);
@@ -81,9 +82,8 @@ void addSegmentCommand(CLI::App& app, int& /*status*/) {
   cmd->add_option("--proxies", args->proxies,
                   "Number of regions K, or 'auto' (50 for 4k-50k faces, see segment.h)")
       ->capture_default_str();
-  cmd->add_option("--metric", args->metric, "Error metric: l21 (normals) or l2 (distance to planes)")
-      ->check(CLI::IsMember({"l21", "l2"}))
-      ->capture_default_str();
+  addEnumOption(*cmd, "--metric", args->metric, {VsaMetric::L21, VsaMetric::L2},
+                "Error metric: l21 (normals) or l2 (distance to planes)");
   cmd->add_option("--max-iterations", args->maxIterations, "Cap on Lloyd iterations after the last insertion")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

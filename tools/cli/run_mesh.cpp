@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "enum_option.h"
 #include "memory_limit.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
@@ -31,37 +32,51 @@ std::optional<int> parseProxies(const std::string& text) {
   }
 }
 
-/// --repair's value: the mode, and the thickness of thicken=T (0 for the default).
-std::optional<std::pair<RepairMode, double>> parseRepair(const std::string& text) {
-  if (text == "never") return std::pair{RepairMode::Never, 0.0};
-  if (text == "auto" || text == "voxel") return std::pair{RepairMode::Auto, 0.0};
-  if (text == "always") return std::pair{RepairMode::Always, 0.0};
-  if (text == "thicken") return std::pair{RepairMode::Thicken, 0.0};
-  if (text.rfind("thicken=", 0) != 0) return std::nullopt;
+/// The thickness of thicken=T, or nothing when T is not a positive number.
+std::optional<double> parseThickness(const std::string& text) {
   try {
     std::size_t used = 0;
-    const double t = std::stod(text.substr(8), &used);
-    if (used != text.size() - 8 || !(t > 0) || !std::isfinite(t)) return std::nullopt;
-    return std::pair{RepairMode::Thicken, t};
+    const double t = std::stod(text, &used);
+    if (used != text.size() || !(t > 0) || !std::isfinite(t)) return std::nullopt;
+    return t;
   } catch (const std::exception&) {
     return std::nullopt;
   }
 }
 
+RepairMode repairModeOf(RepairChoice choice) {
+  switch (choice) {
+    case RepairChoice::Never: return RepairMode::Never;
+    case RepairChoice::Auto:
+    case RepairChoice::Voxel: return RepairMode::Auto;
+    case RepairChoice::Always: return RepairMode::Always;
+    case RepairChoice::Thicken: return RepairMode::Thicken;
+  }
+  return RepairMode::Auto;
+}
+
 }  // namespace
+
+const char* toString(RepairChoice choice) {
+  switch (choice) {
+    case RepairChoice::Never: return "never";
+    case RepairChoice::Auto: return "auto";
+    case RepairChoice::Voxel: return "voxel";
+    case RepairChoice::Always: return "always";
+    case RepairChoice::Thicken: return "thicken";
+  }
+  return "auto";
+}
 
 void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
   DecomposeOptions& o = args.options;
   cmd.add_option("--proxies", args.proxies, "VSA proxies for the regions of a mesh without --seg: a count or 'auto'")
       ->capture_default_str();
-  cmd.add_option("--metric", args.metric, "VSA metric: l21 (normals) or l2 (distances)")
-      ->check(CLI::IsMember({"l21", "l2"}))
-      ->capture_default_str();
-  cmd.add_option("--surface-boundary", args.surfaceBoundary,
-                 "Where a cut may meet the surface: free (priced by dihedral angle) or regions (the paper: "
-                 "along region boundaries only)")
-      ->check(CLI::IsMember({"free", "regions"}))
-      ->capture_default_str();
+  addEnumOption(cmd, "--metric", args.metric, {VsaMetric::L21, VsaMetric::L2},
+                "VSA metric: l21 (normals) or l2 (distances)");
+  addEnumOption(cmd, "--surface-boundary", args.surfaceBoundary, {SurfaceBoundary::Free, SurfaceBoundary::Regions},
+                "Where a cut may meet the surface: free (priced by dihedral angle) or regions (the paper: "
+                "along region boundaries only)");
   cmd.add_option("--lambda", o.cut.lambda, "Weight of the cut-area term (eq. 4)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -75,19 +90,26 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_flag("--no-smooth", args.noSmooth, "Leave the cut surfaces as the tets make them");
-  cmd.add_option("--repair", args.repair,
+  // thicken=T: T goes to args.thickness before the word is checked and converted.
+  auto thickness = [&args](std::string& text) {
+    if (text.rfind("thicken=", 0) != 0) return std::string();
+    const std::optional<double> t = parseThickness(text.substr(8));
+    if (!t) return std::string("thicken=T needs a thickness T > 0");
+    args.thickness = *t;
+    text = "thicken";
+    return std::string();
+  };
+  addEnumOption(cmd, "--repair", args.repair,
+                {RepairChoice::Never, RepairChoice::Auto, RepairChoice::Voxel, RepairChoice::Always,
+                 RepairChoice::Thicken},
                  "Repair a surface TetGen cannot take (open, non-manifold, self-intersecting): never (refuse "
                  "with the reason), auto (only when needed: locally around the offending faces where that "
                  "suffices, else as a voxel level set), voxel (as auto, but always the voxel rebuild), always "
                  "(rebuild every mesh as a voxel level set), thicken[=T] (rebuild an open or double-sided surface "
                  "as a shell T thick, default 2% of the bounding box's diagonal). Open sheets and double-sided "
                  "surfaces are refused unless thickened")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            return parseRepair(text) ? std::string() : "must be never, auto, voxel, always, thicken or thicken=T (T > 0)";
-          },
-          "MODE"))
-      ->capture_default_str();
+      ->transform(CLI::Validator(thickness, "", "thicken=T"))  // inserted first: runs before the enum's
+      ->type_name("MODE");
   cmd.add_option("--max-memory", args.maxMemory,
                  "Refuse a mesh whose estimated peak memory is above this, before tetrahedralizing: bytes or "
                  "512M, 8G (binary units); 0 or 'none' = no limit; default: the machine's memory")
@@ -105,8 +127,7 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   MeshRunSettings s;
   s.decompose = args.options;
   s.decompose.smooth.enabled = !args.noSmooth;
-  s.decompose.cut.surfaceBoundary =
-      args.surfaceBoundary == "regions" ? SurfaceBoundary::Regions : SurfaceBoundary::Free;
+  s.decompose.cut.surfaceBoundary = args.surfaceBoundary;
   // CLI::Range accepts the closed interval; α's bound must lie strictly inside it.
   if (!(s.decompose.cut.concavity > 0 && s.decompose.cut.concavity < 2))
     throw Error(ErrorCode::InvalidArgument, "--concavity must lie strictly between 0 and 2");
@@ -115,14 +136,13 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   const std::optional<int> proxies = parseProxies(args.proxies);
   if (!proxies) throw Error(ErrorCode::InvalidArgument, "--proxies must be a positive count or 'auto'");
   s.vsa.proxies = *proxies;
-  s.vsa.metric = args.metric == "l2" ? VsaMetric::L2 : VsaMetric::L21;
-  s.segmentationSource = "vsa " + args.metric + ", proxies " + args.proxies;
+  s.vsa.metric = args.metric;
+  s.segmentationSource = std::string("vsa ") + toString(args.metric) + ", proxies " + args.proxies;
 
   RepairOptions& repair = s.decompose.repair;
-  const auto [mode, thickness] = parseRepair(args.repair).value();
-  repair.mode = mode;
-  repair.thickness = thickness;
-  repair.tryLocal = args.repair != "voxel";
+  repair.mode = repairModeOf(args.repair);
+  repair.thickness = args.repair == RepairChoice::Thicken ? args.thickness : 0;
+  repair.tryLocal = args.repair != RepairChoice::Voxel;
   s.force = args.force;
   return s;
 }

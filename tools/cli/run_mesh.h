@@ -19,9 +19,18 @@
 
 namespace sealdec::cli {
 
+/// --repair's word: what is done with a surface TetGen cannot take. Voxel is RepairMode::Auto
+/// without the local repair; thicken=T gives Thicken with its thickness (MeshRunArgs::thickness).
+enum class RepairChoice { Never, Auto, Voxel, Always, Thicken };
+const char* toString(RepairChoice choice);  ///< "never", "auto", "voxel", "always", "thicken"
+
 /// The shared options as the command line gives them.
 struct MeshRunArgs {
-  std::string proxies = "auto", metric = "l21", surfaceBoundary = "free", repair = "auto";
+  std::string proxies = "auto";
+  VsaMetric metric = VsaMetric::L21;
+  SurfaceBoundary surfaceBoundary = SurfaceBoundary::Free;
+  RepairChoice repair = RepairChoice::Auto;
+  double thickness = 0;  ///< thicken=T's T; 0 = the default thickness
   /// --max-memory as written; empty = the machine's memory (see machineMemoryBytes).
   std::string maxMemory;
   bool noSmooth = false;

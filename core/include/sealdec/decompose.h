@@ -28,6 +28,7 @@ enum class SurfaceBoundary {
   /// surface anywhere, priced by the dihedral angle of the edges it crosses.
   Free,
 };
+const char* toString(SurfaceBoundary rule);  ///< "regions", "free"
 
 /// TetGen's quality and size switches, exposed as options.
 struct TetOptions {

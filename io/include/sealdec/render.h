@@ -48,6 +48,7 @@ enum class Shading {
   Flat,    ///< one normal per face
   Smooth,  ///< per-corner normals averaged over the faces within 40° (creases stay sharp)
 };
+const char* toString(Shading shading);  ///< "flat", "smooth"
 
 struct RenderOptions {
   int width = 1200, height = 900;  ///< of the whole image, in pixels (each in [16, 8192])

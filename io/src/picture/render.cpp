@@ -28,6 +28,8 @@ const char* toString(RenderView view) {
   return "iso";
 }
 
+const char* toString(Shading shading) { return shading == Shading::Flat ? "flat" : "smooth"; }
+
 std::vector<RenderView> parseRenderViews(std::string_view list) {
   std::vector<RenderView> views;
   std::size_t start = 0;
