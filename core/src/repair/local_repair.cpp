@@ -279,6 +279,180 @@ bool boundaryLoops(Index nv, const std::vector<Triangle>& tris, const std::vecto
   return true;
 }
 
+/// The input's triangles over welded vertices: vertices TetGen would take for one point
+/// (closer than `contact`) are one point, the lowest of them. Counts the vertices merged.
+std::vector<Triangle> weldedTriangles(const TriMesh& input, double contact, std::size_t& verticesMerged) {
+  const std::vector<Index> rep = weldMap(input, contact);
+  for (Index v = 0; v < input.numVertices(); ++v)
+    if (input.points[rep[v]] != input.points[v]) ++verticesMerged;
+  std::vector<Triangle> tris(input.numFaces());
+  for (Index f = 0; f < input.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) tris[f][k] = rep[input.faces[f][k]];
+  return tris;
+}
+
+/// Flags degenerate faces, then duplicates: of faces on the same corners all go when they
+/// disagree in orientation, all but the first when they agree.
+std::vector<char> degenerateAndDuplicateFaces(const std::vector<Vec3>& points, const std::vector<Triangle>& tris) {
+  const Index nf = static_cast<Index>(tris.size());
+  std::vector<char> drop(nf, 0);
+  TriMesh welded;
+  welded.points = points;
+  welded.faces = tris;
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || squaredNorm(faceCross(welded, f)) == 0) drop[f] = 1;
+  }
+  std::vector<std::pair<Triangle, Index>> sorted;
+  for (Index f = 0; f < nf; ++f) {
+    if (drop[f]) continue;
+    Triangle s = tris[f];
+    std::sort(s.begin(), s.end());
+    sorted.push_back({s, f});
+  }
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size();) {
+    std::size_t j = i + 1;
+    while (j < sorted.size() && sorted[j].first == sorted[i].first) ++j;
+    if (j - i > 1) {
+      const Triangle& first = tris[sorted[i].second];
+      bool agree = true;
+      for (std::size_t s = i + 1; s < j; ++s) agree = agree && runs(tris[sorted[s].second], first[0], first[1]);
+      for (std::size_t s = agree ? i + 1 : i; s < j; ++s) drop[sorted[s].second] = 1;
+    }
+    i = j;
+  }
+  return drop;
+}
+
+/// Self-intersections (and contacts closer than `contact`) of `mesh`, every pair counted.
+SelfIntersectionReport crossingsOf(const TriMesh& mesh, double contact) {
+  SelfIntersectOptions si;
+  si.maxPairs = 0;
+  si.contactTolerance = contact;
+  return findSelfIntersections(mesh, si);
+}
+
+/// Flags the faces not dropped that cross another of them.
+std::vector<char> crossingFaces(const std::vector<Vec3>& points, const std::vector<Triangle>& tris,
+                                const std::vector<char>& drop, double contact) {
+  std::vector<char> marked(tris.size(), 0);
+  TriMesh kept;
+  kept.points = points;
+  std::vector<Index> keptFace;
+  for (Index f = 0; f < tris.size(); ++f)
+    if (!drop[f]) {
+      kept.faces.push_back(tris[f]);
+      keptFace.push_back(f);
+    }
+  for (Index g : crossingsOf(kept, contact).faces) marked[keptFace[g]] = 1;
+  return marked;
+}
+
+/// Why a filled surface is not a solid TetGen can take, crossings aside; empty when it is.
+std::string solidProblem(const TriMesh& candidate) {
+  if (candidate.faces.empty()) return "no face is left";
+  const TopologyReport topology = checkTopology(candidate);
+  if (!topology.isClosedSolid()) return "the filled surface is not a closed solid: " + topology.problems();
+  if (!(signedVolume(candidate) > 0)) return "the filled surface encloses no positive volume";
+  if (detail::featureSize(candidate).tooSmall()) return "the filled surface has an edge below TetGen's tolerance";
+  return {};
+}
+
+/// The kept faces in input order, then the fills of `loops`, over the input's points; the
+/// input face of each kept one in `candidateInput`. Empty `failure` unless a hole has no
+/// admissible triangulation.
+TriMesh fillHoles(const std::vector<Vec3>& points, const std::vector<Triangle>& tris, const std::vector<char>& drop,
+                  const std::vector<std::vector<Index>>& loops, const LocalRepairOptions& options,
+                  std::vector<Index>& candidateInput, std::string& failure) {
+  TriMesh candidate;
+  candidate.points = points;
+  std::unordered_set<std::uint64_t> edges;
+  for (Index f = 0; f < tris.size(); ++f) {
+    if (drop[f]) continue;
+    candidate.faces.push_back(tris[f]);
+    candidateInput.push_back(f);
+    for (int k = 0; k < 3; ++k) edges.insert(edgeKey(tris[f][k], tris[f][(k + 1) % 3]));
+  }
+  LoopFiller filler(points, edges, options.maxDynamicLoop);
+  for (const std::vector<Index>& loop : loops)
+    if (!filler.fill(loop, candidate.faces)) {
+      failure = "a hole of " + std::to_string(loop.size()) + " edges has no admissible triangulation";
+      break;
+    }
+  return candidate;
+}
+
+/// Flags the input faces the holes grow by after the filled surface crossed itself: the kept
+/// faces that cross, and the faces around crossing fills (faces [keptCount, ...) are fills).
+std::vector<char> growHoles(const TriMesh& candidate, const SelfIntersectionReport& crossings,
+                            const std::vector<Index>& candidateInput, Index keptCount, const Csr& around, Index nf) {
+  std::vector<char> more(nf, 0);
+  for (Index g : crossings.faces) {
+    if (g < keptCount) {
+      more[candidateInput[g]] = 1;
+      continue;
+    }
+    for (Index v : candidate.faces[g])
+      for (Index f : around.of(v)) more[f] = 1;
+  }
+  return more;
+}
+
+/// A fill face on the corners of a dropped input face, the same way round, is that face
+/// restored (a quad hole filled along its old diagonal): it counts as kept and takes the
+/// input's corner order. Returns per face of `candidate` the input face it restores, or
+/// kInvalid; clears those faces' `drop`.
+std::vector<Index> restoreDroppedFaces(const std::vector<Triangle>& tris, std::vector<char>& drop, Index keptCount,
+                                       TriMesh& candidate) {
+  std::vector<Index> restored(candidate.faces.size(), kInvalid);
+  std::vector<std::pair<Triangle, Index>> dropped;
+  for (Index f = 0; f < tris.size(); ++f) {
+    if (!drop[f]) continue;
+    Triangle key = tris[f];
+    std::sort(key.begin(), key.end());
+    dropped.push_back({key, f});
+  }
+  std::sort(dropped.begin(), dropped.end());
+  for (Index g = keptCount; g < candidate.numFaces(); ++g) {
+    Triangle key = candidate.faces[g];
+    std::sort(key.begin(), key.end());
+    auto it = std::lower_bound(dropped.begin(), dropped.end(), std::pair<Triangle, Index>{key, 0});
+    for (; it != dropped.end() && it->first == key; ++it) {
+      const Index f = it->second;
+      const Triangle& t = tris[f];
+      if (!drop[f] || !runs(candidate.faces[g], t[0], t[1])) continue;
+      // In the input's corner order, so that the face is the input's exactly.
+      candidate.faces[g] = t;
+      restored[g] = f;
+      drop[f] = 0;
+      break;
+    }
+  }
+  return restored;
+}
+
+/// The repaired mesh and the maps between its faces and the input's, into `result`.
+void takeCandidate(const TriMesh& candidate, const std::vector<Index>& candidateInput, Index keptCount,
+                   const std::vector<Index>& restored, Index nf, LocalRepair& result) {
+  // Drop the points no face uses, keeping the order of the rest.
+  result.mesh = compactMesh(candidate.points, candidate.faces);
+  result.inputToSurface.assign(nf, kInvalid);
+  result.surfaceToInput.assign(candidate.faces.size(), kInvalid);
+  for (Index g = 0; g < keptCount; ++g) {
+    result.inputToSurface[candidateInput[g]] = g;
+    result.surfaceToInput[g] = candidateInput[g];
+  }
+  std::size_t restoredCount = 0;
+  for (Index g = keptCount; g < candidate.numFaces(); ++g)
+    if (restored[g] != kInvalid) {
+      result.inputToSurface[restored[g]] = g;
+      result.surfaceToInput[g] = restored[g];
+      ++restoredCount;
+    }
+  result.facesAdded = candidate.faces.size() - keptCount - restoredCount;
+}
+
 }  // namespace
 
 LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& options) {
@@ -292,63 +466,14 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
   // Vertices TetGen would take for one point are one point (their edge would make it fail);
   // faces it would take for touching are dropped as crossing faces are.
   const double contact = detail::contactTolerance(boundingBox(input).diagonal());
-  const std::vector<Index> rep = weldMap(input, contact);
-  for (Index v = 0; v < nv; ++v)
-    if (input.points[rep[v]] != input.points[v]) ++result.verticesMerged;
-  std::vector<Triangle> tris(nf);
-  for (Index f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) tris[f][k] = rep[input.faces[f][k]];
+  const std::vector<Triangle> tris = weldedTriangles(input, contact, result.verticesMerged);
   const std::vector<Vec3>& points = input.points;
   const double maxTouched = options.maxTouchedFraction * nf;
 
-  // Degenerate faces, then duplicates.
-  std::vector<char> drop(nf, 0);
-  {
-    TriMesh welded;
-    welded.points = points;
-    welded.faces = tris;
-    for (Index f = 0; f < nf; ++f) {
-      const Triangle& t = tris[f];
-      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || squaredNorm(faceCross(welded, f)) == 0) drop[f] = 1;
-    }
-    std::vector<std::pair<Triangle, Index>> sorted;
-    for (Index f = 0; f < nf; ++f) {
-      if (drop[f]) continue;
-      Triangle s = tris[f];
-      std::sort(s.begin(), s.end());
-      sorted.push_back({s, f});
-    }
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t i = 0; i < sorted.size();) {
-      std::size_t j = i + 1;
-      while (j < sorted.size() && sorted[j].first == sorted[i].first) ++j;
-      if (j - i > 1) {
-        const Triangle& first = tris[sorted[i].second];
-        bool agree = true;
-        for (std::size_t s = i + 1; s < j; ++s) agree = agree && runs(tris[sorted[s].second], first[0], first[1]);
-        for (std::size_t s = agree ? i + 1 : i; s < j; ++s) drop[sorted[s].second] = 1;
-      }
-      i = j;
-    }
-  }
+  std::vector<char> drop = degenerateAndDuplicateFaces(points, tris);
   const Csr around = facesAroundVertices(nv, tris);
-
   // Crossing pairs among the remaining faces, with their rings.
-  std::vector<char> marked(nf, 0);
-  {
-    TriMesh kept;
-    kept.points = points;
-    std::vector<Index> keptFace;
-    for (Index f = 0; f < nf; ++f)
-      if (!drop[f]) {
-        kept.faces.push_back(tris[f]);
-        keptFace.push_back(f);
-      }
-    SelfIntersectOptions si;
-    si.maxPairs = 0;
-    si.contactTolerance = contact;
-    for (Index g : findSelfIntersections(kept, si).faces) marked[keptFace[g]] = 1;
-  }
+  std::vector<char> marked = crossingFaces(points, tris, drop, contact);
   growRings(marked, tris, around, options.intersectionRings);
   for (Index f = 0; f < nf; ++f) drop[f] = drop[f] || marked[f];
 
@@ -370,112 +495,27 @@ LocalRepair repairLocally(const TriMesh& input, const LocalRepairOptions& option
       result.failure = "a boundary loop is not simple";
       return result;
     }
-    // Candidate: kept faces in input order, then the fills.
-    TriMesh candidate;
-    candidate.points = points;
     std::vector<Index> candidateInput;
-    std::unordered_set<std::uint64_t> edges;
-    for (Index f = 0; f < nf; ++f) {
-      if (drop[f]) continue;
-      candidate.faces.push_back(tris[f]);
-      candidateInput.push_back(f);
-      for (int k = 0; k < 3; ++k) edges.insert(edgeKey(tris[f][k], tris[f][(k + 1) % 3]));
-    }
-    const Index keptCount = candidate.numFaces();
-    LoopFiller filler(points, edges, options.maxDynamicLoop);
-    for (const std::vector<Index>& loop : loops)
-      if (!filler.fill(loop, candidate.faces)) {
-        result.failure = "a hole of " + std::to_string(loop.size()) + " edges has no admissible triangulation";
-        return result;
-      }
-    if (candidate.faces.empty()) {
-      result.failure = "no face is left";
-      return result;
-    }
-    const TopologyReport topology = checkTopology(candidate);
-    if (!topology.isClosedSolid()) {
-      result.failure = "the filled surface is not a closed solid: " + topology.problems();
-      return result;
-    }
-    if (!(signedVolume(candidate) > 0)) {
-      result.failure = "the filled surface encloses no positive volume";
-      return result;
-    }
-    if (detail::featureSize(candidate).tooSmall()) {
-      result.failure = "the filled surface has an edge below TetGen's tolerance";
-      return result;
-    }
-    SelfIntersectOptions si;
-    si.maxPairs = 0;
-    si.contactTolerance = contact;
-    const SelfIntersectionReport crossings = findSelfIntersections(candidate, si);
+    TriMesh candidate = fillHoles(points, tris, drop, loops, options, candidateInput, result.failure);
+    if (!result.failure.empty()) return result;
+    const Index keptCount = static_cast<Index>(candidateInput.size());
+    result.failure = solidProblem(candidate);
+    if (!result.failure.empty()) return result;
+    const SelfIntersectionReport crossings = crossingsOf(candidate, contact);
     if (crossings.intersects()) {
       if (round == options.maxRounds) {
         result.failure = "the filled surface still intersects itself (" + std::to_string(crossings.numPairs) +
                          " pairs) after " + std::to_string(result.rounds) + " rounds";
         return result;
       }
-      // Grow the holes: the kept faces that cross, and those around crossing fills.
-      std::vector<char> more(nf, 0);
-      for (Index g : crossings.faces) {
-        if (g < keptCount) {
-          more[candidateInput[g]] = 1;
-          continue;
-        }
-        for (Index v : candidate.faces[g])
-          for (Index i = around.start[v]; i < around.start[v + 1]; ++i) more[around.items[i]] = 1;
-      }
+      std::vector<char> more = growHoles(candidate, crossings, candidateInput, keptCount, around, nf);
       growRings(more, tris, around, options.intersectionRings);
       for (Index f = 0; f < nf; ++f) drop[f] = drop[f] || more[f];
       continue;
     }
-
-    // Valid. A fill face on the corners of a dropped input face, the same way round, is that
-    // face restored (a quad hole filled along its old diagonal): it counts as kept and takes
-    // the input's corner order.
-    std::vector<Index> restored(candidate.faces.size(), kInvalid);
-    {
-      std::vector<std::pair<Triangle, Index>> dropped;
-      for (Index f = 0; f < nf; ++f) {
-        if (!drop[f]) continue;
-        Triangle key = tris[f];
-        std::sort(key.begin(), key.end());
-        dropped.push_back({key, f});
-      }
-      std::sort(dropped.begin(), dropped.end());
-      for (Index g = keptCount; g < candidate.numFaces(); ++g) {
-        Triangle key = candidate.faces[g];
-        std::sort(key.begin(), key.end());
-        auto it = std::lower_bound(dropped.begin(), dropped.end(), std::pair<Triangle, Index>{key, 0});
-        for (; it != dropped.end() && it->first == key; ++it) {
-          const Index f = it->second;
-          const Triangle& t = tris[f];
-          if (!drop[f] || !runs(candidate.faces[g], t[0], t[1])) continue;
-          // In the input's corner order, so that the face is the input's exactly.
-          candidate.faces[g] = t;
-          restored[g] = f;
-          drop[f] = 0;
-          break;
-        }
-      }
-    }
-    // Drop the points no face uses, keeping the order of the rest.
-    result.mesh = compactMesh(std::span<const Vec3>(points.data(), nv), candidate.faces);
-    result.inputToSurface.assign(nf, kInvalid);
-    result.surfaceToInput.assign(candidate.faces.size(), kInvalid);
-    for (Index g = 0; g < keptCount; ++g) {
-      result.inputToSurface[candidateInput[g]] = g;
-      result.surfaceToInput[g] = candidateInput[g];
-    }
-    std::size_t restoredCount = 0;
-    for (Index g = keptCount; g < candidate.numFaces(); ++g)
-      if (restored[g] != kInvalid) {
-        result.inputToSurface[restored[g]] = g;
-        result.surfaceToInput[g] = restored[g];
-        ++restoredCount;
-      }
+    const std::vector<Index> restored = restoreDroppedFaces(tris, drop, keptCount, candidate);
+    takeCandidate(candidate, candidateInput, keptCount, restored, nf, result);
     result.facesTouched = touched();
-    result.facesAdded = candidate.faces.size() - keptCount - restoredCount;
     result.holesFilled = loops.size();
     result.ok = true;
     return result;
