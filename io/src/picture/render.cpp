@@ -347,7 +347,9 @@ Vec3 solidCentroid(const TriMesh& mesh) {
   return area > 0 ? areaMoment / area : ref;
 }
 
-RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& options, std::optional<Vec3> explodeCentre) {
+namespace {
+
+void checkRenderOptions(std::span<const TriMesh> parts, const RenderOptions& options) {
   const int W = options.width, H = options.height;
   if (W < 16 || H < 16 || W > 8192 || H > 8192)
     throw Error(ErrorCode::InvalidArgument, "image size must lie between 16x16 and 8192x8192");
@@ -355,13 +357,15 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
   if (!(options.explode >= 0) || !std::isfinite(options.explode))
     throw Error(ErrorCode::InvalidArgument, "the explode factor must be a finite number >= 0");
   if (parts.empty()) throw Error(ErrorCode::InvalidArgument, "no parts to render");
+}
 
-  const std::vector<int> colourIndex = partColourIndices(parts);
+/// Normals, seams and explode offsets of every part: away from `explodeCentre` when given,
+/// else from the parts' volume-weighted centroid (their plain mean when they hold no volume).
+std::vector<PartData> partData(std::span<const TriMesh> parts, const RenderOptions& options,
+                               std::optional<Vec3> explodeCentre) {
   const std::vector<std::vector<Index>> ids = sharedPointIds(parts);
   const std::vector<std::vector<std::array<Index, 2>>> seams =
       options.edges ? seamEdges(parts, ids) : std::vector<std::vector<std::array<Index, 2>>>(parts.size());
-
-  // Explode offsets, away from the given centre or the parts' volume-weighted centroid.
   std::vector<Vec3> centroid(parts.size());
   std::vector<double> volume(parts.size());
   Vec3 weighted;
@@ -379,7 +383,6 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
     for (const Vec3& c : centroid) centre += c;
     centre = centre / static_cast<double>(parts.size());
   }
-
   std::vector<PartData> data(parts.size());
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const TriMesh& m = parts[p];
@@ -389,6 +392,132 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
     data[p].seams = seams[p];
     data[p].offset = (centroid[p] - centre) * options.explode;
   }
+  return data;
+}
+
+struct ScreenPoint {
+  double x, y, z;
+};
+
+/// One view in its tile of the image: pixels [tx0, tx1) × [ty0, ty1), the exploded parts'
+/// projection fitted below the label with a margin.
+struct Tile {
+  Frame frame;
+  int tx0 = 0, tx1 = 0, ty0 = 0, ty1 = 0;
+  double scale = 1, cx = 0, cy = 0, mx = 0, my = 0;
+  Vec3 light;  ///< towards the light, in world coordinates
+
+  ScreenPoint project(Vec3 q) const {
+    return {cx + (dot(q, frame.right) - mx) * scale, cy - (dot(q, frame.up) - my) * scale, dot(q, frame.toViewer)};
+  }
+  double brightness(Vec3 n) const { return 0.32 + 0.68 * std::max(0.0, dot(normalized(n), light)); }
+};
+
+Tile fitTile(std::span<const TriMesh> parts, const std::vector<PartData>& data, RenderView view, int v, int cols,
+             int rows, int labelHeight, const RenderOptions& options) {
+  const int W = options.width, H = options.height;
+  Tile tile;
+  tile.frame = frameOf(view);
+  const Frame& frame = tile.frame;
+  tile.tx0 = (v % cols) * W / cols;
+  tile.tx1 = (v % cols + 1) * W / cols;
+  tile.ty0 = (v / cols) * H / rows;
+  tile.ty1 = (v / cols + 1) * H / rows;
+  double lox = std::numeric_limits<double>::infinity(), hix = -lox, loy = lox, hiy = -lox;
+  for (std::size_t p = 0; p < parts.size(); ++p)
+    for (const Vec3& q : parts[p].points) {
+      const Vec3 s = q + data[p].offset;
+      const double x = dot(s, frame.right), y = dot(s, frame.up);
+      lox = std::min(lox, x);
+      hix = std::max(hix, x);
+      loy = std::min(loy, y);
+      hiy = std::max(hiy, y);
+    }
+  const int tx0 = tile.tx0, tx1 = tile.tx1, ty0 = tile.ty0, ty1 = tile.ty1;
+  const double margin = 0.05 * std::min(tx1 - tx0, ty1 - ty0);
+  const double availW = (tx1 - tx0) - 2 * margin, availH = (ty1 - ty0 - labelHeight) - 2 * margin;
+  const double spanX = std::max(hix - lox, 1e-300), spanY = std::max(hiy - loy, 1e-300);
+  tile.scale = std::max(std::min(availW / spanX, availH / spanY), 1e-300);
+  tile.cx = 0.5 * (tx0 + tx1);
+  tile.cy = ty0 + labelHeight + 0.5 * (ty1 - ty0 - labelHeight);
+  tile.mx = 0.5 * (lox + hix);
+  tile.my = 0.5 * (loy + hiy);
+  const Vec3 lightCamera = normalized(Vec3{-0.35, 0.55, 0.76});
+  tile.light = frame.right * lightCamera.x + frame.up * lightCamera.y + frame.toViewer * lightCamera.z;
+  return tile;
+}
+
+/// The faces of part p facing the viewer, z-buffered and shaded.
+void drawFaces(Canvas& canvas, const Tile& tile, const TriMesh& m, const PartData& data,
+               const std::vector<ScreenPoint>& screen, std::size_t p, const RenderOptions& options) {
+  const Rgb base = canvas.result.partColours[p];
+  for (Index f = 0; f < m.numFaces(); ++f) {
+    const Vec3 n = data.faceNormal[f];
+    if (dot(n, tile.frame.toViewer) <= 0) continue;  // facing away
+    const ScreenPoint a = screen[m.faces[f][0]], b = screen[m.faces[f][1]], c = screen[m.faces[f][2]];
+    // Counter-clockwise seen from the viewer is clockwise in y-down pixels: area < 0.
+    const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (!(area < 0)) continue;
+    const int x0 = std::max(tile.tx0, static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))));
+    const int x1 = std::min(tile.tx1 - 1, static_cast<int>(std::ceil(std::max({a.x, b.x, c.x}))));
+    const int y0 = std::max(tile.ty0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
+    const int y1 = std::min(tile.ty1 - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
+    const double flat = tile.brightness(n);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        // Barycentric weights, all >= 0 inside (area is negative).
+        const double wa = ((c.x - b.x) * (py - b.y) - (c.y - b.y) * (px - b.x)) / area;
+        const double wb = ((a.x - c.x) * (py - c.y) - (a.y - c.y) * (px - c.x)) / area;
+        const double wc = 1 - wa - wb;
+        if (wa < 0 || wb < 0 || wc < 0) continue;
+        const double z = wa * a.z + wb * b.z + wc * c.z;
+        double& depth = canvas.depth(x, y);
+        if (!(z > depth)) continue;
+        depth = z;
+        double s = flat;
+        if (options.shading == Shading::Smooth) {
+          const auto& cn = data.cornerNormal[f];
+          s = tile.brightness(cn[0] * wa + cn[1] * wb + cn[2] * wc);
+        }
+        auto shade = [s](std::uint8_t channel) {
+          return static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * channel));
+        };
+        canvas.set(x, y, {shade(base.r), shade(base.g), shade(base.b)}, static_cast<std::int32_t>(p));
+      }
+  }
+}
+
+/// Seams: thin dark lines, drawn where they are not hidden by a nearer surface.
+void drawSeams(Canvas& canvas, const Tile& tile, const PartData& data, const std::vector<ScreenPoint>& screen,
+               int lineWidth) {
+  const double bias = 2.0 / tile.scale;
+  const Rgb ink{40, 40, 40};
+  for (const auto& e : data.seams) {
+    const ScreenPoint a = screen[e[0]], b = screen[e[1]];
+    const int steps = std::max(1, static_cast<int>(std::ceil(2 * std::max(std::fabs(b.x - a.x), std::fabs(b.y - a.y)))));
+    for (int i = 0; i <= steps; ++i) {
+      const double t = static_cast<double>(i) / steps;
+      const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y), z = a.z + t * (b.z - a.z);
+      const int ix0 = static_cast<int>(std::floor(x - 0.5 * (lineWidth - 1)));
+      const int iy0 = static_cast<int>(std::floor(y - 0.5 * (lineWidth - 1)));
+      for (int iy = iy0; iy < iy0 + lineWidth; ++iy)
+        for (int ix = ix0; ix < ix0 + lineWidth; ++ix) {
+          if (ix < tile.tx0 || iy < tile.ty0 || ix >= tile.tx1 || iy >= tile.ty1) continue;
+          if (z + bias < canvas.depth(ix, iy)) continue;
+          canvas.set(ix, iy, ink, -1);
+        }
+    }
+  }
+}
+
+}  // namespace
+
+RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& options, std::optional<Vec3> explodeCentre) {
+  checkRenderOptions(parts, options);
+  const int W = options.width, H = options.height;
+  const std::vector<int> colourIndex = partColourIndices(parts);
+  const std::vector<PartData> data = partData(parts, options, explodeCentre);
 
   Canvas canvas(W, H, options.background);
   canvas.result.partColours.resize(parts.size());
@@ -404,104 +533,18 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
 
   for (int v = 0; v < views; ++v) {
     const RenderView view = options.views[static_cast<std::size_t>(v)];
-    const Frame frame = frameOf(view);
-    const int tx0 = (v % cols) * W / cols, tx1 = (v % cols + 1) * W / cols;
-    const int ty0 = (v / cols) * H / rows, ty1 = (v / cols + 1) * H / rows;
-
-    // Fit the exploded parts' projection into the tile below the label, with a margin.
-    double lox = std::numeric_limits<double>::infinity(), hix = -lox, loy = lox, hiy = -lox;
-    for (std::size_t p = 0; p < parts.size(); ++p)
-      for (const Vec3& q : parts[p].points) {
-        const Vec3 s = q + data[p].offset;
-        const double x = dot(s, frame.right), y = dot(s, frame.up);
-        lox = std::min(lox, x);
-        hix = std::max(hix, x);
-        loy = std::min(loy, y);
-        hiy = std::max(hiy, y);
-      }
-    const double margin = 0.05 * std::min(tx1 - tx0, ty1 - ty0);
-    const double availW = (tx1 - tx0) - 2 * margin, availH = (ty1 - ty0 - labelHeight) - 2 * margin;
-    const double spanX = std::max(hix - lox, 1e-300), spanY = std::max(hiy - loy, 1e-300);
-    const double scale = std::max(std::min(availW / spanX, availH / spanY), 1e-300);
-    const double cx = 0.5 * (tx0 + tx1), cy = ty0 + labelHeight + 0.5 * (ty1 - ty0 - labelHeight);
-    const double mx = 0.5 * (lox + hix), my = 0.5 * (loy + hiy);
-    struct ScreenPoint {
-      double x, y, z;
-    };
-    auto project = [&](Vec3 q) -> ScreenPoint {
-      return {cx + (dot(q, frame.right) - mx) * scale, cy - (dot(q, frame.up) - my) * scale, dot(q, frame.toViewer)};
-    };
-
-    const Vec3 lightCamera = normalized(Vec3{-0.35, 0.55, 0.76});
-    const Vec3 light = frame.right * lightCamera.x + frame.up * lightCamera.y + frame.toViewer * lightCamera.z;
-    auto brightness = [&](Vec3 n) { return 0.32 + 0.68 * std::max(0.0, dot(normalized(n), light)); };
-
+    const Tile tile = fitTile(parts, data, view, v, cols, rows, labelHeight, options);
     for (std::size_t p = 0; p < parts.size(); ++p) {
       const TriMesh& m = parts[p];
-      const Rgb base = canvas.result.partColours[p];
       std::vector<ScreenPoint> screen(m.numVertices());
-      for (Index i = 0; i < m.numVertices(); ++i) screen[i] = project(m.points[i] + data[p].offset);
-      for (Index f = 0; f < m.numFaces(); ++f) {
-        const Vec3 n = data[p].faceNormal[f];
-        if (dot(n, frame.toViewer) <= 0) continue;  // facing away
-        const ScreenPoint a = screen[m.faces[f][0]], b = screen[m.faces[f][1]], c = screen[m.faces[f][2]];
-        // Counter-clockwise seen from the viewer is clockwise in y-down pixels: area < 0.
-        const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-        if (!(area < 0)) continue;
-        const int x0 = std::max(tx0, static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))));
-        const int x1 = std::min(tx1 - 1, static_cast<int>(std::ceil(std::max({a.x, b.x, c.x}))));
-        const int y0 = std::max(ty0, static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))));
-        const int y1 = std::min(ty1 - 1, static_cast<int>(std::ceil(std::max({a.y, b.y, c.y}))));
-        const double flat = brightness(n);
-        for (int y = y0; y <= y1; ++y)
-          for (int x = x0; x <= x1; ++x) {
-            const double px = x + 0.5, py = y + 0.5;
-            // Barycentric weights, all >= 0 inside (area is negative).
-            const double wa = ((c.x - b.x) * (py - b.y) - (c.y - b.y) * (px - b.x)) / area;
-            const double wb = ((a.x - c.x) * (py - c.y) - (a.y - c.y) * (px - c.x)) / area;
-            const double wc = 1 - wa - wb;
-            if (wa < 0 || wb < 0 || wc < 0) continue;
-            const double z = wa * a.z + wb * b.z + wc * c.z;
-            double& depth = canvas.depth(x, y);
-            if (!(z > depth)) continue;
-            depth = z;
-            double s = flat;
-            if (options.shading == Shading::Smooth) {
-              const auto& cn = data[p].cornerNormal[f];
-              s = brightness(cn[0] * wa + cn[1] * wb + cn[2] * wc);
-            }
-            auto shade = [s](std::uint8_t channel) {
-              return static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0, 1.0) * channel));
-            };
-            canvas.set(x, y, {shade(base.r), shade(base.g), shade(base.b)}, static_cast<std::int32_t>(p));
-          }
-      }
-
-      // Seams: thin dark lines, drawn where they are not hidden by a nearer surface.
-      const double bias = 2.0 / scale;
-      const Rgb ink{40, 40, 40};
-      for (const auto& e : data[p].seams) {
-        const ScreenPoint a = screen[e[0]], b = screen[e[1]];
-        const int steps = std::max(1, static_cast<int>(std::ceil(2 * std::max(std::fabs(b.x - a.x), std::fabs(b.y - a.y)))));
-        for (int i = 0; i <= steps; ++i) {
-          const double t = static_cast<double>(i) / steps;
-          const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y), z = a.z + t * (b.z - a.z);
-          const int ix0 = static_cast<int>(std::floor(x - 0.5 * (lineWidth - 1)));
-          const int iy0 = static_cast<int>(std::floor(y - 0.5 * (lineWidth - 1)));
-          for (int iy = iy0; iy < iy0 + lineWidth; ++iy)
-            for (int ix = ix0; ix < ix0 + lineWidth; ++ix) {
-              if (ix < tx0 || iy < ty0 || ix >= tx1 || iy >= ty1) continue;
-              if (z + bias < canvas.depth(ix, iy)) continue;
-              canvas.set(ix, iy, ink, -1);
-            }
-        }
-      }
+      for (Index i = 0; i < m.numVertices(); ++i) screen[i] = tile.project(m.points[i] + data[p].offset);
+      drawFaces(canvas, tile, m, data[p], screen, p, options);
+      drawSeams(canvas, tile, data[p], screen, lineWidth);
     }
-
     if (options.labels) {
       char label[64];
       std::snprintf(label, sizeof label, "%s  %zu %s", toString(view), parts.size(), parts.size() == 1 ? "part" : "parts");
-      canvas.text(tx0 + 3 * textScale, ty0 + 3 * textScale, textScale, label, {0, 0, 0});
+      canvas.text(tile.tx0 + 3 * textScale, tile.ty0 + 3 * textScale, textScale, label, {0, 0, 0});
     }
   }
   return std::move(canvas.result);
