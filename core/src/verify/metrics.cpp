@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <string>
 #include <utility>
@@ -129,6 +130,120 @@ SegmentationEvaluator::SegmentationEvaluator(const TriMesh& mesh) {
   }
 }
 
+namespace {
+
+/// Per segment of either side: faces and area, summed from the cells, so that a segment
+/// lying inside one segment of the other side has a cell area bit-identical to its own area.
+struct SegmentSizes {
+  std::vector<Index> faces1, faces2;
+  std::vector<double> area1, area2;
+  double totalArea = 0;
+};
+
+SegmentSizes segmentSizes(const std::vector<Cell>& cells, Index count1, Index count2) {
+  SegmentSizes z;
+  z.faces1.assign(count1, 0);
+  z.faces2.assign(count2, 0);
+  z.area1.assign(count1, 0.0);
+  z.area2.assign(count2, 0.0);
+  for (const Cell& c : cells) {
+    z.faces1[c.a] += c.faces;
+    z.faces2[c.b] += c.faces;
+    z.area1[c.a] += c.area;
+    z.area2[c.b] += c.area;
+    z.totalArea += c.area;
+  }
+  return z;
+}
+
+/// 1 − Rand Index: pairs of faces on which the two disagree (together in one, apart in the
+/// other) over all pairs, in exact integer arithmetic.
+double randIndexError(const std::vector<Cell>& cells, const SegmentSizes& z, Index n) {
+  std::uint64_t together1 = 0, together2 = 0, togetherBoth = 0;
+  for (Index k : z.faces1) together1 += pairs(k);
+  for (Index k : z.faces2) together2 += pairs(k);
+  for (const Cell& c : cells) togetherBoth += pairs(c.faces);
+  return static_cast<double>(together1 + together2 - 2 * togetherBoth) / static_cast<double>(pairs(n));
+}
+
+/// GCE and LCE, by area and by faces; every face of a cell has the same E12 and E21.
+void consistencyErrors(const std::vector<Cell>& cells, const SegmentSizes& z, Index n, SegmentationScores& s) {
+  double e12 = 0, e21 = 0, eMin = 0, c12 = 0, c21 = 0, cMin = 0;
+  for (const Cell& c : cells) {
+    const double w = c.faces;
+    const double a12 = z.area1[c.a] > 0 ? 1.0 - c.area / z.area1[c.a] : 0.0;
+    const double a21 = z.area2[c.b] > 0 ? 1.0 - c.area / z.area2[c.b] : 0.0;
+    const double f12 = 1.0 - static_cast<double>(c.faces) / z.faces1[c.a];
+    const double f21 = 1.0 - static_cast<double>(c.faces) / z.faces2[c.b];
+    e12 += w * a12;
+    e21 += w * a21;
+    eMin += w * std::min(a12, a21);
+    c12 += w * f12;
+    c21 += w * f21;
+    cMin += w * std::min(f12, f21);
+  }
+  s.gce = std::min(e12, e21) / n;
+  s.lce = eMin / n;
+  s.gceFaces = std::min(c12, c21) / n;
+  s.lceFaces = cMin / n;
+}
+
+/// Directional Hamming distances: each segment's best match on the other side.
+void hammingDistances(const std::vector<Cell>& cells, Index count1, Index count2, double totalArea,
+                      SegmentationScores& s) {
+  std::vector<double> best1(count1, 0.0), best2(count2, 0.0);
+  for (const Cell& c : cells) {
+    best1[c.a] = std::max(best1[c.a], c.area);
+    best2[c.b] = std::max(best2[c.b], c.area);
+  }
+  double covered2 = 0, covered1 = 0;
+  for (double x : best2) covered2 += x;
+  for (double x : best1) covered1 += x;
+  s.hammingRm = std::max(0.0, totalArea - covered2) / totalArea;
+  s.hammingRf = std::max(0.0, totalArea - covered1) / totalArea;
+  s.hamming = 0.5 * (s.hammingRm + s.hammingRf);
+}
+
+/// The vertices on the boundaries between a segmentation's segments.
+std::vector<Index> cutVertices(const EdgeTable& edges, Index nv, const DenseLabels& labels) {
+  std::vector<char> onCut(nv, 0);
+  for (Index e = 0; e < edges.numEdges(); ++e) {
+    const Index first = edges.faceOffsets[e], last = edges.faceOffsets[e + 1];
+    bool cut = false;
+    for (Index k = first + 1; k < last && !cut; ++k) cut = labels.id[edges.edgeFaces[k]] != labels.id[edges.edgeFaces[first]];
+    if (cut) onCut[edges.vertices[e][0]] = onCut[edges.vertices[e][1]] = 1;
+  }
+  std::vector<Index> list;
+  for (Index v = 0; v < nv; ++v)
+    if (onCut[v]) list.push_back(v);
+  return list;
+}
+
+/// The mean distance along the edges from each boundary vertex of one side to the nearest
+/// of the other's (both ways), over the average radius; NaN when a side has no boundary.
+double cutDiscrepancy(const std::vector<Index>& cut1, const std::vector<Index>& cut2,
+                      const std::vector<Index>& offsets, const std::vector<Index>& neighbours,
+                      const std::vector<double>& lengths, double averageRadius) {
+  if (cut1.empty() || cut2.empty() || !(averageRadius > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> to1 = distanceField(offsets, neighbours, lengths, cut1).distance;
+  const std::vector<double> to2 = distanceField(offsets, neighbours, lengths, cut2).distance;
+  double sum = 0;
+  std::size_t count = 0;
+  for (Index v : cut1)
+    if (to2[v] < kInf) {
+      sum += to2[v];
+      ++count;
+    }
+  for (Index v : cut2)
+    if (to1[v] < kInf) {
+      sum += to1[v];
+      ++count;
+    }
+  return count > 0 ? sum / static_cast<double>(count) / averageRadius : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
 SegmentationScores SegmentationEvaluator::compare(std::span<const std::int32_t> candidate,
                                                   std::span<const std::int32_t> reference) const {
   const Index n = numFaces();
@@ -137,108 +252,16 @@ SegmentationScores SegmentationEvaluator::compare(std::span<const std::int32_t> 
   const DenseLabels s1 = densify(candidate);
   const DenseLabels s2 = densify(reference);
   const std::vector<Cell> cells = contingencyCells(s1, s2, faceArea_);
-
-  // Segment sizes and areas summed from the cells, so that a segment lying inside one
-  // segment of the other side has a cell area bit-identical to its own area.
-  std::vector<Index> faces1(s1.count, 0), faces2(s2.count, 0);
-  std::vector<double> area1(s1.count, 0.0), area2(s2.count, 0.0);
-  double totalArea = 0;
-  for (const Cell& c : cells) {
-    faces1[c.a] += c.faces;
-    faces2[c.b] += c.faces;
-    area1[c.a] += c.area;
-    area2[c.b] += c.area;
-    totalArea += c.area;
-  }
+  const SegmentSizes sizes = segmentSizes(cells, s1.count, s2.count);
 
   SegmentationScores s;
-
-  // 1 − Rand Index: pairs of faces on which the two disagree (together in one, apart in
-  // the other) over all pairs, in exact integer arithmetic.
-  if (n >= 2) {
-    std::uint64_t together1 = 0, together2 = 0, togetherBoth = 0;
-    for (Index k : faces1) together1 += pairs(k);
-    for (Index k : faces2) together2 += pairs(k);
-    for (const Cell& c : cells) togetherBoth += pairs(c.faces);
-    s.randIndex = static_cast<double>(together1 + together2 - 2 * togetherBoth) /
-                  static_cast<double>(pairs(n));
-  }
-
-  // Consistency errors; every face of a cell has the same E12 and E21.
+  if (n >= 2) s.randIndex = randIndexError(cells, sizes, n);
   const bool trivial = s1.count == 1 || s2.count == 1 || s1.count == n || s2.count == n;
-  if (!trivial) {
-    double e12 = 0, e21 = 0, eMin = 0, c12 = 0, c21 = 0, cMin = 0;
-    for (const Cell& c : cells) {
-      const double w = c.faces;
-      const double a12 = area1[c.a] > 0 ? 1.0 - c.area / area1[c.a] : 0.0;
-      const double a21 = area2[c.b] > 0 ? 1.0 - c.area / area2[c.b] : 0.0;
-      const double f12 = 1.0 - static_cast<double>(c.faces) / faces1[c.a];
-      const double f21 = 1.0 - static_cast<double>(c.faces) / faces2[c.b];
-      e12 += w * a12;
-      e21 += w * a21;
-      eMin += w * std::min(a12, a21);
-      c12 += w * f12;
-      c21 += w * f21;
-      cMin += w * std::min(f12, f21);
-    }
-    s.gce = std::min(e12, e21) / n;
-    s.lce = eMin / n;
-    s.gceFaces = std::min(c12, c21) / n;
-    s.lceFaces = cMin / n;
-  }
-
-  // Directional Hamming distances: each segment's best match on the other side.
-  {
-    std::vector<double> best1(s1.count, 0.0), best2(s2.count, 0.0);
-    for (const Cell& c : cells) {
-      best1[c.a] = std::max(best1[c.a], c.area);
-      best2[c.b] = std::max(best2[c.b], c.area);
-    }
-    double covered2 = 0, covered1 = 0;
-    for (double x : best2) covered2 += x;
-    for (double x : best1) covered1 += x;
-    s.hammingRm = std::max(0.0, totalArea - covered2) / totalArea;
-    s.hammingRf = std::max(0.0, totalArea - covered1) / totalArea;
-    s.hamming = 0.5 * (s.hammingRm + s.hammingRf);
-  }
-
-  // Cut discrepancy.
-  {
-    const Index nv = static_cast<Index>(adjOffsets_.size() - 1);
-    auto cutVertices = [&](const DenseLabels& labels) {
-      std::vector<char> onCut(nv, 0);
-      for (Index e = 0; e < edges_.numEdges(); ++e) {
-        const Index first = edges_.faceOffsets[e], last = edges_.faceOffsets[e + 1];
-        bool cut = false;
-        for (Index k = first + 1; k < last && !cut; ++k)
-          cut = labels.id[edges_.edgeFaces[k]] != labels.id[edges_.edgeFaces[first]];
-        if (cut) onCut[edges_.vertices[e][0]] = onCut[edges_.vertices[e][1]] = 1;
-      }
-      std::vector<Index> list;
-      for (Index v = 0; v < nv; ++v)
-        if (onCut[v]) list.push_back(v);
-      return list;
-    };
-    const std::vector<Index> cut1 = cutVertices(s1);
-    const std::vector<Index> cut2 = cutVertices(s2);
-    if (!cut1.empty() && !cut2.empty() && averageRadius_ > 0) {
-      const std::vector<double> to1 = distanceField(adjOffsets_, adjVertices_, adjLengths_, cut1).distance;
-      const std::vector<double> to2 = distanceField(adjOffsets_, adjVertices_, adjLengths_, cut2).distance;
-      double sum = 0;
-      std::size_t count = 0;
-      for (Index v : cut1)
-        if (to2[v] < kInf) {
-          sum += to2[v];
-          ++count;
-        }
-      for (Index v : cut2)
-        if (to1[v] < kInf) {
-          sum += to1[v];
-          ++count;
-        }
-      if (count > 0) s.cutDiscrepancy = sum / static_cast<double>(count) / averageRadius_;
-    }
-  }
+  if (!trivial) consistencyErrors(cells, sizes, n, s);
+  hammingDistances(cells, s1.count, s2.count, sizes.totalArea, s);
+  const Index nv = static_cast<Index>(adjOffsets_.size() - 1);
+  s.cutDiscrepancy = cutDiscrepancy(cutVertices(edges_, nv, s1), cutVertices(edges_, nv, s2), adjOffsets_,
+                                    adjVertices_, adjLengths_, averageRadius_);
   return s;
 }
 
