@@ -98,24 +98,14 @@ bool awaitReply(int fd, const std::atomic<bool>& cancel) {
   }
 }
 
-/// TetGen in the worker process (sealdec-tetgen), with the request's flags
-/// (tetgen_protocol.h). Nothing when the worker crashed, with `crash` saying how.
-std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriMesh& surface,
-                                           const std::string& switches, std::uint32_t flags,
-                                           const std::atomic<bool>* cancel, std::string& crash) {
-  using namespace tetgen_protocol;
-  auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
-  int pair[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) fail(std::string("no socket: ") + std::strerror(errno));
-  FileDescriptor ours(pair[0]), theirs(pair[1]);
-  FileDescriptor errors(::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC));
-  if (errors.fd < 0) fail(std::string("no file for its messages: ") + std::strerror(errno));
-
+/// Starts the worker with the socket as its standard input and output and `errors` as its
+/// standard error; posix_spawn's result (0 when it started).
+int spawnWorker(const std::string& worker, int socket, int errors, pid_t& pid) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, theirs.fd, 0);
-  posix_spawn_file_actions_adddup2(&actions, theirs.fd, 1);
-  posix_spawn_file_actions_adddup2(&actions, errors.fd, 2);
+  posix_spawn_file_actions_adddup2(&actions, socket, 0);
+  posix_spawn_file_actions_adddup2(&actions, socket, 1);
+  posix_spawn_file_actions_adddup2(&actions, errors, 2);
   char* argv[] = {const_cast<char*>(worker.c_str()), nullptr};
   // The worker starts with no signal blocked and every signal at its default, whatever
   // the calling thread and program have set (an ignored SIGPIPE, a blocked SIGCHLD).
@@ -131,13 +121,75 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
   posix_spawnattr_setpgroup(&attributes, 0);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   const WorkerEnvironment environment;
-  pid_t pid = 0;
   const int spawned = ::posix_spawn(&pid, worker.c_str(), &actions, &attributes, argv, environment.pointers.data());
   posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
+  return spawned;
+}
+
+/// The request (tetgen_protocol.h): tag, flags, switches, points, faces. False when the
+/// worker stopped reading.
+bool sendRequest(int fd, std::uint32_t flags, const std::string& switches, const TriMesh& surface) {
+  using namespace tetgen_protocol;
+  const std::uint32_t length = static_cast<std::uint32_t>(switches.size());
+  const std::uint64_t points = surface.points.size(), faces = surface.faces.size();
+  bool sent = writeAll(fd, kRequestTag, sizeof kRequestTag) && writeAll(fd, &flags, sizeof flags) &&
+              writeAll(fd, &length, sizeof length) && writeAll(fd, switches.data(), length) &&
+              writeAll(fd, &points, sizeof points) && writeAll(fd, surface.points.data(), points * sizeof(Vec3)) &&
+              writeAll(fd, &faces, sizeof faces);
+  sent = sent && writeAll(fd, surface.faces.data(), faces * sizeof(Triangle));
+  return sent;
+}
+
+/// Reads the reply into `status` and `result`; false when it ended before it was whole.
+bool readReply(int fd, std::int32_t& status, TetGenOutput& result) {
+  using namespace tetgen_protocol;
+  char tag[8];
+  std::uint64_t outPoints = 0, tets = 0;
+  if (!readAll(fd, tag, sizeof tag) || std::memcmp(tag, kReplyTag, sizeof tag) != 0 ||
+      !readAll(fd, &status, sizeof status))
+    return false;
+  if (status != 0) return true;
+  if (!readAll(fd, &outPoints, sizeof outPoints)) return false;
+  result.points.resize(outPoints);
+  if (!readAll(fd, result.points.data(), outPoints * sizeof(Vec3)) || !readAll(fd, &tets, sizeof tets) ||
+      !readAll(fd, &result.corners, sizeof result.corners))
+    return false;
+  if (tets == 0 || result.corners <= 0) return true;
+  result.tets.resize(tets * static_cast<std::uint64_t>(result.corners));
+  result.neighbours.resize(4 * tets);
+  return readAll(fd, result.tets.data(), result.tets.size() * sizeof(int)) &&
+         readAll(fd, result.neighbours.data(), result.neighbours.size() * sizeof(int));
+}
+
+/// How a worker that ended without its whole reply died, with the last line it wrote.
+std::string crashText(int wstatus, int errors) {
+  std::string how;
+  if (WIFSIGNALED(wstatus)) {
+    const char* signal = sigdescr_np(WTERMSIG(wstatus));
+    how = signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus));
+  } else {
+    how = "its worker ended with exit status " + std::to_string(WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
+  }
+  const std::string said = lastLine(errors);
+  return "TetGen crashed on this input (" + how + ")" + (said.empty() ? "" : ": " + said);
+}
+
+/// TetGen in the worker process (sealdec-tetgen), with the request's flags
+/// (tetgen_protocol.h). Nothing when the worker crashed, with `crash` saying how.
+std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriMesh& surface,
+                                           const std::string& switches, std::uint32_t flags,
+                                           const std::atomic<bool>* cancel, std::string& crash) {
+  auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
+  int pair[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) fail(std::string("no socket: ") + std::strerror(errno));
+  FileDescriptor ours(pair[0]), theirs(pair[1]);
+  FileDescriptor errors(::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC));
+  if (errors.fd < 0) fail(std::string("no file for its messages: ") + std::strerror(errno));
+  pid_t pid = 0;
   // A worker that cannot be started (a sandbox that forbids it, no processes left) is
   // no reason to refuse the input: TetGen runs here instead.
-  if (spawned != 0) return tetgenInProcess(surface, switches);
+  if (spawnWorker(worker, theirs.fd, errors.fd, pid) != 0) return tetgenInProcess(surface, switches);
   theirs.reset();
 
   // The reply is read in full before the worker is waited for; a worker that ends early
@@ -152,40 +204,13 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
     }
   };
   try {
-    const std::uint32_t length = static_cast<std::uint32_t>(switches.size());
-    const std::uint64_t points = surface.points.size(), faces = surface.faces.size();
-    bool sent = writeAll(ours.fd, kRequestTag, sizeof kRequestTag) && writeAll(ours.fd, &flags, sizeof flags) &&
-                writeAll(ours.fd, &length, sizeof length) &&
-                writeAll(ours.fd, switches.data(), length) && writeAll(ours.fd, &points, sizeof points) &&
-                writeAll(ours.fd, surface.points.data(), points * sizeof(Vec3)) &&
-                writeAll(ours.fd, &faces, sizeof faces);
-    sent = sent && writeAll(ours.fd, surface.faces.data(), faces * sizeof(Triangle));
+    const bool sent = sendRequest(ours.fd, flags, switches, surface);
     ::shutdown(ours.fd, SHUT_WR);
     if (sent && cancel && !awaitReply(ours.fd, *cancel)) {
       ::kill(pid, SIGKILL);  // reaped below, as on every way out
       throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
     }
-    char tag[8];
-    std::uint64_t outPoints = 0, tets = 0;
-    if (sent && readAll(ours.fd, tag, sizeof tag) && std::memcmp(tag, kReplyTag, sizeof tag) == 0 &&
-        readAll(ours.fd, &status, sizeof status)) {
-      if (status != 0) {
-        complete = true;
-      } else if (readAll(ours.fd, &outPoints, sizeof outPoints)) {
-        result.points.resize(outPoints);
-        if (readAll(ours.fd, result.points.data(), outPoints * sizeof(Vec3)) && readAll(ours.fd, &tets, sizeof tets) &&
-            readAll(ours.fd, &result.corners, sizeof result.corners)) {
-          if (tets == 0 || result.corners <= 0) {
-            complete = true;
-          } else {
-            result.tets.resize(tets * static_cast<std::uint64_t>(result.corners));
-            result.neighbours.resize(4 * tets);
-            complete = readAll(ours.fd, result.tets.data(), result.tets.size() * sizeof(int)) &&
-                       readAll(ours.fd, result.neighbours.data(), result.neighbours.size() * sizeof(int));
-          }
-        }
-      }
-    }
+    complete = sent && readReply(ours.fd, status, result);
   } catch (...) {
     reap();  // no worker is left behind unwaited for (an allocation of the reply failed)
     throw;
@@ -194,15 +219,7 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
   // A worker that ends without its whole reply died in TetGen: by a signal, or by an exit
   // of its own (a sanitizer's report of TetGen's double free, say).
   if (WIFSIGNALED(wstatus) || !complete) {
-    std::string how;
-    if (WIFSIGNALED(wstatus)) {
-      const char* signal = sigdescr_np(WTERMSIG(wstatus));
-      how = signal ? signal : "signal " + std::to_string(WTERMSIG(wstatus));
-    } else {
-      how = "its worker ended with exit status " + std::to_string(WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1);
-    }
-    const std::string said = lastLine(errors.fd);
-    crash = "TetGen crashed on this input (" + how + ")" + (said.empty() ? "" : ": " + said);
+    crash = crashText(wstatus, errors.fd);
     return std::nullopt;
   }
   if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("its worker " + worker + " failed after replying");
