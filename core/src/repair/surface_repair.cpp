@@ -92,7 +92,9 @@ const char* toString(RepairMethod method) {
   return "?";
 }
 
-RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options) {
+namespace {
+
+void checkRepairOptions(const RepairOptions& options) {
   if (!(options.voxelSize >= 0) || !std::isfinite(options.voxelSize))
     throw Error(ErrorCode::InvalidArgument, "repair: the voxel size must be positive (or 0 to choose it)");
   if (!(options.facesPerInputFace > 0) || !std::isfinite(options.facesPerInputFace))
@@ -101,6 +103,45 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     throw Error(ErrorCode::InvalidArgument, "repair: the thickness must be positive (or 0 to choose it)");
   if (options.minVoxelsAcross < 1 || options.maxRefinements < 0 || !(options.maxVolumeChange >= 0))
     throw Error(ErrorCode::InvalidArgument, "repair: minVoxelsAcross must be ≥ 1, maxRefinements and maxVolumeChange ≥ 0");
+}
+
+/// The local repair (RepairMode::Auto), into `result` when it gives a solid within the
+/// volume limit; otherwise false, with why in result.localFailure.
+bool tryLocalRepair(const TriMesh& input, const RepairOptions& options, RepairedSurface& result) {
+  LocalRepair local = repairLocally(input, options.local);
+  if (local.ok) {
+    const double change =
+        result.inputVolume > 0 ? (signedVolume(local.mesh) - result.inputVolume) / result.inputVolume : 0;
+    if (result.inputVolume > 0 && std::abs(change) <= options.maxVolumeChange) {
+      // Dropped input faces go to their nearest output face, fill faces to their nearest
+      // input face.
+      fillNearest(input, local.mesh, local.inputToSurface);
+      fillNearest(local.mesh, input, local.surfaceToInput);
+      result.mesh = std::move(local.mesh);
+      result.inputToSurface = std::move(local.inputToSurface);
+      result.surfaceToInput = std::move(local.surfaceToInput);
+      result.rebuilt = true;
+      result.method = RepairMethod::Local;
+      result.facesTouched = local.facesTouched;
+      result.facesAdded = local.facesAdded;
+      result.holesFilled = local.holesFilled;
+      result.verticesMerged = local.verticesMerged;
+      result.volumeChange = change;
+      return true;
+    }
+    std::ostringstream msg;
+    msg << "the volume would change by " << 100 * change << "%, above the limit of "
+        << 100 * options.maxVolumeChange << "%";
+    local.failure = msg.str();
+  }
+  result.localFailure = std::move(local.failure);
+  return false;
+}
+
+}  // namespace
+
+RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options) {
+  checkRepairOptions(options);
   validateIndices(input, "the mesh");
   if (input.faces.empty()) throw Error(ErrorCode::OpenMesh, "the mesh has no faces");
 
@@ -147,35 +188,9 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
     throw Error(diagnosis.valid ? ErrorCode::OpenMesh : diagnosis.code,
                 (diagnosis.valid ? std::string("the mesh") : diagnosis.message + "; it") +
                     " encloses no volume (its signed volume, holes closed, is 0) and cannot be repaired");
-  if (options.mode == RepairMode::Auto && options.tryLocal) {
-    LocalRepair local = repairLocally(input, options.local);
-    if (local.ok) {
-      const double change =
-          result.inputVolume > 0 ? (signedVolume(local.mesh) - result.inputVolume) / result.inputVolume : 0;
-      if (result.inputVolume > 0 && std::abs(change) <= options.maxVolumeChange) {
-        // Dropped input faces go to their nearest output face, fill faces to their nearest
-        // input face.
-        fillNearest(input, local.mesh, local.inputToSurface);
-        fillNearest(local.mesh, input, local.surfaceToInput);
-        result.mesh = std::move(local.mesh);
-        result.inputToSurface = std::move(local.inputToSurface);
-        result.surfaceToInput = std::move(local.surfaceToInput);
-        result.rebuilt = true;
-        result.method = RepairMethod::Local;
-        result.facesTouched = local.facesTouched;
-        result.facesAdded = local.facesAdded;
-        result.holesFilled = local.holesFilled;
-        result.verticesMerged = local.verticesMerged;
-        result.volumeChange = change;
-        result.seconds = elapsed();
-        return result;
-      }
-      std::ostringstream msg;
-      msg << "the volume would change by " << 100 * change << "%, above the limit of "
-          << 100 * options.maxVolumeChange << "%";
-      local.failure = msg.str();
-    }
-    result.localFailure = std::move(local.failure);
+  if (options.mode == RepairMode::Auto && options.tryLocal && tryLocalRepair(input, options, result)) {
+    result.seconds = elapsed();
+    return result;
   }
 
   rebuildByVoxels(input, closed, diagnosis, options, result);
