@@ -389,19 +389,109 @@ void serveAsWorker(const fs::path& outDir, MeshRunSettings settings, unsigned th
 
 }  // namespace
 
+namespace {
+
+/// The batch command's options as the command line gives them.
+struct BatchArgs {
+  std::string source, out;
+  Workers workers = Workers::Processes;
+  MeshRunArgs run;
+  unsigned jobs = 0, threads = 0;
+  bool quiet = false;
+  bool worker = false;  // set in a worker process (see runInWorkers)
+  unsigned workerThreads = 1;
+};
+
+void createFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw Error(ErrorCode::WriteFailed, dir.string() + ": cannot create the folder" +
+                                            (ec ? ": " + ec.message() : std::string()));
+}
+
+/// A mesh without output leaves no folder, not even one from an earlier run; an earlier
+/// batch output (`replacing`) keeps none of its other meshes' folders.
+void removeStaleFolders(const fs::path& outDir, const std::vector<fs::path>& meshes,
+                        const std::vector<MeshOutcome>& outcomes, bool replacing) {
+  std::error_code ec;
+  std::set<fs::path> written;
+  for (std::size_t i = 0; i < outcomes.size(); ++i)
+    if (outcomes[i].result.ok) written.insert(meshes[i].stem());
+  for (std::size_t i = 0; i < outcomes.size(); ++i)
+    if (!outcomes[i].result.ok) removeStaleOutput(outDir / meshes[i].stem());
+  if (replacing)
+    for (const fs::directory_entry& e : fs::directory_iterator(outDir, ec))
+      if (e.is_directory() && !written.count(e.path().filename())) removeStaleOutput(e.path());
+}
+
+/// Every mesh's warnings, and its error unless it was cancelled, on stderr.
+void printOutcomeMessages(const std::vector<fs::path>& meshes, const std::vector<MeshOutcome>& outcomes) {
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    for (const std::string& w : outcomes[i].warnings) std::cerr << "sealdec: warning: " << w << '\n';
+    const BatchResult& r = outcomes[i].result;
+    if (!r.ok && r.error != ErrorCode::Cancelled)
+      std::cerr << "sealdec: error: " << namedOnce(meshes[i], r.message) << '\n';
+  }
+}
+
+/// The batch: the meshes decomposed in worker processes or threads, stale folders removed,
+/// batch.json written, the summary printed; `status` set when a mesh failed.
+void runBatch(const BatchArgs& args, const std::vector<std::string>& commandLine, int& status) {
+  MeshRunSettings settings = resolveMeshRun(args.run);
+  const fs::path outDir(args.out);
+  if (args.worker) return serveAsWorker(outDir, settings, args.workerThreads);
+
+  const std::vector<fs::path> meshes = batchInputs(args.source);
+  checkDistinctStems(meshes);
+  const bool replacing = checkBatchTargets(outDir, args.source, meshes, settings.force);
+  createFolder(outDir);
+  const std::atomic<bool>& cancel = cancelOnInterrupt();
+  settings.decompose.cancel = &cancel;
+
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = std::min<std::size_t>(args.jobs ? args.jobs : cores, meshes.size());
+  const unsigned threads = args.threads ? args.threads : (args.jobs ? args.jobs : 0);
+  const bool inWorkers = args.workers == Workers::Processes;
+
+  std::size_t done = 0;
+  const bool showProgress = !args.quiet && isatty(STDERR_FILENO);
+  std::function<void()> finishedOne;
+  if (showProgress)
+    finishedOne = [&] {
+      std::fprintf(stderr, "\rsealdec: %zu of %zu meshes done", ++done, meshes.size());
+      std::fflush(stderr);
+    };
+
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<MeshOutcome> outcomes =
+      inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs),
+                               finishedOne, cancel)
+                : runInThisProcess(meshes, outDir, settings, jobs, threads, finishedOne);
+  const double wall = secondsSince(start);
+  if (showProgress) std::fprintf(stderr, "\n");
+
+  removeStaleFolders(outDir, meshes, outcomes, replacing);
+
+  const nlohmann::json summary = batchSummary(args.source, outDir, toString(args.workers), jobs, threads ? threads : cores,
+                                              meshes, outcomes, wall);
+  writeTextAtomically(outDir / "batch.json", jsonText(summary, 2) + "\n");
+
+  printOutcomeMessages(meshes, outcomes);
+  if (!args.quiet) printBatchTable(meshes, outcomes, summary, outDir);
+  if (interrupted())
+    throw Error(ErrorCode::Cancelled, std::to_string(summary["succeeded"].get<std::size_t>()) + " of " +
+                                          std::to_string(meshes.size()) + " meshes finished (see " +
+                                          (outDir / "batch.json").string() + ")");
+  if (summary["failed"].get<std::size_t>()) status = kExitVerdictNegative;
+}
+
+}  // namespace
+
 void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> commandLine) {
   auto* cmd = app.add_subcommand("batch", "Decompose many meshes concurrently: one output folder per mesh, a summary "
                                           "table and OUTDIR/batch.json; exits 1 if any mesh failed");
-  struct Args {
-    std::string source, out;
-    Workers workers = Workers::Processes;
-    MeshRunArgs run;
-    unsigned jobs = 0, threads = 0;
-    bool quiet = false;
-    bool worker = false;  // set in a worker process (see runInWorkers)
-    unsigned workerThreads = 1;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<BatchArgs>();
   cmd->add_option("list_or_dir", args->source,
                   "A folder of meshes (.off .obj .ply .stl) or a text file of mesh paths, one a line")
       ->required();
@@ -422,72 +512,7 @@ void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> comman
   // The worker's side of --workers processes; not for people.
   cmd->add_flag("--worker", args->worker)->group("");
   cmd->add_option("--worker-threads", args->workerThreads)->group("");
-  cmd->callback([&status, args, commandLine] {
-    MeshRunSettings settings = resolveMeshRun(args->run);
-    const fs::path outDir(args->out);
-    if (args->worker) return serveAsWorker(outDir, settings, args->workerThreads);
-
-    const std::vector<fs::path> meshes = batchInputs(args->source);
-    checkDistinctStems(meshes);
-    const bool replacing = checkBatchTargets(outDir, args->source, meshes, settings.force);
-    std::error_code ec;
-    fs::create_directories(outDir, ec);
-    if (ec || !fs::is_directory(outDir))
-      throw Error(ErrorCode::WriteFailed, outDir.string() + ": cannot create the folder" +
-                                              (ec ? ": " + ec.message() : std::string()));
-    const std::atomic<bool>& cancel = cancelOnInterrupt();
-    settings.decompose.cancel = &cancel;
-
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned jobs = std::min<std::size_t>(args->jobs ? args->jobs : cores, meshes.size());
-    const unsigned threads = args->threads ? args->threads : (args->jobs ? args->jobs : 0);
-    const bool inWorkers = args->workers == Workers::Processes;
-
-    std::size_t done = 0;
-    const bool showProgress = !args->quiet && isatty(STDERR_FILENO);
-    std::function<void()> finishedOne;
-    if (showProgress)
-      finishedOne = [&] {
-        std::fprintf(stderr, "\rsealdec: %zu of %zu meshes done", ++done, meshes.size());
-        std::fflush(stderr);
-      };
-
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<MeshOutcome> outcomes =
-        inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs),
-                                 finishedOne, cancel)
-                  : runInThisProcess(meshes, outDir, settings, jobs, threads, finishedOne);
-    const double wall = secondsSince(start);
-    if (showProgress) std::fprintf(stderr, "\n");
-
-    // A mesh without output leaves no folder, not even one from an earlier run; an earlier
-    // batch output keeps none of its other meshes' folders.
-    std::set<fs::path> written;
-    for (std::size_t i = 0; i < outcomes.size(); ++i)
-      if (outcomes[i].result.ok) written.insert(meshes[i].stem());
-    for (std::size_t i = 0; i < outcomes.size(); ++i)
-      if (!outcomes[i].result.ok) removeStaleOutput(outDir / meshes[i].stem());
-    if (replacing)
-      for (const fs::directory_entry& e : fs::directory_iterator(outDir, ec))
-        if (e.is_directory() && !written.count(e.path().filename())) removeStaleOutput(e.path());
-
-    const nlohmann::json summary = batchSummary(args->source, outDir, toString(args->workers), jobs, threads ? threads : cores,
-                                                meshes, outcomes, wall);
-    writeTextAtomically(outDir / "batch.json", jsonText(summary, 2) + "\n");
-
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-      for (const std::string& w : outcomes[i].warnings) std::cerr << "sealdec: warning: " << w << '\n';
-      const BatchResult& r = outcomes[i].result;
-      if (!r.ok && r.error != ErrorCode::Cancelled)
-        std::cerr << "sealdec: error: " << namedOnce(meshes[i], r.message) << '\n';
-    }
-    if (!args->quiet) printBatchTable(meshes, outcomes, summary, outDir);
-    if (interrupted())
-      throw Error(ErrorCode::Cancelled, std::to_string(summary["succeeded"].get<std::size_t>()) + " of " +
-                                            std::to_string(meshes.size()) + " meshes finished (see " +
-                                            (outDir / "batch.json").string() + ")");
-    if (summary["failed"].get<std::size_t>()) status = kExitVerdictNegative;
-  });
+  cmd->callback([&status, args, commandLine] { runBatch(*args, commandLine, status); });
 }
 
 }  // namespace sealdec::cli
