@@ -1,5 +1,5 @@
 // sealdec-tetgen: one TetGen call in a process of its own, for tetrahedralize()
-// (core/src/tetrahedralize.cpp). Debian's TetGen ends the process on some inputs that
+// (core/src/tet/tetgen_worker_client.cpp). Debian's TetGen ends the process on some inputs that
 // pass every check made before it (an assertion in its point location on nearly
 // degenerate point sets, a double free on its own error path); here that ends this
 // process only, and the caller reports it. Its exact predicates keep static state set

@@ -1,5 +1,5 @@
 // The max-flow benchmark behind the README's comparison: sealdec's Boykov–Kolmogorov
-// (core/src/maxflow.cpp) against Boost.Graph's boykov_kolmogorov_max_flow, on the
+// (core/src/cut/maxflow.cpp) against Boost.Graph's boykov_kolmogorov_max_flow, on the
 // decomposition's own graphs. Each input is decomposed sequentially as `sealdec
 // decompose` does by default (VSA regions with an automatic proxy count, free surface
 // boundary) and every cut's graph — buildCutGraph, exactly what cutSubMesh solves — is

@@ -1,7 +1,7 @@
 // Times sealdec::findSelfIntersections on OFF meshes, optionally after 1-to-4 midpoint
 // subdivision. Not built by CMake; build by hand from the repository root:
-//   g++ -O3 -DNDEBUG -std=c++20 -Icore/include tools/bench/self_intersect_bench.cpp
-//       core/src/self_intersect.cpp core/src/predicates.cpp core/src/error.cpp -o /tmp/si_bench
+//   g++ -O3 -DNDEBUG -std=c++20 -Icore/include -Icore/src tools/bench/self_intersect_bench.cpp
+//       core/src/check/self_intersect.cpp core/src/check/predicates.cpp core/src/error.cpp -o /tmp/si_bench
 //   /tmp/si_bench [--subdivide N] [--repeat R] mesh.off...
 #include <chrono>
 #include <cstdio>

@@ -15,7 +15,7 @@
 ///     followed by `iterationsPerInsertion` Lloyd iterations.
 ///  3. Lloyd iterations until the labels stop changing or `maxIterations`: each proxy's
 ///     seed is the face of its region with the least error against it; regions grow from
-///     the seeds by priority-queue flooding (a binary heap of (error, face, proxy)), so each
+///     the seeds by priority-queue flooding (a 4-ary heap of (error, face) keys), so each
 ///     region is connected; proxies are refitted to their regions.
 ///
 /// Determinism: the faces are processed in a canonical order computed from their geometry

@@ -1,6 +1,6 @@
 #pragma once
 // The OpenVDB calls of the built-in shapes, the voxel repair and the voxel check, as plain
-// functions in a module of their own (core/openvdb/openvdb_module.cpp, built as
+// functions in a module of their own (core/src/openvdb/openvdb_module.cpp, built as
 // libsealdec_openvdb.so) that core loads with dlopen on first use. Linking OpenVDB costs
 // every program that does about 60 ms at start (its library resolves some 69k
 // relocations when it is loaded), most of the time outside TetGen on a small mesh; a
@@ -76,7 +76,7 @@ struct Api {
 };
 
 /// The isosurface as a triangle mesh, each point moved by `offset` when one is given: of a
-/// quad's two diagonals, the one whose worse triangle is better (core/src/isosurface.cpp).
+/// quad's two diagonals, the one whose worse triangle is better (core/src/openvdb/isosurface.cpp).
 TriMesh triangulate(const Isosurface& surface, std::optional<Vec3> offset = std::nullopt);
 
 /// The lattice's offset (in world units, for spacing `voxel`) at the given attempt:

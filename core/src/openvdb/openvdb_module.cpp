@@ -1,5 +1,5 @@
 // libsealdec_openvdb.so: every OpenVDB call sealdec makes, behind the plain table of
-// core/src/openvdb_api.h. Core loads it with dlopen when a built-in shape, a voxel repair
+// core/src/openvdb/openvdb_api.h. Core loads it with dlopen when a built-in shape, a voxel repair
 // or a voxel check first needs it, so that programs which never do are spared loading
 // OpenVDB. Its own functions have internal linkage; core reaches them through the table
 // sealdec_openvdb_api returns.

@@ -1,6 +1,6 @@
 #pragma once
 // Where sealdec looks for the files it runs or loads beside itself: the OpenVDB module
-// (openvdb_loader.cpp) and the TetGen worker (tetrahedralize.cpp).
+// (openvdb/openvdb_loader.cpp) and the TetGen worker (tet/tetgen_worker_client.cpp).
 
 #include <string>
 #include <vector>
