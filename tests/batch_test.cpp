@@ -25,6 +25,7 @@
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
+#include "checks.h"
 
 namespace fs = std::filesystem;
 using namespace sealdec;
@@ -49,15 +50,6 @@ BatchItem openBox() {
   item.mesh.faces.pop_back();
   item.regions.assign(item.mesh.numFaces(), 0);
   return item;
-}
-
-void checkSame(const Decomposition& a, const Decomposition& b) {
-  REQUIRE(a.parts.size() == b.parts.size());
-  CHECK(a.facePart == b.facePart);
-  for (std::size_t p = 0; p < a.parts.size(); ++p) {
-    CHECK(a.parts[p].mesh.faces == b.parts[p].mesh.faces);
-    CHECK(a.parts[p].volume == b.parts[p].volume);
-  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "sealdec/decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
+#include "checks.h"
 
 using namespace sealdec;
 
@@ -35,32 +36,6 @@ std::vector<Case> smallCases() {
     cases.push_back(std::move(c));
   }
   return cases;
-}
-
-/// Everything decompose() returns except timings, compared exactly.
-void checkSame(const Decomposition& a, const Decomposition& b) {
-  REQUIRE(a.parts.size() == b.parts.size());
-  CHECK((a.facePart == b.facePart));
-  for (std::size_t p = 0; p < a.parts.size(); ++p) {
-    CAPTURE(p);
-    CHECK((a.parts[p].mesh.points == b.parts[p].mesh.points));
-    CHECK((a.parts[p].mesh.faces == b.parts[p].mesh.faces));
-    CHECK((a.parts[p].inputFaces == b.parts[p].inputFaces));
-    CHECK(a.parts[p].tets == b.parts[p].tets);
-    CHECK(a.parts[p].volume == b.parts[p].volume);
-    CHECK(a.parts[p].cutArea == b.parts[p].cutArea);
-  }
-  REQUIRE(a.cuts.size() == b.cuts.size());
-  for (std::size_t c = 0; c < a.cuts.size(); ++c) {
-    CHECK(a.cuts[c].regionA == b.cuts[c].regionA);
-    CHECK(a.cuts[c].regionB == b.cuts[c].regionB);
-    CHECK(a.cuts[c].cost == b.cuts[c].cost);
-    CHECK(a.cuts[c].tets == b.cuts[c].tets);
-  }
-  CHECK(a.stats.tetgenTets == b.stats.tetgenTets);
-  CHECK(a.stats.tets == b.stats.tets);
-  CHECK(a.stats.repairMoves == b.stats.repairMoves);
-  CHECK(a.stats.smoothIterations == b.stats.smoothIterations);
 }
 
 }  // namespace

@@ -18,34 +18,11 @@
 #include "tet/tet_mesh.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
+#include "checks.h"
 
 using namespace sealdec;
 
 namespace {
-
-/// The checks every decomposition must pass: closed, manifold, outward parts whose
-/// volumes sum to the input's, every input face in exactly one part.
-void checkSealed(const TriMesh& input, const Decomposition& d) {
-  double volume = 0;
-  std::vector<int> seen(input.faces.size(), 0);
-  for (std::size_t p = 0; p < d.parts.size(); ++p) {
-    const Part& part = d.parts[p];
-    const TopologyReport r = checkTopology(part.mesh);
-    INFO("part " << p << ": " << r.problems());
-    CHECK(r.isClosedSolid());
-    CHECK(r.components == 1);
-    CHECK(signedVolume(part.mesh) > 0);
-    CHECK(signedVolume(part.mesh) == doctest::Approx(part.volume).epsilon(1e-9));
-    volume += signedVolume(part.mesh);
-    for (Index f : part.inputFaces) {
-      ++seen[f];
-      CHECK(d.facePart[f] == p);
-    }
-  }
-  CHECK(volume == doctest::Approx(signedVolume(input)).epsilon(1e-9));
-  CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(seen.size()));
-  CHECK(d.stats.invertedTets == 0);
-}
 
 /// Exactly one part per primitive, each primitive's faces at least 97% (by area) in
 /// its own part.

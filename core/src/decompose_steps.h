@@ -95,6 +95,10 @@ std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std
 std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
                                                    DecomposeStats& stats);
 void setRegions(DecompositionProblem& problem, std::span<const std::int32_t> labels, DecomposeStats& stats);
+/// The measures of the surface the cuts read (edges, face neighbours and areas, dihedral
+/// angles, edge lengths) and the scratch array of the tets; prepareSolid's last step, for a
+/// problem whose surface and tets are set.
+void measureSurface(DecompositionProblem& problem);
 
 /// The whole tet mesh as the root sub-mesh.
 SubMesh rootSubMesh(const DecompositionProblem& problem);

@@ -79,7 +79,12 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
   stats.tets = p.tets.numTets();
   stats.seconds.tetrahedralize = secondsSince(start);
 
-  start = std::chrono::steady_clock::now();
+  measureSurface(p);
+  return problem;
+}
+
+void measureSurface(DecompositionProblem& p) {
+  const TriMesh& surface = *p.surface;
   p.tetLocal = std::make_unique<Index[]>(p.tets.numTets());
   p.edges = buildEdgeTable(surface);
   p.faceNeighbours = faceNeighbours(p.edges);
@@ -102,7 +107,6 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
     lengthSum += p.edgeLength[e];
   }
   p.meanEdgeLength = ne ? lengthSum / ne : 0;
-  return problem;
 }
 
 }  // namespace sealdec

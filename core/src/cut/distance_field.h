@@ -21,7 +21,8 @@ struct DistanceField {
 /// between tet centroids (the paper's d(u, N)).
 /// The shortest distances from the nearest of `sources` to every node, +∞ where none is
 /// reachable, along arcs adjacency[adjacencyStart[u] .. adjacencyStart[u + 1]) of node u
-/// with lengths adjacencyLength (same indexing).
+/// with lengths adjacencyLength (same indexing). The sources must be distinct (a source
+/// given twice is settled, and listed in `order`, twice).
 DistanceField distanceField(const std::vector<Index>& adjacencyStart, const std::vector<Index>& adjacency,
                             const std::vector<double>& adjacencyLength, const std::vector<Index>& sources);
 
