@@ -11,6 +11,7 @@
 #include "check/solid_components.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
+#include "checks.h"
 
 using namespace sealdec;
 
@@ -52,30 +53,16 @@ TEST_CASE("components: two disjoint solids in one mesh decompose as each does al
     const std::size_t aloneB = decompose(second, regionsB, options).parts.size();
     const Decomposition d = decompose(both, regions, options);
 
+    checkSealed(both, d);
     std::size_t partsA = 0, partsB = 0;
-    double volume = 0;
-    std::vector<int> seen(both.faces.size(), 0);
-    for (std::size_t p = 0; p < d.parts.size(); ++p) {
-      const Part& part = d.parts[p];
-      const TopologyReport report = checkTopology(part.mesh);
-      INFO("part " << p << ": " << report.problems());
-      CHECK(report.isClosedSolid());
-      CHECK(report.components == 1);
-      CHECK(signedVolume(part.mesh) > 0);
-      volume += signedVolume(part.mesh);
+    for (const Part& part : d.parts) {
       REQUIRE_FALSE(part.inputFaces.empty());
       const bool inFirst = part.inputFaces.front() < firstFaces;
       const bool mixed = std::any_of(part.inputFaces.begin(), part.inputFaces.end(),
                                      [&](Index f) { return (f < firstFaces) != inFirst; });
       CHECK_FALSE(mixed);
       ++(inFirst ? partsA : partsB);
-      for (Index f : part.inputFaces) {
-        ++seen[f];
-        CHECK(d.facePart[f] == p);
-      }
     }
-    CHECK(volume == doctest::Approx(signedVolume(both)).epsilon(1e-9));
-    CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(seen.size()));
     CHECK(partsA == aloneA);
     CHECK(partsB == aloneB);
   }

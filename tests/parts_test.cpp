@@ -57,6 +57,17 @@ std::vector<Part> extractAll(const TetMesh& mesh, const TriMesh& surface, const 
   return out;
 }
 
+/// The box's tet mesh cut into ragged parts, repaired.
+struct RepairedBox {
+  TriMesh box = builtInBox();
+  std::unique_ptr<DecompositionProblem> problem = boxProblem(box);
+  TetMesh& mesh = problem->tets;
+  std::vector<Index> tetPart = raggedParts(mesh);
+  Index numParts = 3;
+  DecomposeStats stats;
+  RepairedBox() { repairParts(mesh, tetPart, numParts, 0.0, forEachInOrder, stats); }
+};
+
 bool allSolids(const std::vector<Part>& parts) {
   for (const Part& part : parts) {
     const TopologyReport r = checkTopology(part.mesh);
@@ -96,18 +107,13 @@ TEST_CASE("part repair: ragged parts become one solid each, with manifold bounda
 }
 
 TEST_CASE("smoothing: the cut surfaces move, the input surface stays, no tet is inverted") {
-  const TriMesh box = builtInBox();
-  auto problem = boxProblem(box);
-  TetMesh& mesh = problem->tets;
-  std::vector<Index> tetPart = raggedParts(mesh);
-  Index numParts = 3;
-  DecomposeStats stats;
-  repairParts(mesh, tetPart, numParts, 0.0, forEachInOrder, stats);
+  RepairedBox r;
+  TetMesh& mesh = r.mesh;
   const std::vector<Vec3> before = mesh.points;
   SmoothOptions options;
   options.maxIterations = 500;
   options.tolerance = 1e-9;
-  CHECK(smoothCuts(mesh, tetPart, options) > 0);
+  CHECK(smoothCuts(mesh, r.tetPart, options) > 0);
   std::size_t moved = 0;
   for (Index v = 0; v < mesh.points.size(); ++v) {
     if (v < mesh.inputPoints) CHECK(mesh.points[v] == before[v]);
@@ -120,15 +126,10 @@ TEST_CASE("smoothing: the cut surfaces move, the input surface stays, no tet is 
 }
 
 TEST_CASE("extraction: every input face comes out exactly, its coordinates and corner order kept") {
-  const TriMesh box = builtInBox();
-  auto problem = boxProblem(box);
-  TetMesh& mesh = problem->tets;
-  std::vector<Index> tetPart = raggedParts(mesh);
-  Index numParts = 3;
-  DecomposeStats stats;
-  repairParts(mesh, tetPart, numParts, 0.0, forEachInOrder, stats);
-  smoothCuts(mesh, tetPart, SmoothOptions{});
-  const std::vector<Part> parts = extractAll(mesh, box, tetPart, numParts);
+  RepairedBox r;
+  const TriMesh& box = r.box;
+  smoothCuts(r.mesh, r.tetPart, SmoothOptions{});
+  const std::vector<Part> parts = extractAll(r.mesh, box, r.tetPart, r.numParts);
   std::vector<int> seen(box.numFaces(), 0);
   double cutArea = 0;
   for (const Part& part : parts) {

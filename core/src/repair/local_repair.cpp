@@ -97,20 +97,27 @@ void growRings(std::vector<char>& marked, const std::vector<Triangle>& tris, con
   }
 }
 
+/// The faces not dropped, over all the points; the input face of each in `keptFace`.
+TriMesh keptFaces(const std::vector<Vec3>& points, const std::vector<Triangle>& tris, const std::vector<char>& drop,
+                  std::vector<Index>& keptFace) {
+  TriMesh kept;
+  kept.points = points;
+  for (Index f = 0; f < tris.size(); ++f)
+    if (!drop[f]) {
+      kept.faces.push_back(tris[f]);
+      keptFace.push_back(f);
+    }
+  return kept;
+}
+
 /// Drops faces until the kept ones form an oriented manifold (with boundary): faces on edges
 /// with three or more kept faces, both faces of a misoriented edge, all faces around a vertex
 /// with more than one fan. Returns false if it did not settle within a bound of passes.
 bool dropUntilManifold(const std::vector<Vec3>& points, const std::vector<Triangle>& tris, std::vector<char>& drop) {
   const Index nv = static_cast<Index>(points.size());
   for (int pass = 0; pass < 64; ++pass) {
-    TriMesh kept;
-    kept.points = points;
     std::vector<Index> keptFace;
-    for (Index f = 0; f < tris.size(); ++f)
-      if (!drop[f]) {
-        kept.faces.push_back(tris[f]);
-        keptFace.push_back(f);
-      }
+    const TriMesh kept = keptFaces(points, tris, drop, keptFace);
     const EdgeTable edges = buildEdgeTable(kept);
     bool changed = false;
     for (Index e = 0; e < edges.numEdges(); ++e) {
@@ -337,14 +344,8 @@ SelfIntersectionReport crossingsOf(const TriMesh& mesh, double contact) {
 std::vector<char> crossingFaces(const std::vector<Vec3>& points, const std::vector<Triangle>& tris,
                                 const std::vector<char>& drop, double contact) {
   std::vector<char> marked(tris.size(), 0);
-  TriMesh kept;
-  kept.points = points;
   std::vector<Index> keptFace;
-  for (Index f = 0; f < tris.size(); ++f)
-    if (!drop[f]) {
-      kept.faces.push_back(tris[f]);
-      keptFace.push_back(f);
-    }
+  const TriMesh kept = keptFaces(points, tris, drop, keptFace);
   for (Index g : crossingsOf(kept, contact).faces) marked[keptFace[g]] = 1;
   return marked;
 }
