@@ -18,14 +18,14 @@
 #include <span>
 #include <sstream>
 
+#include "checks.h"
 #include "sealdec/batch.h"
-#include "sealdec/mesh_io.h"
 #include "sealdec/decompose.h"
+#include "sealdec/mesh_io.h"
 #include "sealdec/resources.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
-#include "checks.h"
 
 namespace fs = std::filesystem;
 using namespace sealdec;

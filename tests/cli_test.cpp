@@ -16,13 +16,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_run.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
-#include "cli_run.h"
 #include "test_meshes.h"
 
 namespace fs = std::filesystem;

@@ -5,13 +5,13 @@
 
 #include <algorithm>
 
-#include "sealdec/geometry.h"
-#include "sealdec/decompose.h"
-#include "sealdec/shapes.h"
 #include "check/solid_components.h"
+#include "checks.h"
+#include "sealdec/decompose.h"
+#include "sealdec/geometry.h"
+#include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
-#include "checks.h"
 
 using namespace sealdec;
 

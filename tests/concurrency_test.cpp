@@ -9,11 +9,11 @@
 #include <thread>
 #include <vector>
 
-#include "sealdec/error.h"
+#include "checks.h"
 #include "sealdec/decompose.h"
+#include "sealdec/error.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
-#include "checks.h"
 
 using namespace sealdec;
 

@@ -12,8 +12,8 @@
 #include "cut/distance_field.h"
 #include "decompose_steps.h"
 #include "sealdec/geometry.h"
-#include "tet_mesh_builder.h"
 #include "test_meshes.h"
+#include "tet_mesh_builder.h"
 
 using namespace sealdec;
 

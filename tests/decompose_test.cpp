@@ -7,18 +7,18 @@
 #include <numbers>
 #include <tbb/global_control.h>
 
-#include "sealdec/error.h"
-#include "sealdec/geometry.h"
+#include "check/solid_components.h"
+#include "checks.h"
 #include "decompose_steps.h"
 #include "sealdec/decompose.h"
+#include "sealdec/error.h"
+#include "sealdec/geometry.h"
+#include "sealdec/helper_programs.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
-#include "check/solid_components.h"
-#include "sealdec/helper_programs.h"
-#include "tet/tet_mesh.h"
 #include "sealdec/topology.h"
 #include "test_meshes.h"
-#include "checks.h"
+#include "tet/tet_mesh.h"
 
 using namespace sealdec;
 

@@ -15,10 +15,10 @@
 #include <thread>
 
 #include "cli_run.h"
+#include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/output_folder.h"
-#include "sealdec/decompose.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/shapes.h"
 #include "test_meshes.h"

@@ -12,8 +12,8 @@
 #include "decompose_steps.h"
 #include "parts/parts.h"
 #include "sealdec/geometry.h"
-#include "sealdec/topology.h"
 #include "sealdec/shapes.h"
+#include "sealdec/topology.h"
 
 using namespace sealdec;
 

@@ -4,9 +4,9 @@
 #include <random>
 #include <vector>
 
+#include "check/solid_components.h"
 #include "sealdec/point_location.h"
 #include "sealdec/shapes.h"
-#include "check/solid_components.h"
 #include "test_meshes.h"
 
 using namespace sealdec;

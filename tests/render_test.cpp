@@ -10,9 +10,9 @@
 #include <random>
 #include <set>
 
+#include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
-#include "sealdec/decompose.h"
 #include "sealdec/png_io.h"
 #include "sealdec/render.h"
 #include "sealdec/shapes.h"

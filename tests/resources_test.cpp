@@ -4,8 +4,8 @@
 
 #include <doctest/doctest.h>
 
-#include "sealdec/error.h"
 #include "sealdec/decompose.h"
+#include "sealdec/error.h"
 #include "sealdec/resources.h"
 #include "test_meshes.h"
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "check/predicates.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "check/predicates.h"
 #include "sealdec/self_intersect.h"
 
 using namespace sealdec;

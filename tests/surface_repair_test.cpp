@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "sealdec/decompose.h"
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/decompose.h"
 #include "sealdec/segment.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/shapes.h"

@@ -17,12 +17,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/mesh_io.h"
 #include "sealdec/helper_programs.h"
-#include "sealdec/decompose.h"
+#include "sealdec/mesh_io.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
 #include "sealdec/verify.h"

@@ -8,10 +8,10 @@
 #include <memory>
 #include <optional>
 
-#include "sealdec/decompose.h"
 #include "cut/maxflow.h"
-#include "tet/tet_mesh.h"
+#include "sealdec/decompose.h"
 #include "sealdec/topology.h"
+#include "tet/tet_mesh.h"
 
 namespace sealdec {
 

@@ -16,15 +16,15 @@
 #include <exception>
 #include <memory>
 
+#include "check/solid_components.h"
 #include "decompose_steps.h"
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "sealdec/decompose.h"
 #include "sealdec/resources.h"
-#include "check/solid_components.h"
 #include "sealdec/surface_repair.h"
-#include "util/timing.h"
 #include "sealdec/verify.h"
+#include "util/timing.h"
 
 namespace sealdec {
 namespace {

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
 #include "sealdec/html_view.h"
-#include "sealdec/decompose.h"
 #include "sealdec/shapes.h"
 
 int main(int argc, char** argv) {

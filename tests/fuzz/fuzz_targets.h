@@ -16,11 +16,11 @@
 #include <string_view>
 #include <vector>
 
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/local_repair.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/decompose.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/self_intersect.h"
 #include "sealdec/topology.h"

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "cut/maxflow.h"
 #include "decompose_steps.h"
 #include "sealdec/error.h"
-#include "cut/maxflow.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"

@@ -42,16 +42,16 @@
 #include <set>
 #include <sstream>
 
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/metrics.h"
-#include "sealdec/decompose.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/surface_repair.h"
-#include "util/timing.h"
 #include "sealdec/topology.h"
+#include "util/timing.h"
 
 namespace fs = std::filesystem;
 using namespace sealdec;

@@ -20,10 +20,10 @@
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/self_intersect.h"
-#include "tet/tet_mesh.h"
-#include "util/timing.h"
 #include "sealdec/topology.h"
+#include "tet/tet_mesh.h"
 #include "tet/tetgen_input.h"
+#include "util/timing.h"
 
 using namespace sealdec;
 

@@ -8,9 +8,9 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "run_mesh.h"
+#include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/output_folder.h"
-#include "sealdec/decompose.h"
 #include "sealdec/png_io.h"
 
 namespace sealdec::cli {

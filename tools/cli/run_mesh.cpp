@@ -8,10 +8,10 @@
 
 #include "enum_option.h"
 #include "memory_limit.h"
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
-#include "sealdec/decompose.h"
 #include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
 #include "util/timing.h"

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sealdec/geometry.h"
 #include "check/predicates.h"
+#include "sealdec/geometry.h"
 
 namespace sealdec {
 namespace {

@@ -19,9 +19,9 @@
 #include <queue>
 #include <string>
 
+#include "check/predicates.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "check/predicates.h"
 #include "util/disjoint_sets.h"
 
 namespace sealdec {

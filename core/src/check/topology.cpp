@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "sealdec/geometry.h"
-#include "util/disjoint_sets.h"
 #include "util/csr.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 namespace {

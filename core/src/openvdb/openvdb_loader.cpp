@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "util/helper_folders.h"
 #include "openvdb/openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/helper_programs.h"
+#include "util/helper_folders.h"
 
 #ifndef SEALDEC_OPENVDB_MODULE_NAME
 #error "the build defines SEALDEC_OPENVDB_MODULE_NAME, the module's file name"

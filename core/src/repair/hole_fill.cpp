@@ -5,9 +5,9 @@
 #include <map>
 
 #include "repair/repair_steps.h"
-#include "util/csr.h"
 #include "sealdec/geometry.h"
 #include "sealdec/topology.h"
+#include "util/csr.h"
 
 namespace sealdec {
 namespace {

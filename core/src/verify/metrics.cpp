@@ -7,9 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "cut/distance_field.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
-#include "cut/distance_field.h"
 
 namespace sealdec {
 namespace {

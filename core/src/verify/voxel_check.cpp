@@ -16,14 +16,14 @@
 #include <unordered_map>
 #include <vector>
 
+#include "check/solid_components.h"
 #include "openvdb/openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/point_location.h"
-#include "check/solid_components.h"
-#include "util/timing.h"
 #include "sealdec/topology.h"
 #include "sealdec/verify.h"
+#include "util/timing.h"
 
 namespace sealdec {
 namespace {

@@ -12,8 +12,8 @@
 #include <limits>
 #include <map>
 
-#include "sealdec/error.h"
 #include "picture/font.h"
+#include "sealdec/error.h"
 #include "sealdec/geometry.h"
 
 namespace sealdec {
