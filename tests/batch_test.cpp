@@ -18,9 +18,10 @@
 #include <span>
 #include <sstream>
 
+#include "checks.h"
 #include "sealdec/batch.h"
-#include "sealdec/mesh_io.h"
 #include "sealdec/decompose.h"
+#include "sealdec/mesh_io.h"
 #include "sealdec/resources.h"
 #include "sealdec/shapes.h"
 #include "sealdec/topology.h"
@@ -49,15 +50,6 @@ BatchItem openBox() {
   item.mesh.faces.pop_back();
   item.regions.assign(item.mesh.numFaces(), 0);
   return item;
-}
-
-void checkSame(const Decomposition& a, const Decomposition& b) {
-  REQUIRE(a.parts.size() == b.parts.size());
-  CHECK(a.facePart == b.facePart);
-  for (std::size_t p = 0; p < a.parts.size(); ++p) {
-    CHECK(a.parts[p].mesh.faces == b.parts[p].mesh.faces);
-    CHECK(a.parts[p].volume == b.parts[p].volume);
-  }
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 
 namespace sealdec {
 
+const char* toString(SurfaceBoundary rule) { return rule == SurfaceBoundary::Free ? "free" : "regions"; }
+
 void runBothInOrder(const std::function<void()>& a, const std::function<void()>& b) {
   a();
   b();
@@ -81,7 +83,12 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
   stats.tets = p.tets.numTets();
   stats.seconds.tetrahedralize = secondsSince(start);
 
-  start = std::chrono::steady_clock::now();
+  measureSurface(p);
+  return problem;
+}
+
+void measureSurface(DecompositionProblem& p) {
+  const TriMesh& surface = *p.surface;
   p.tetLocal = std::make_unique<Index[]>(p.tets.numTets());
   p.edges = buildEdgeTable(surface);
   p.faceNeighbours = faceNeighbours(p.edges);
@@ -104,7 +111,6 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
     lengthSum += p.edgeLength[e];
   }
   p.meanEdgeLength = ne ? lengthSum / ne : 0;
-  return problem;
 }
 
 }  // namespace sealdec

@@ -1,5 +1,5 @@
 // The max-flow benchmark behind the README's comparison: sealdec's Boykov–Kolmogorov
-// (core/src/maxflow.cpp) against Boost.Graph's boykov_kolmogorov_max_flow, on the
+// (core/src/cut/maxflow.cpp) against Boost.Graph's boykov_kolmogorov_max_flow, on the
 // decomposition's own graphs. Each input is decomposed sequentially as `sealdec
 // decompose` does by default (VSA regions with an automatic proxy count, free surface
 // boundary) and every cut's graph — buildCutGraph, exactly what cutSubMesh solves — is
@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "cut/maxflow.h"
 #include "decompose_steps.h"
 #include "sealdec/error.h"
-#include "cut/maxflow.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"

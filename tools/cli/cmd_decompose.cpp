@@ -9,9 +9,9 @@
 #include "interrupt.h"
 #include "progress_display.h"
 #include "run_mesh.h"
+#include "sealdec/decompose.h"
 #include "sealdec/decomposition_io.h"
 #include "sealdec/output_folder.h"
-#include "sealdec/decompose.h"
 #include "sealdec/png_io.h"
 
 namespace sealdec::cli {
