@@ -46,14 +46,16 @@ double nonNegative(const py::dict& options, const char* name) {
   return x;
 }
 
-std::string choice(const py::dict& options, const char* name, std::initializer_list<const char*> allowed) {
+/// The enum value whose toString the option names, among `allowed`.
+template <class Enum>
+Enum choice(const py::dict& options, const char* name, std::initializer_list<Enum> allowed) {
   const py::object value = option(options, name);
   std::string list;
-  for (const char* a : allowed) list += (list.empty() ? "'" : ", '") + std::string(a) + "'";
+  for (Enum a : allowed) list += (list.empty() ? "'" : ", '") + std::string(toString(a)) + "'";
   if (py::isinstance<py::str>(value)) {
     const std::string text = value.cast<std::string>();
-    for (const char* a : allowed)
-      if (text == a) return text;
+    for (Enum a : allowed)
+      if (text == toString(a)) return a;
   }
   throw invalid(std::string(name) + " must be one of " + list + "; got " + reprText(value));
 }
@@ -128,8 +130,8 @@ std::shared_ptr<Result> finish(std::shared_ptr<Result> result) {
 cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   cli::MeshRunArgs args;
   args.proxies = proxiesText(option(options, "proxies"));
-  args.metric = choice(options, "metric", {"l21", "l2"});
-  args.surfaceBoundary = choice(options, "surface_boundary", {"free", "regions"});
+  args.metric = choice(options, "metric", {VsaMetric::L21, VsaMetric::L2});
+  args.surfaceBoundary = choice(options, "surface_boundary", {SurfaceBoundary::Free, SurfaceBoundary::Regions});
   args.options.cut.lambda = nonNegative(options, "lambda_");
   const double concavity = number(options, "concavity");
   if (!(concavity > 0 && concavity < 2))
@@ -140,7 +142,7 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const py::object noSmooth = option(options, "no_smooth");
   if (!py::isinstance<py::bool_>(noSmooth)) throw invalid("no_smooth must be True or False; got " + reprText(noSmooth));
   args.noSmooth = noSmooth.cast<bool>();
-  args.repair = choice(options, "repair", {"never", "auto", "voxel", "always"});
+  args.repair = choice(options, "repair", {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel, cli::RepairChoice::Always});
   args.maxMemory = memoryText(option(options, "max_memory"));
   whole(option(options, "threads"), "threads", 0);
   return cli::resolveMeshRun(args);
@@ -151,14 +153,14 @@ py::dict defaultOptions() {
   const DecomposeOptions& o = args.options;
   py::dict d;
   d["proxies"] = args.proxies;
-  d["metric"] = args.metric;
-  d["surface_boundary"] = args.surfaceBoundary;
+  d["metric"] = toString(args.metric);
+  d["surface_boundary"] = toString(args.surfaceBoundary);
   d["lambda_"] = o.cut.lambda;
   d["concavity"] = o.cut.concavity;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;
   d["no_smooth"] = args.noSmooth;
-  d["repair"] = args.repair;
+  d["repair"] = cli::toString(args.repair);
   d["max_memory"] = args.maxMemory.empty() ? py::object(py::none()) : py::object(py::str(args.maxMemory));
   d["threads"] = o.threads;
   return d;
