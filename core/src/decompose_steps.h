@@ -64,7 +64,12 @@ struct SubMesh {
   std::vector<Index> facePiece;       ///< per entry of `faces`
   std::vector<RegionPiece> pieces;
   std::vector<std::array<Index, 2>> cutRegionPairs;  ///< region pairs cut in the lineage
+  /// Regions that seeded a cut not made here or in an ancestor, because their side would
+  /// have been below PartOptions::minPart: they seed no further cut in this lineage (a
+  /// sliver stays a sliver whichever boundary of it is cut).
+  std::vector<Index> refusedRegions;
   Index depth = 0;
+  double volume = 0;  ///< of its tets
 
   /// Makes tetLocal point into this sub-mesh; call before contains() is used.
   void claim(const DecompositionProblem& problem) const;
@@ -104,7 +109,8 @@ void measureSurface(DecompositionProblem& problem);
 SubMesh rootSubMesh(const DecompositionProblem& problem);
 
 /// The concave boundary with the smallest α whose two pieces may seed a cut, if any.
-std::optional<CutChoice> chooseCut(const DecompositionProblem& problem, const SubMesh& sub);
+/// `concavity` (in units of π) replaces CutOptions::concavity when positive.
+std::optional<CutChoice> chooseCut(const DecompositionProblem& problem, const SubMesh& sub, double concavity = 0);
 
 /// The flow graph of one cut (eq. 2–4) as plain data: node u is the tet sub.tets[u] of
 /// the sub-mesh cut. It is exactly what cutSubMesh solves, so it can be measured or

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "cut/regions.h"
@@ -45,6 +46,8 @@ void checkOptions(const DecomposeOptions& options) {
   if (!(c.minSeedAreaFraction >= 0 && c.minSeedAreaFraction < 1)) fail("the minimum seed area must lie in [0, 1)");
   if (!(options.tet.quality >= 0) || !(options.tet.maxVolume >= 0)) fail("tet quality and maximum volume must be >= 0");
   if (!(options.smooth.tolerance > 0) || options.smooth.maxIterations < 0) fail("smoothing tolerance must be > 0");
+  if (!(options.parts.minPart >= 0 && options.parts.minPart < 0.5)) fail("the minimum part must lie in [0, 0.5)");
+  if (!std::isfinite(options.parts.minScore)) fail("the minimum cut score must be finite");
 }
 
 }  // namespace

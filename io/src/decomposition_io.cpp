@@ -80,6 +80,10 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                             {"seconds", info.segmentationSeconds}};
   report["options"] = {{"lambda", o.cut.lambda},
                        {"concavity", o.cut.concavity},
+                       {"parts", o.parts.count},
+                       {"max_parts", o.parts.maxCount},
+                       {"min_part", o.parts.minPart},
+                       {"min_score", o.parts.minScore},
                        {"surface_boundary", toString(o.cut.surfaceBoundary)},
                        {"surface_edge_weight", o.cut.surfaceEdgeWeight},
                        {"tet_quality", o.tet.quality},
@@ -102,7 +106,8 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                      {"faces", part.mesh.numFaces()},
                      {"input_faces", part.inputFaces.size()},
                      {"vertices", part.mesh.numVertices()},
-                     {"tets", part.tets}});
+                     {"tets", part.tets},
+                     {"node", part.node}});
   }
   if (info.hulls) reportHulls(d, info, parts, report);
   report["parts"] = parts;
@@ -110,13 +115,20 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
   report["format"] = {{"parts", toString(output.format)}, {"single_file", output.singleFile}};
   json cuts = json::array();
   for (const CutRecord& c : d.cuts)
-    cuts.push_back({{"region_a", c.regionA},
+    cuts.push_back({{"rank", c.rank},
+                    {"score", number(c.score)},
+                    {"node", c.node},
+                    {"children", {c.children[0], c.children[1]}},
+                    {"region_a", c.regionA},
                     {"region_b", c.regionB},
                     {"alpha", c.alpha},
                     {"cost", number(c.cost)},
+                    {"area", number(c.area)},
+                    {"volumes", {number(c.volume[0]), number(c.volume[1])}},
                     {"tets", c.tets},
                     {"depth", c.depth}});
   report["cuts"] = cuts;
+  report["hierarchy"] = {{"solids", d.solids}, {"parts_short", d.partsShort}};
   const DecomposeStats& s = d.stats;
   report["stats"] = {{"tetgen_tets", s.tetgenTets},
                      {"split_tets", s.splitTets},

@@ -18,6 +18,7 @@
 #include <numeric>
 
 #include "check/solid_components.h"
+#include "cut/hierarchy.h"
 #include "decompose_steps.h"
 #include "sealdec/decompose.h"
 #include "sealdec/error.h"
@@ -30,17 +31,34 @@
 namespace sealdec {
 namespace {
 
+/// A node of the cut forest. A leaf holds its sub-mesh and, once decided, its best
+/// candidate cut; an inner node holds the cut made and its two children.
 struct TreeNode {
-  std::optional<CutRecord> cut;   ///< set for inner nodes
-  SubMesh leaf;                   ///< set for leaves
+  std::size_t solid = 0;
+  SubMesh sub;
+  bool decided = false;
+  std::optional<CutResult> candidate;
+  std::optional<CutRecord> cut;
+  Index tieKey = 0;  ///< RankedNode::tieKey
   std::unique_ptr<TreeNode> children[2];
 };
 
-struct TreeContext {
-  const DecompositionProblem& problem;
+/// Everything the cuts of one solid read.
+struct SolidProblem {
+  std::unique_ptr<DecompositionProblem> problem;
+  DecomposeStats stats;
+  double volume = 0;
+};
+
+struct ForestContext {
+  std::vector<SolidProblem>& solids;
   const DecomposeOptions& options;
+  /// chooseCut's concavity bound: relaxed to every concave boundary when a part count is
+  /// asked for, so that a shape whose boundaries are all mild still gives its parts.
+  double concavity = 0;
   std::atomic<Index> cuts{0};
-  std::atomic<Index> pending{0};  ///< sub-meshes whose cut is being decided
+  std::atomic<Index> parts{0};
+  std::atomic<Index> pending{0};  ///< leaves whose candidate is being decided
 };
 
 void parallelRunBoth(const std::function<void()>& a, const std::function<void()>& b) { tbb::parallel_invoke(a, b); }
@@ -50,67 +68,219 @@ void throwIfCancelled(const DecomposeOptions& options) {
     throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
 }
 
-/// `sub` counts in context.pending when this is called; it stops counting once decided.
-void grow(TreeContext& context, SubMesh sub, TreeNode& node) {
+/// A candidate leaving a side below PartOptions::minPart is not made, and its small side's
+/// seed region seeds no more cuts; the part's next concave boundary is tried instead, at
+/// most this many times per part, since every try is a whole min cut.
+constexpr int kCutAttempts = 6;
+
+/// The leaf's best candidate cut: the most concave boundary whose cut leaves no side below
+/// PartOptions::minPart.
+void decide(ForestContext& context, TreeNode& node) {
   throwIfCancelled(context.options);
-  const std::optional<CutChoice> choice = chooseCut(context.problem, sub);
-  if (!choice) {
-    node.leaf = std::move(sub);
-    --context.pending;
+  const SolidProblem& solid = context.solids[node.solid];
+  const DecompositionProblem& problem = *solid.problem;
+  node.decided = true;
+  node.tieKey = node.sub.tets.empty() ? 0 : node.sub.tets.front();
+  for (int attempt = 0; attempt < kCutAttempts; ++attempt) {
+    const std::optional<CutChoice> choice = chooseCut(problem, node.sub, context.concavity);
+    if (!choice) return;
+    CutResult result = cutSubMesh(problem, node.sub, *choice, parallelRunBoth);
+    CutRecord& r = result.record;
+    r.volume[0] = result.source.volume / solid.volume;
+    r.volume[1] = result.sink.volume / solid.volume;
+    if (std::min(r.volume[0], r.volume[1]) >= context.options.parts.minPart) {
+      r.score = cutScore(r, solid.volume);
+      node.candidate = std::move(result);
+      return;
+    }
+    // The seed on the small side is the sliver's region.
+    const Index seed = r.volume[0] < r.volume[1] ? choice->pieceA : choice->pieceB;
+    node.sub.refusedRegions.push_back(node.sub.pieces[seed].region);
+  }
+}
+
+/// Makes the leaf's candidate cut: its two halves become leaves.
+void accept(ForestContext& context, TreeNode& node) {
+  node.cut = node.candidate->record;
+  for (int side = 0; side < 2; ++side) {
+    node.children[side] = std::make_unique<TreeNode>();
+    node.children[side]->solid = node.solid;
+    node.children[side]->sub = std::move(side == 0 ? node.candidate->source : node.candidate->sink);
+  }
+  node.candidate.reset();
+  node.sub = SubMesh{};  // free the parent's arrays before the halves grow
+  const Index made = ++context.cuts;
+  const Index parts = ++context.parts;
+  const Index pending = context.pending += 2;
+  if (context.options.progress) context.options.progress(Progress{Stage::Cut, made, parts, pending});
+}
+
+/// Without a part count: every candidate that reaches PartOptions::minScore is cut, and
+/// both halves grow concurrently. Which cuts are made does not depend on the order, so
+/// the tree does not either; their ranking comes afterwards (rankCuts).
+void growAll(ForestContext& context, TreeNode& node) {
+  decide(context, node);
+  --context.pending;
+  if (!node.candidate || node.candidate->record.score < context.options.parts.minScore) {
+    node.candidate.reset();
     return;
   }
-  CutResult result = cutSubMesh(context.problem, sub, *choice, parallelRunBoth);
-  sub = SubMesh{};  // free the parent's arrays before the halves grow
-  node.cut = result.record;
-  const Index made = ++context.cuts;
-  const Index pending = context.pending += 1;  // this one decided, its two halves ahead
-  if (context.options.progress) context.options.progress(Progress{Stage::Cut, made, made + 1, pending});
-  node.children[0] = std::make_unique<TreeNode>();
-  node.children[1] = std::make_unique<TreeNode>();
+  accept(context, node);
   tbb::task_group group;
-  group.run([&] { grow(context, std::move(result.source), *node.children[0]); });
-  grow(context, std::move(result.sink), *node.children[1]);
+  group.run([&] { growAll(context, *node.children[0]); });
+  growAll(context, *node.children[1]);
   group.wait();
 }
 
-/// Depth first, source half before sink half.
-void flatten(TreeNode& node, std::vector<SubMesh>& leaves, std::vector<CutRecord>& cuts) {
-  if (!node.cut) {
-    leaves.push_back(std::move(node.leaf));
-    return;
+/// With a part count (or a bound on it): the next cut is the best candidate among all
+/// current leaves of the forest. The leaves still undecided are decided concurrently
+/// before each choice, so only the choice itself is sequential.
+Index growBestFirst(ForestContext& context, std::vector<TreeNode*> leaves) {
+  const PartOptions& o = context.options.parts;
+  const bool exact = o.count > 0;
+  const Index target = exact ? o.count : o.maxCount;
+  while (static_cast<Index>(leaves.size()) < target) {
+    std::vector<TreeNode*> undecided;
+    for (TreeNode* leaf : leaves)
+      if (!leaf->decided) undecided.push_back(leaf);
+    tbb::parallel_for(std::size_t{0}, undecided.size(), [&](std::size_t i) {
+      decide(context, *undecided[i]);
+      --context.pending;
+    });
+    TreeNode* best = nullptr;
+    for (TreeNode* leaf : leaves) {
+      if (!leaf->candidate || (!exact && leaf->candidate->record.score < o.minScore)) continue;
+      const double score = leaf->candidate->record.score, bestScore = best ? best->candidate->record.score : 0;
+      if (!best || score > bestScore || (score == bestScore && leaf->tieKey < best->tieKey)) best = leaf;
+    }
+    if (!best) break;
+    accept(context, *best);
+    std::erase(leaves, best);
+    leaves.push_back(best->children[0].get());
+    leaves.push_back(best->children[1].get());
   }
-  cuts.push_back(*node.cut);
-  flatten(*node.children[0], leaves, cuts);
-  flatten(*node.children[1], leaves, cuts);
+  for (TreeNode* leaf : leaves) leaf->candidate.reset();
+  return exact && static_cast<Index>(leaves.size()) < target ? target - static_cast<Index>(leaves.size()) : 0;
 }
 
-/// The cut tree and the assembly of its leaves, on a prepared problem.
-Decomposition cutAndAssemble(std::unique_ptr<DecompositionProblem> problem, const DecomposeOptions& options,
-                             DecomposeStats& stats) {
-  const auto start = std::chrono::steady_clock::now();
-  TreeContext context{*problem, options};
-  context.pending = 1;
-  if (options.progress) options.progress(Progress{Stage::Cut, 0, 1, 1});
-  TreeNode root;
-  grow(context, rootSubMesh(*problem), root);
-  std::vector<SubMesh> leaves;
-  std::vector<CutRecord> cuts;
-  flatten(root, leaves, cuts);
-  stats.seconds.decompose = secondsSince(start);
+/// The forest's nodes in the form rankCuts takes, depth first, source half first; the
+/// leaves (in that order) with their entry in `nodes`.
+Index listNodes(TreeNode& node, std::vector<RankedNode>& nodes, std::vector<TreeNode*>& leaves,
+                std::vector<Index>& leafEntry) {
+  const Index entry = static_cast<Index>(nodes.size());
+  nodes.push_back(RankedNode{node.cut ? &*node.cut : nullptr, {kInvalid, kInvalid}, node.tieKey});
+  if (!node.cut) {
+    leaves.push_back(&node);
+    leafEntry.push_back(entry);
+    return entry;
+  }
+  for (int side = 0; side < 2; ++side) {
+    const Index child = listNodes(*node.children[side], nodes, leaves, leafEntry);
+    nodes[entry].children[side] = child;
+  }
+  return entry;
+}
 
-  if (options.progress) options.progress(Progress{Stage::Assemble, context.cuts, context.cuts + 1, 0});
-  const ForEach parallelForEach = [](Index n, const std::function<void(Index)>& body) {
-    tbb::parallel_for(Index{0}, n, [&](Index i) { body(i); });
+/// Each part's hierarchy node: the leaf holding most of its input faces (the repair of the
+/// parts may move tets, and merges a part that is no solid into a neighbour).
+void setPartNodes(Decomposition& d, std::span<const SubMesh> leaves, std::span<const Index> leafNode) {
+  std::vector<std::vector<std::pair<Index, Index>>> votes(d.parts.size());  // (node, faces)
+  for (std::size_t l = 0; l < leaves.size(); ++l) {
+    std::vector<Index> count(d.parts.size(), 0);
+    for (Index f : leaves[l].faces) ++count[d.facePart[f]];
+    for (std::size_t p = 0; p < count.size(); ++p)
+      if (count[p]) votes[p].push_back({leafNode[l], count[p]});
+  }
+  for (std::size_t p = 0; p < d.parts.size(); ++p) {
+    Index best = kInvalid, most = 0;
+    for (const auto& [node, faces] : votes[p])
+      if (faces > most || (faces == most && node < best)) {
+        best = node;
+        most = faces;
+      }
+    d.parts[p].node = best;
+  }
+}
+
+/// The cut forest over all solids and the assembly of each solid's leaves: one
+/// decomposition per solid, each with its parts' hierarchy nodes; the ranked cuts and the
+/// nodes' parents of the whole forest in `cuts` and `nodeParent`.
+std::vector<Decomposition> cutAndAssemble(std::vector<SolidProblem>& solids, const DecomposeOptions& options,
+                                          std::vector<CutRecord>& cuts, std::vector<Index>& nodeParent,
+                                          Index& partsShort, double& cutSeconds) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t n = solids.size();
+  ForestContext context{solids, options};
+  const bool counted = options.parts.count > 0 || options.parts.maxCount > 0;
+  context.concavity = options.parts.count > 0 ? std::max(options.cut.concavity, 1.0) : 0;
+  context.parts = static_cast<Index>(n);
+  context.pending = static_cast<Index>(n);
+  if (options.progress) options.progress(Progress{Stage::Cut, 0, static_cast<Index>(n), static_cast<Index>(n)});
+  std::vector<TreeNode> roots(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    roots[s].solid = s;
+    roots[s].sub = rootSubMesh(*solids[s].problem);
+    solids[s].volume = roots[s].sub.volume;
+  }
+  partsShort = 0;
+  if (counted) {
+    std::vector<TreeNode*> leaves;
+    for (TreeNode& root : roots) leaves.push_back(&root);
+    partsShort = growBestFirst(context, std::move(leaves));
+  } else {
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) { growAll(context, roots[s]); });
+  }
+
+  std::vector<RankedNode> nodes;
+  std::vector<Index> rootEntries;
+  std::vector<std::vector<TreeNode*>> leafNodes(n);
+  std::vector<std::vector<Index>> leafEntries(n);
+  for (std::size_t s = 0; s < n; ++s) rootEntries.push_back(listNodes(roots[s], nodes, leafNodes[s], leafEntries[s]));
+  const std::vector<Index> number = rankCuts(nodes, rootEntries, cuts, nodeParent);
+  cutSeconds = secondsSince(start);
+
+  if (options.progress) options.progress(Progress{Stage::Assemble, context.cuts, context.parts, 0});
+  const ForEach parallelForEach = [](Index count, const std::function<void(Index)>& body) {
+    tbb::parallel_for(Index{0}, count, [&](Index i) { body(i); });
   };
-  Decomposition result = assembleParts(*problem, leaves, options, parallelForEach, stats);
-  result.cuts = std::move(cuts);
-  result.stats = stats;
-  return result;
+  std::vector<Decomposition> results(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
+    std::vector<SubMesh> leaves;
+    std::vector<Index> leafNode;
+    for (std::size_t l = 0; l < leafNodes[s].size(); ++l) {
+      leaves.push_back(std::move(leafNodes[s][l]->sub));
+      leafNode.push_back(number[leafEntries[s][l]]);
+    }
+    DecomposeStats& stats = solids[s].stats;
+    stats.seconds.decompose = cutSeconds;
+    results[s] = assembleParts(*solids[s].problem, leaves, options, parallelForEach, stats);
+    setPartNodes(results[s], leaves, leafNode);
+    results[s].stats = stats;
+    solids[s].problem.reset();
+  });
+  return results;
+}
+
+/// One solid's decomposition with its hierarchy.
+Decomposition cutAndAssembleOne(SolidProblem solid, const DecomposeOptions& options) {
+  std::vector<SolidProblem> solids;
+  solids.push_back(std::move(solid));
+  std::vector<CutRecord> cuts;
+  std::vector<Index> nodeParent;
+  Index partsShort = 0;
+  double seconds = 0;
+  Decomposition d = std::move(cutAndAssemble(solids, options, cuts, nodeParent, partsShort, seconds).front());
+  d.cuts = std::move(cuts);
+  d.nodeParent = std::move(nodeParent);
+  d.solids = 1;
+  d.partsShort = partsShort;
+  return d;
 }
 
 Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
-  DecomposeStats stats;
-  return cutAndAssemble(prepareProblem(mesh, regions, options, stats), options, stats);
+  SolidProblem solid;
+  solid.problem = prepareProblem(mesh, regions, options, solid.stats);
+  return cutAndAssembleOne(std::move(solid), options);
 }
 
 /// VSA beside the check and TetGen: the segmentation needs only the surface, TetGen only
@@ -118,8 +288,9 @@ Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, co
 /// (VSA may fail on input the check refuses, with a less telling message).
 Decomposition runWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
                          VsaResult& segmentation) {
-  DecomposeStats stats;
-  std::unique_ptr<DecompositionProblem> problem;
+  SolidProblem solid;
+  DecomposeStats& stats = solid.stats;
+  std::unique_ptr<DecompositionProblem>& problem = solid.problem;
   std::exception_ptr vsaError;
   tbb::parallel_invoke(
       [&] {
@@ -134,7 +305,7 @@ Decomposition runWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const Decom
       [&] { problem = prepareSolid(mesh, options, stats); });
   if (vsaError) std::rethrow_exception(vsaError);
   setRegions(*problem, segmentation.labels, stats);
-  return cutAndAssemble(std::move(problem), options, stats);
+  return cutAndAssembleOne(std::move(solid), options);
 }
 
 /// The solids' tet meshes as one: points and tets concatenated, each solid's part numbers
@@ -166,25 +337,23 @@ void joinTetMeshes(std::vector<Decomposition>& results, const std::vector<std::v
 Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions,
                       const std::vector<std::vector<Index>>& solids, const DecomposeOptions& options) {
   const std::size_t n = solids.size();
-  std::vector<Decomposition> results(n);
-  // Progress counts the cuts of all solids; every solid is a part before its first cut.
-  std::atomic<Index> cuts{0};
-  DecomposeOptions each = options;
-  if (options.progress)
-    each.progress = [&](const Progress& p) {
-      // Cuts are counted over all solids; every solid is a part before its first cut.
-      const Index made = p.stage == Stage::Cut && p.cutsMade > 0 ? ++cuts : cuts.load();
-      options.progress(Progress{p.stage, made, made + static_cast<Index>(n), p.pending});
-    };
+  // Every solid is prepared on its own (concurrently); the cuts are then chosen over all
+  // of them at once, so that a part count is one for the whole input.
+  std::vector<SolidProblem> problems(n);
+  std::vector<TriMesh> surfaces(n);  // each solid's problem points to its surface
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
-    const TriMesh solid = extractFaces(mesh, solids[s]);
+    surfaces[s] = extractFaces(mesh, solids[s]);
     std::vector<std::int32_t> labels(solids[s].size());
     for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = regions[solids[s][i]];
-    results[s] = run(solid, labels, each);
+    problems[s].problem = prepareProblem(surfaces[s], labels, options, problems[s].stats);
   });
+  Decomposition whole;
+  double cutSeconds = 0;
+  std::vector<Decomposition> results =
+      cutAndAssemble(problems, options, whole.cuts, whole.nodeParent, whole.partsShort, cutSeconds);
+  whole.solids = static_cast<Index>(n);
 
   // Solid faces are in input order, so each part's inputFaces stay ascending once mapped.
-  Decomposition whole;
   whole.facePart.assign(mesh.numFaces(), kInvalid);
   std::vector<std::pair<Index, Part>> parts;  // (smallest input face, part)
   DecomposeStats& st = whole.stats;
@@ -196,7 +365,6 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
       const Index first = part.inputFaces.front();
       parts.emplace_back(first, std::move(part));
     }
-    whole.cuts.insert(whole.cuts.end(), d.cuts.begin(), d.cuts.end());
     const DecomposeStats& t = d.stats;
     st.tetgenTets += t.tetgenTets;
     st.splitTets += t.splitTets;
@@ -212,12 +380,12 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
     // Seconds add up: the time each stage took over all solids.
     st.seconds.check += t.seconds.check;
     st.seconds.tetrahedralize += t.seconds.tetrahedralize;
-    st.seconds.decompose += t.seconds.decompose;
     st.seconds.repair += t.seconds.repair;
     st.seconds.extract += t.seconds.extract;
     st.seconds.smooth += t.seconds.smooth;
   }
   st.inputFaces = mesh.numFaces();
+  st.seconds.decompose = cutSeconds;
   std::vector<std::size_t> order(parts.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return parts[a].first < parts[b].first; });

@@ -145,10 +145,11 @@ def default_options() -> dict:
     return dict(_core.default_options())
 
 
-def _options(proxies, metric, surface_boundary, lambda_, concavity, tet_quality, max_tet_volume, no_smooth,
-             repair, max_memory, threads) -> dict:
+def _options(proxies, metric, surface_boundary, lambda_, concavity, parts, max_parts, min_part, tet_quality,
+             max_tet_volume, no_smooth, repair, max_memory, threads) -> dict:
     return dict(proxies=proxies, metric=metric, surface_boundary=surface_boundary, lambda_=lambda_,
-                concavity=concavity, tet_quality=tet_quality, max_tet_volume=max_tet_volume,
+                concavity=concavity, parts=parts, max_parts=max_parts, min_part=min_part,
+                tet_quality=tet_quality, max_tet_volume=max_tet_volume,
                 no_smooth=no_smooth, repair=repair, max_memory=max_memory, threads=threads)
 
 
@@ -182,7 +183,10 @@ def decompose(
     metric: str = "l21",
     surface_boundary: str = "free",
     lambda_: float = 100.0,
-    concavity: float = 0.98,
+    concavity: float = 1.0,
+    parts: int = 0,
+    max_parts: int = 0,
+    min_part: float = 0.002,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
     no_smooth: bool = False,
@@ -219,6 +223,15 @@ def decompose(
     concavity
         A boundary is concave when its mean exterior angle is below this, in units of
         pi, strictly between 0 and 2 (``--concavity``).
+    parts
+        Exactly this many parts where the shape allows (else as many as it allows, with
+        a warning); 0 = the default stopping rule (``--parts``). The cuts are ranked:
+        ``parts=n + 1`` gives the parts of ``parts=n`` with one of them cut in two.
+    max_parts
+        At most this many parts, the best-ranked cuts; 0 = no bound (``--max-parts``).
+    min_part
+        No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)
+        (``--min-part``).
     tet_quality
         TetGen's radius-edge bound (-q); 0 = none (``--tet-quality``).
     max_tet_volume
@@ -259,8 +272,8 @@ def decompose(
     may not or cannot fix, ResourceLimitError for the memory limit, CancelledError; and
     KeyboardInterrupt when Ctrl-C stops the run.
     """
-    options = _options(proxies, metric, surface_boundary, lambda_, concavity, tet_quality, max_tet_volume, no_smooth,
-                       repair, max_memory, threads)
+    options = _options(proxies, metric, surface_boundary, lambda_, concavity, parts, max_parts, min_part,
+                       tet_quality, max_tet_volume, no_smooth, repair, max_memory, threads)
     return _run(_core.decompose, progress, cancel, vertices, faces, labels, options)
 
 
@@ -272,7 +285,10 @@ def decompose_file(
     metric: str = "l21",
     surface_boundary: str = "free",
     lambda_: float = 100.0,
-    concavity: float = 0.98,
+    concavity: float = 1.0,
+    parts: int = 0,
+    max_parts: int = 0,
+    min_part: float = 0.002,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
     no_smooth: bool = False,
@@ -289,8 +305,8 @@ def decompose_file(
     what the CLI knows of the file: its path in the report, the reader's warnings, and the
     labels of a file of polygons, which ``face_labels`` gives per polygon of the file.
     """
-    options = _options(proxies, metric, surface_boundary, lambda_, concavity, tet_quality, max_tet_volume, no_smooth,
-                       repair, max_memory, threads)
+    options = _options(proxies, metric, surface_boundary, lambda_, concavity, parts, max_parts, min_part,
+                       tet_quality, max_tet_volume, no_smooth, repair, max_memory, threads)
     return _run(_core.decompose_file, progress, cancel, os.fspath(path), "" if seg is None else os.fspath(seg),
                 options)
 

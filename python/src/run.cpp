@@ -137,6 +137,11 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   if (!(concavity > 0 && concavity < 2))
     throw invalid("concavity must lie strictly between 0 and 2; got " + std::to_string(concavity));
   args.options.cut.concavity = concavity;
+  args.options.parts.count = static_cast<Index>(whole(option(options, "parts"), "parts", 0));
+  args.options.parts.maxCount = static_cast<Index>(whole(option(options, "max_parts"), "max_parts", 0));
+  const double minPart = number(options, "min_part");
+  if (!(minPart >= 0 && minPart < 0.5)) throw invalid("min_part must lie in [0, 0.5); got " + std::to_string(minPart));
+  args.options.parts.minPart = minPart;
   args.options.tet.quality = nonNegative(options, "tet_quality");
   args.options.tet.maxVolume = nonNegative(options, "max_tet_volume");
   const py::object noSmooth = option(options, "no_smooth");
@@ -157,6 +162,9 @@ py::dict defaultOptions() {
   d["surface_boundary"] = toString(args.surfaceBoundary);
   d["lambda_"] = o.cut.lambda;
   d["concavity"] = o.cut.concavity;
+  d["parts"] = o.parts.count;
+  d["max_parts"] = o.parts.maxCount;
+  d["min_part"] = o.parts.minPart;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;
   d["no_smooth"] = args.noSmooth;

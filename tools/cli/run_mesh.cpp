@@ -70,6 +70,22 @@ const char* toString(RepairChoice choice) {
 
 void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
   DecomposeOptions& o = args.options;
+  cmd.add_option("--parts", o.parts.count,
+                 "Exactly N parts where the shape allows N - 1 cuts (else as many as it allows, with a "
+                 "warning); the cuts are ranked, so N + 1 parts are N with one cut in two. 0 = the default "
+                 "stopping rule")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--max-parts", o.parts.maxCount, "At most N parts (the best-ranked cuts); 0 = no bound")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--min-part", o.parts.minPart,
+                 "No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)")
+      ->check(CLI::Range(0.0, 0.4999999))
+      ->capture_default_str();
+  cmd.add_option("--min-score", o.parts.minScore, "The default stopping rule: cut while a candidate's score reaches this")
+      ->capture_default_str()
+      ->group("Expert");
   cmd.add_option("--proxies", args.proxies, "VSA proxies for the regions of a mesh without --seg: a count or 'auto'")
       ->capture_default_str();
   addEnumOption(cmd, "--metric", args.metric, {VsaMetric::L21, VsaMetric::L2},
@@ -192,6 +208,10 @@ void recordRun(const Decomposition& d, PreparedMesh& prepared) {
   info.repairFacesTouched = r.facesTouched;
   info.repairVolumeChange = r.volumeChange;
   if (const std::string line = describeRepair(r); !line.empty()) info.warnings.push_back(line);
+  if (d.partsShort)
+    info.warnings.push_back(std::to_string(d.parts.size()) + " parts instead of " +
+                            std::to_string(d.parts.size() + d.partsShort) +
+                            ": the shape has no further concave boundary to cut along");
   if (prepared.regions.empty()) {
     info.segmentationSeconds = d.stats.seconds.segment;
     info.proxies = static_cast<int>(d.stats.vsaProxies);

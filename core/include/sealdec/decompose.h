@@ -50,8 +50,10 @@ struct CutOptions {
   /// λ of eq. 4: weight of the cut-area term against the distance term. Paper: 100.
   double lambda = 100;
   /// A region boundary is concave when its mean exterior dihedral angle α is below
-  /// this, in units of π. Paper: 0.98. Must lie in (0, 2).
-  double concavity = 0.98;
+  /// this, in units of π, and only a concave boundary is cut along. Must lie in (0, 2).
+  /// Paper: 0.98, as the only stopping rule; here every concave boundary is a candidate
+  /// and PartOptions::minScore decides which are cut.
+  double concavity = 1.0;
   /// Free by default: on bare meshes its cuts follow the creases VSA's region boundaries
   /// only approximate (see the README's Method).
   SurfaceBoundary surfaceBoundary = SurfaceBoundary::Free;
@@ -69,6 +71,28 @@ struct CutOptions {
   /// A part holding less than this fraction of the input's volume — a skin of surface
   /// tets a cheap cut peeled off — merges into the neighbour it shares the most area with.
   double minPartVolumeFraction = 1e-4;
+};
+
+/// Which cuts are made. Every cut the recursion can make is a candidate; each gets a score
+/// (CutRecord::score) and the cuts are ranked best-first: the next cut is the best-scoring
+/// candidate of all current parts. The cuts therefore form one ranked hierarchy, and the
+/// parts of N + 1 are those of N with one of them cut in two (see docs/method.md).
+struct PartOptions {
+  /// Exactly this many parts where the shape allows count − 1 cuts (otherwise as many as
+  /// it allows: Decomposition::partsShort says how many were missing). 0 = the stopping
+  /// rule (minScore) decides.
+  Index count = 0;
+  /// At most this many parts; 0 = no bound. Ignored when `count` is set.
+  Index maxCount = 0;
+  /// A cut that would leave a side below this fraction of the solid's volume is not made
+  /// (the next concave boundary of the part is tried instead), and a part the smoothing
+  /// leaves below it merges into its neighbour: no shards and flaps. Chosen by measurement
+  /// (docs/benchmarks.md, "Which cuts").
+  double minPart = 0.002;
+  /// The stopping rule without `count`: a candidate is cut only when its score reaches
+  /// this. Chosen on the first 19 of the shared Princeton meshes and reported on the 76
+  /// others (docs/benchmarks.md, "Which cuts").
+  double minScore = 0.023;
 };
 
 struct SmoothOptions {
@@ -107,6 +131,7 @@ struct DecomposeOptions {
   RepairOptions repair;
   TetOptions tet;
   CutOptions cut;
+  PartOptions parts;
   SmoothOptions smooth;
   /// Worker threads; 0 = the caller's arena (or oneTBB's default).
   unsigned threads = 0;
@@ -135,15 +160,27 @@ struct Part {
   double volume = 0;               ///< of its tets
   double area = 0;                 ///< of its whole boundary
   double cutArea = 0;              ///< of its boundary inside the input solid
+  /// The node of the cut hierarchy it is (CutRecord): the leaf holding most of its tets.
+  Index node = 0;
 };
 
-/// One cut made, in tree order.
+/// One cut made, in rank order. The hierarchy's nodes are numbered so that the parts
+/// after any number of cuts can be read off: the input's S solids are nodes 0 … S − 1, and
+/// the cut of rank r (1, 2, …) splits node `node` into nodes S + 2(r − 1) (the source
+/// side) and S + 2(r − 1) + 1. After k cuts, a part's node at that level is found from its
+/// Part::node by following `parent` while the node is S + 2k or more.
 struct CutRecord {
   std::int32_t regionA = 0, regionB = 0;  ///< input labels of the two seed regions
   double alpha = 0;                       ///< of their boundary, in units of π
   double cost = 0;                        ///< the min cut's value
+  double score = 0;                       ///< what ranked it (higher first)
+  double area = 0;                        ///< of the cut surface
+  double volume[2] = {0, 0};              ///< of its two sides, as fractions of the solid's volume
   Index tets = 0;                         ///< of the sub-mesh cut
-  Index depth = 0;                        ///< in the tree (0 = the first cut)
+  Index depth = 0;                        ///< in the tree (0 = a solid's first cut)
+  Index rank = 0;                         ///< 1 = the first cut made
+  Index node = 0;                         ///< the node it splits
+  Index children[2] = {0, 0};             ///< the nodes it makes: source side, sink side
 };
 
 struct StageSeconds {
@@ -201,6 +238,12 @@ struct Decomposition {
   /// face then takes the part of the face standing for it, see RepairedSurface::inputToSurface).
   std::vector<Index> facePart;
   std::vector<CutRecord> cuts;
+  /// Parent of every node of the cut hierarchy (CutRecord), kInvalid for the solids.
+  std::vector<Index> nodeParent;
+  /// Solids of the input: the hierarchy's first nodes.
+  Index solids = 1;
+  /// With PartOptions::count: how many parts short of it the shape fell (0 = none).
+  Index partsShort = 0;
   DecomposeStats stats;
   RepairReport repair;
   /// The surface decomposed when the repair changed the input (flipped, repaired locally or
@@ -211,6 +254,12 @@ struct Decomposition {
   /// empty otherwise.
   PartTetMesh tetMesh;
 };
+
+/// The parts of `d` after only its first `cuts` cuts (a coarser level of its hierarchy):
+/// per part of `d`, the coarser part holding it, numbered 0, 1, … in the order of their
+/// hierarchy nodes. A coarser faces.seg is then coarserParts(d, k)[facePart[f]] per face.
+/// `cuts` beyond the number made gives every part its own number.
+std::vector<Index> coarserParts(const Decomposition& d, Index cuts);
 
 /// Splits a closed solid into closed parts along the concave boundaries of a surface
 /// segmentation.

@@ -173,14 +173,18 @@ void setRegions(DecompositionProblem& p, std::span<const std::int32_t> labels, D
 SubMesh rootSubMesh(const DecompositionProblem& p) {
   SubMesh root;
   root.tets.resize(p.tets.numTets());
-  for (Index t = 0; t < p.tets.numTets(); ++t) root.tets[t] = t;
+  for (Index t = 0; t < p.tets.numTets(); ++t) {
+    root.tets[t] = t;
+    root.volume += p.tets.volume(t);
+  }
   root.faces.resize(p.surface->faces.size());
   for (Index f = 0; f < p.surface->numFaces(); ++f) root.faces[f] = f;
   buildPieces(p, root);
   return root;
 }
 
-std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh& sub) {
+std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh& sub, double concavity) {
+  const double limit = concavity > 0 ? concavity : p.cut.concavity;
   // Boundaries between the pieces of this sub-mesh, with the length-weighted mean of
   // the exterior dihedral angle (eq. 1).
   struct Sample {
@@ -201,9 +205,9 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
   auto mayseed = [&](Index piece) {
     return sub.pieces[piece].area >= p.cut.minSeedAreaFraction * p.totalArea && !p.regionOnCavity[sub.pieces[piece].region];
   };
-  auto cutBefore = [&](Index ra, Index rb) {
+  auto listed = [](const std::vector<std::array<Index, 2>>& pairs, Index ra, Index rb) {
     const std::array<Index, 2> key{std::min(ra, rb), std::max(ra, rb)};
-    return std::find(sub.cutRegionPairs.begin(), sub.cutRegionPairs.end(), key) != sub.cutRegionPairs.end();
+    return std::find(pairs.begin(), pairs.end(), key) != pairs.end();
   };
   std::optional<CutChoice> best;
   for (std::size_t i = 0; i < samples.size();) {
@@ -217,8 +221,12 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     i = j;
     if (length <= 0) continue;
     const double alpha = angleLength / length / std::numbers::pi;
-    if (alpha >= p.cut.concavity || !mayseed(a) || !mayseed(b)) continue;
-    if (free && cutBefore(sub.pieces[a].region, sub.pieces[b].region)) continue;
+    if (alpha >= limit || !mayseed(a) || !mayseed(b)) continue;
+    const Index ra = sub.pieces[a].region, rb = sub.pieces[b].region;
+    if (free && listed(sub.cutRegionPairs, ra, rb)) continue;
+    if (std::find(sub.refusedRegions.begin(), sub.refusedRegions.end(), ra) != sub.refusedRegions.end() ||
+        std::find(sub.refusedRegions.begin(), sub.refusedRegions.end(), rb) != sub.refusedRegions.end())
+      continue;
     if (!best || alpha < best->alpha) best = CutChoice{a, b, alpha};
   }
   return best;

@@ -20,12 +20,27 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
   for (SubMesh* half : {&result.source, &result.sink}) {
     half->depth = sub.depth + 1;
     half->cutRegionPairs = sub.cutRegionPairs;
+    half->refusedRegions = sub.refusedRegions;
     const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
     half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
   }
   for (Index u = 0; u < n; ++u) (flow.sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
   for (Index f : sub.faces) (flow.sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
   runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
+  // The sides' volumes and the cut's area, which rank the cut among all candidates.
+  double area = 0;
+  for (SubMesh* half : {&result.source, &result.sink}) half->volume = 0;
+  for (Index u = 0; u < n; ++u) {
+    const Index t = sub.tets[u];
+    const bool source = flow.sourceSide(u);
+    (source ? result.source : result.sink).volume += T.volume(t);
+    if (!source) continue;
+    for (int k = 0; k < 4; ++k) {
+      const Index v = T.neighbour(t, k);
+      if (v != kInvalid && sub.contains(p, v) && !flow.sourceSide(local(v))) area += T.faceArea(t, k);
+    }
+  }
+  result.record.area = area;
   result.record.regionA = p.regionLabel[sub.pieces[choice.pieceA].region];
   result.record.regionB = p.regionLabel[sub.pieces[choice.pieceB].region];
   result.record.alpha = choice.alpha;

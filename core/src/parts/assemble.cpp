@@ -1,6 +1,7 @@
 // From the leaves of the cut tree to closed parts: repair (every part a solid), the
 // umbrella smoothing of the cut surfaces (eq. 5), and the extraction of Tri(T_i).
 
+#include <algorithm>
 #include <chrono>
 #include <numeric>
 
@@ -9,6 +10,26 @@
 #include "util/timing.h"
 
 namespace sealdec {
+namespace {
+
+/// Every cut leaves both sides at PartOptions::minPart or more, but the smoothing that
+/// follows moves the cut surfaces, and a thin part can end below it. Such parts merge into
+/// the neighbour they share the most cut area with (the part repair's rule for small
+/// parts), and the repair runs again for the merged parts.
+void mergeSmallParts(const TetMesh& mesh, std::vector<Index>& tetPart, Index& numParts, double minVolume,
+                     const ForEach& forEach, DecomposeStats& stats) {
+  if (!(minVolume > 0) || numParts < 2) return;
+  std::vector<double> volume(numParts, 0.0);
+  for (Index t = 0; t < mesh.numTets(); ++t) volume[tetPart[t]] += mesh.volume(t);
+  if (*std::min_element(volume.begin(), volume.end()) >= minVolume) return;
+  DecomposeStats again;
+  repairParts(mesh, tetPart, numParts, minVolume, forEach, again);
+  stats.repairMoves += again.repairMoves;
+  stats.repairMerges += again.repairMerges;
+  stats.repairRounds += again.repairRounds;
+}
+
+}  // namespace
 
 Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMesh> leaves,
                             const DecomposeOptions& options, const ForEach& forEach, DecomposeStats& stats) {
@@ -33,6 +54,7 @@ Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMe
   for (Index t = 0; t < mesh.numTets(); ++t) stats.invertedTets += !(mesh.volume(t) > 0);
   stats.seconds.smooth = secondsSince(start);
   if (stats.invertedTets) throw Error(ErrorCode::Internal, "smoothing inverted a tet");
+  mergeSmallParts(mesh, tetPart, numParts, options.parts.minPart * totalVolume, forEach, stats);
 
   start = std::chrono::steady_clock::now();
   const Csr partTets = buildCsr(numParts, [&](auto emit) {
