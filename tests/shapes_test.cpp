@@ -70,7 +70,7 @@ TEST_CASE("shapes: every shape is a closed solid with its analytic volume and al
     CAPTURE(report.problems());
     CHECK(report.isClosedSolid());
     CHECK(report.components == 1);
-    CHECK(report.genus() == 0);
+    CHECK(report.genus() == (name == "cup" ? 1 : 0));  // the cup's handle is a ring
     CHECK(report.unreferencedVertices == 0);
     const double volume = signedVolume(shape.mesh);
     CHECK(volume > 0);
@@ -87,9 +87,12 @@ TEST_CASE("shapes: every shape is a closed solid with its analytic volume and al
       CAPTURE(shape.primitives[i].name);
       CHECK(facesPerPrimitive[i] > 0);
     }
-    // Each face lies on its primitive's surface, up to the meshing error.
+    // Each face lies on its primitive's surface, or (inside it) on a carved void's, up to
+    // the meshing error.
     for (Index f = 0; f < shape.mesh.numFaces(); ++f) {
-      const double d = signedDistance(shape.primitives[shape.labels[f]], faceCentroid(shape.mesh, f));
+      const Vec3 c = faceCentroid(shape.mesh, f);
+      double d = signedDistance(shape.primitives[shape.labels[f]], c);
+      for (const ShapePrimitive& v : shape.carved) d = std::max(d, -signedDistance(v, c));
       if (std::abs(d) >= shape.voxelSize) {
         CHECK(std::abs(d) < shape.voxelSize);
         break;

@@ -43,6 +43,40 @@ ShapePrimitive capsule(std::string name, Vec3 a, Vec3 b, double radius) {
           kPi * radius * radius * norm(b - a) + 4.0 / 3.0 * kPi * radius * radius * radius};
 }
 
+ShapePrimitive torus(std::string name, Vec3 centre, Vec3 axis, double major, double tube) {
+  return {std::move(name), PrimitiveKind::Torus, centre, centre + normalized(axis), major,
+          2 * kPi * kPi * major * tube * tube, tube};
+}
+
+/// Volume of the part of a torus (ShapePrimitive of kind Torus, axis along y) inside the
+/// infinite cylinder x² + y² < R² around the z axis. In the torus's own coordinates (θ
+/// around the ring, φ around the tube, ρ out from the tube's centre line) the points of one
+/// (θ, φ) that lie inside the cylinder form at most one interval of ρ, the roots of a
+/// quadratic, over which the Jacobian ρ(a + ρ cos φ) integrates in closed form; the smooth
+/// remaining double integral is summed by the midpoint rule (to ~1e-9 at 2048²).
+double torusInVerticalCylinder(const ShapePrimitive& t, double R) {
+  const double a = t.radius, b = t.tube, cx = t.a.x;
+  const int n = 2048;
+  const double h = 2 * kPi / n;
+  auto primitive = [&](double rho, double cosPhi) { return a * rho * rho / 2 + cosPhi * rho * rho * rho / 3; };
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double theta = (i + 0.5) * h, ct = std::cos(theta);
+    for (int j = 0; j < n; ++j) {
+      const double phi = (j + 0.5) * h, cp = std::cos(phi), sp = std::sin(phi);
+      // x = cx + (a + ρ cos φ) cos θ, y = ρ sin φ: x² + y² − R² = Aρ² + Bρ + C.
+      const double A = cp * cp * ct * ct + sp * sp, B = 2 * (cx + a * ct) * cp * ct,
+                   C = (cx + a * ct) * (cx + a * ct) - R * R;
+      const double disc = B * B - 4 * A * C;
+      if (disc <= 0 || A <= 0) continue;
+      const double lo = std::max(0.0, (-B - std::sqrt(disc)) / (2 * A));
+      const double hi = std::min(b, (-B + std::sqrt(disc)) / (2 * A));
+      if (hi > lo) sum += primitive(hi, cp) - primitive(lo, cp);
+    }
+  }
+  return sum * h * h;
+}
+
 /// Volume of a spherical cap of height h cut from a ball of radius R.
 double capVolume(double R, double h) { return kPi * h * h * (3 * R - h) / 3; }
 
@@ -97,6 +131,15 @@ Box primitiveBounds(const ShapePrimitive& p) {
       box.extend(p.a);
       box.extend(p.b);
       break;
+    case PrimitiveKind::Torus: {
+      // Along axis i the ring reaches radius·√(1 − u_i²) and the tube `tube` more.
+      const Vec3 u = p.b - p.a;
+      Vec3 reach;
+      for (int i = 0; i < 3; ++i) reach[i] = p.radius * std::sqrt(std::max(0.0, 1 - u[i] * u[i])) + p.tube;
+      box.extend(p.a - reach);
+      box.extend(p.a + reach);
+      break;
+    }
     case PrimitiveKind::Cylinder:
     case PrimitiveKind::Capsule: {
       // A cylinder's disc of radius r perpendicular to u reaches r·√(1 − u_i²) along axis i;
@@ -117,6 +160,7 @@ Box primitiveBounds(const ShapePrimitive& p) {
 
 struct ShapeDefinition {
   std::vector<ShapePrimitive> primitives;
+  std::vector<ShapePrimitive> carved;  ///< Shape::carved
   double analyticVolume = 0;
   /// The thinnest solid feature and the narrowest gap between distinct parts of the surface
   /// (0 if none), in world units: the minimum resolution gives the first ≥ 3 voxels and the
@@ -221,6 +265,27 @@ ShapeDefinition defineAnt() {
   return d;
 }
 
+// An open cup: a cylindrical body (radius 0.5, height 1) whose inside, a cylinder of
+// radius 0.37 from the floor (0.13 thick) up through the rim, is carved away, with a ring
+// handle (a torus around the y axis) outside. The ring's inner side runs within the wall
+// (0.42 from the axis, outside the carved void), so the union is the shell plus the torus
+// outside the body's cylinder, whose overlap torusInVerticalCylinder integrates. The gap
+// between the ring's hole and the wall is 0.09. The shell's inside is concave all over: a
+// shape for the rule that thin walls stay whole.
+ShapeDefinition defineCup() {
+  const double R = 0.5, r = 0.37, height = 1.0, floor = 0.13;
+  const double major = 0.25, tube = 0.085, inner = 0.42;
+  ShapeDefinition d;
+  d.primitives = {cylinder("body", {0, 0, 0}, {0, 0, height}, R),
+                  torus("handle", {inner + major + tube, 0, 0.5}, {0, 1, 0}, major, tube)};
+  d.carved = {cylinder("inside", {0, 0, floor}, {0, 0, height + 0.2}, r)};
+  d.analyticVolume = d.primitives[0].volume - kPi * r * r * (height - floor) + d.primitives[1].volume -
+                     torusInVerticalCylinder(d.primitives[1], R);
+  d.minThickness = R - r;
+  d.minGap = inner + 2 * tube - R;
+  return d;
+}
+
 struct NamedDefinition {
   const char* name;
   ShapeDefinition (*define)();
@@ -228,7 +293,7 @@ struct NamedDefinition {
 constexpr NamedDefinition kShapes[] = {
     {"sphere", defineSphere},     {"box", defineBox},     {"dumbbell", defineDumbbell},
     {"table", defineTable},       {"lbracket", defineLBracket}, {"tpipe", defineTPipe},
-    {"ant", defineAnt},
+    {"ant", defineAnt},           {"cup", defineCup},
 };
 
 constexpr int kMaxResolution = 2048;
@@ -270,6 +335,16 @@ double unionDistance(std::span<const ShapePrimitive> primitives, Vec3 p) {
   return d;
 }
 
+/// The primitives' union with the carved voids taken out.
+struct SolidPrimitives {
+  std::span<const ShapePrimitive> primitives, carved;
+};
+
+double solidDistance(const SolidPrimitives& solid, Vec3 p) {
+  const double d = unionDistance(solid.primitives, p);
+  return solid.carved.empty() ? d : std::max(d, -unionDistance(solid.carved, p));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Meshing.
 
@@ -289,7 +364,7 @@ constexpr int kLatticeAttempts = 4;
 /// band plus the block's half-diagonal holds no band voxel and is skipped, so the cost follows
 /// the surface, not the volume. A block with band voxels is written whole (inactive voxels at
 /// ±band), and the module's flood fill gives the skipped interior its negative sign.
-openvdb_module::Isosurface sampleAndMesh(std::span<const ShapePrimitive> primitives, const Box& bounds, double voxel,
+openvdb_module::Isosurface sampleAndMesh(const SolidPrimitives& primitives, const Box& bounds, double voxel,
                                          Vec3 shift) {
   const double band = kHalfWidth * voxel;
   int lo[3], hi[3];
@@ -308,10 +383,10 @@ openvdb_module::Isosurface sampleAndMesh(std::span<const ShapePrimitive> primiti
     for (int bj = lo[1]; bj <= hi[1]; bj += 8)
       for (int bk = lo[2]; bk <= hi[2]; bk += 8) {
         const Vec3 centre = world(bi, bj, bk) + Vec3{3.5, 3.5, 3.5} * voxel;
-        if (std::abs(unionDistance(primitives, centre)) > skipDistance) continue;
+        if (std::abs(solidDistance(primitives, centre)) > skipDistance) continue;
         bool anyInBand = false;
         for (int n = 0; n < 512; ++n) {
-          const double d = unionDistance(primitives, world(bi + (n >> 6), bj + ((n >> 3) & 7), bk + (n & 7)));
+          const double d = solidDistance(primitives, world(bi + (n >> 6), bj + ((n >> 3) & 7), bk + (n & 7)));
           anyInBand |= std::abs(d) < band;
           block.values[n] = static_cast<float>(std::clamp(d, -band, band));
         }
@@ -339,20 +414,20 @@ TriMesh shapeMesh(const openvdb_module::Isosurface& surface) {
 /// harmless) remove it; the connectivity, hence the topology, is unchanged. A vertex that would
 /// move more than a voxel, or whose move would turn or collapse a face it belongs to, keeps
 /// its original position.
-void projectOntoSurface(TriMesh& mesh, std::span<const ShapePrimitive> primitives, double voxel) {
+void projectOntoSurface(TriMesh& mesh, const SolidPrimitives& primitives, double voxel) {
   const std::vector<Vec3> original = mesh.points;
   const double eps = 1e-4 * voxel;
   for (Vec3& p : mesh.points) {
     Vec3 q = p;
     for (int step = 0; step < 4; ++step) {
-      const double d = unionDistance(primitives, q);
+      const double d = solidDistance(primitives, q);
       if (std::abs(d) < 1e-9 * voxel) break;
       Vec3 g;
       for (int i = 0; i < 3; ++i) {
         Vec3 plus = q, minus = q;
         plus[i] += eps;
         minus[i] -= eps;
-        g[i] = (unionDistance(primitives, plus) - unionDistance(primitives, minus)) / (2 * eps);
+        g[i] = (solidDistance(primitives, plus) - solidDistance(primitives, minus)) / (2 * eps);
       }
       const double g2 = squaredNorm(g);
       if (g2 < 0.25) break;  // on a ridge of the distance field: no reliable direction
@@ -409,6 +484,7 @@ const char* toString(PrimitiveKind kind) {
     case PrimitiveKind::Box: return "box";
     case PrimitiveKind::Cylinder: return "cylinder";
     case PrimitiveKind::Capsule: return "capsule";
+    case PrimitiveKind::Torus: return "torus";
   }
   return "unknown";
 }
@@ -434,6 +510,12 @@ double signedDistance(const ShapePrimitive& q, Vec3 p) {
       const double ox = std::max(radial, 0.0), oy = std::max(along, 0.0);
       return std::sqrt(ox * ox + oy * oy) + std::min(std::max(radial, along), 0.0);
     }
+    case PrimitiveKind::Torus: {
+      const Vec3 u = q.b - q.a, d = p - q.a;
+      const double along = dot(d, u);
+      const double out = norm(d - along * u) - q.radius;
+      return std::sqrt(out * out + along * along) - q.tube;
+    }
     case PrimitiveKind::Capsule: {
       const Vec3 axis = q.b - q.a;
       const double t = std::clamp(dot(p - q.a, axis) / dot(axis, axis), 0.0, 1.0);
@@ -443,7 +525,9 @@ double signedDistance(const ShapePrimitive& q, Vec3 p) {
   return std::numeric_limits<double>::infinity();
 }
 
-double signedDistance(const Shape& shape, Vec3 p) { return unionDistance(shape.primitives, p); }
+double signedDistance(const Shape& shape, Vec3 p) {
+  return solidDistance({shape.primitives, shape.carved}, p);
+}
 
 std::vector<std::string> shapeNames() {
   std::vector<std::string> names;
@@ -467,9 +551,9 @@ Shape makeShape(const std::string& name, const ShapeOptions& options) {
   shape.name = name;
   shape.voxelSize = extent / options.resolution;
   for (int attempt = 0;; ++attempt) {
-    shape.mesh = shapeMesh(sampleAndMesh(definition.primitives, bounds, shape.voxelSize,
+    shape.mesh = shapeMesh(sampleAndMesh({definition.primitives, definition.carved}, bounds, shape.voxelSize,
                                          openvdb_module::latticeShift(attempt, shape.voxelSize)));
-    projectOntoSurface(shape.mesh, definition.primitives, shape.voxelSize);
+    projectOntoSurface(shape.mesh, {definition.primitives, definition.carved}, shape.voxelSize);
     const TopologyReport report = checkTopology(shape.mesh);
     if (report.isClosedSolid()) break;
     if (attempt + 1 == kLatticeAttempts)
@@ -479,6 +563,7 @@ Shape makeShape(const std::string& name, const ShapeOptions& options) {
   }
   shape.labels = labelFaces(shape.mesh, definition.primitives, extent);
   shape.primitives = std::move(definition.primitives);
+  shape.carved = std::move(definition.carved);
   shape.analyticVolume = definition.analyticVolume;
   return shape;
 }

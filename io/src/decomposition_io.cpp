@@ -124,6 +124,7 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                     {"alpha", c.alpha},
                     {"cost", number(c.cost)},
                     {"area", number(c.area)},
+                    {"perimeter", number(c.perimeter)},
                     {"volumes", {number(c.volume[0]), number(c.volume[1])}},
                     {"tets", c.tets},
                     {"depth", c.depth}});

@@ -479,7 +479,7 @@ def shape(name: str, *, resolution: int = 48) -> Shape:
 
 
 def shape_names() -> list:
-    """The names :func:`shape` takes: sphere, box, dumbbell, table, lbracket, tpipe, ant."""
+    """The names :func:`shape` takes: sphere, box, dumbbell, table, lbracket, tpipe, ant, cup."""
     return list(_core.shape_names())
 
 

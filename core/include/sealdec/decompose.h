@@ -175,6 +175,7 @@ struct CutRecord {
   double cost = 0;                        ///< the min cut's value
   double score = 0;                       ///< what ranked it (higher first)
   double area = 0;                        ///< of the cut surface
+  double perimeter = 0;                   ///< length of the curves where it meets the input surface
   double volume[2] = {0, 0};              ///< of its two sides, as fractions of the solid's volume
   Index tets = 0;                         ///< of the sub-mesh cut
   Index depth = 0;                        ///< in the tree (0 = a solid's first cut)

@@ -30,8 +30,9 @@ enum class PrimitiveKind {
   Box,       ///< axis-aligned, corners a (low) and b (high)
   Cylinder,  ///< solid, flat caps; axis from a to b, radius
   Capsule,   ///< all points within radius of the segment a–b
+  Torus,     ///< centre a, axis from a towards b (b − a of unit length), major radius `radius`, tube `tube`
 };
-const char* toString(PrimitiveKind kind);  ///< "sphere", "box", "cylinder", "capsule"
+const char* toString(PrimitiveKind kind);  ///< "sphere", "box", "cylinder", "capsule", "torus"
 
 /// One primitive of a shape, with its exact geometry so that callers can evaluate the
 /// ground truth themselves (signedDistance below).
@@ -41,6 +42,7 @@ struct ShapePrimitive {
   Vec3 a, b;            ///< see PrimitiveKind
   double radius = 0;    ///< unused for a box
   double volume = 0;    ///< exact volume of the primitive alone
+  double tube = 0;      ///< a torus's minor radius
 };
 
 /// Exact signed distance to a primitive: negative inside, positive outside.
@@ -61,6 +63,10 @@ struct Shape {
   TriMesh mesh;                            ///< closed, manifold, CCW outward
   std::vector<std::int32_t> labels;        ///< per face: index into primitives
   std::vector<ShapePrimitive> primitives;
+  /// Voids carved out of the union (the cup's inside): the shape is the union of
+  /// `primitives` minus the union of these. A face on a void's surface is labelled with
+  /// the primitive it lies in.
+  std::vector<ShapePrimitive> carved;
   /// Exact volume of the union of the primitives, by inclusion–exclusion over overlaps whose
   /// volumes have closed forms (sphere lenses, a cylinder inside a sphere from its centre,
   /// box intersections, a leg inside a slab), except the tpipe's cylinder–cylinder overlap,
@@ -72,7 +78,7 @@ struct Shape {
 };
 
 /// Names makeShape accepts, in a fixed order: "sphere", "box", "dumbbell", "table",
-/// "lbracket", "tpipe", "ant".
+/// "lbracket", "tpipe", "ant", "cup" (an open, thin-walled container with a ring handle).
 std::vector<std::string> shapeNames();
 
 /// The smallest ShapeOptions::resolution makeShape accepts for `name`.
@@ -87,8 +93,8 @@ int minResolution(const std::string& name);
 ///        solid (a bug: the accepted resolutions are chosen so that this does not happen).
 Shape makeShape(const std::string& name, const ShapeOptions& options = {});
 
-/// Minimum over the shape's primitives of their signed distances: negative inside the
-/// union (a lower bound of the true distance there), exact outside.
+/// Minimum over the shape's primitives of their signed distances (its carved voids
+/// subtracted): negative inside, a bound of the true distance.
 double signedDistance(const Shape& shape, Vec3 p);
 
 /// The over-segmentation of a shape's primitive labels (overSegment in sealdec/segment.h).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <queue>
 #include <tuple>
 
@@ -14,18 +15,26 @@ namespace sealdec {
 
 namespace {
 constexpr double kNeckExponent = 0.1;
+constexpr double kSheetExponent = 0.5;
+/// Cuts at least this round (isoperimetric ratio) are not sheet cuts.
+constexpr double kRoundCut = 0.8;
 }  // namespace
 
 double cutScore(const CutRecord& cut, double solidVolume) {
-  // Concavity (1 − α) times a neck term: the smaller side's volume^(2/3) over the cut's
-  // area, both relative to the solid, so that a narrow neck with a mild crease (a head on
-  // shoulders, a fish's tail) can outrank a sharp crease across a wide section. The small
-  // exponent was chosen by measurement (docs/benchmarks.md, "Which cuts"): the concavity
-  // decides, the neck term reorders near-ties.
+  // Concavity (1 − α) times two shape terms, whose exponents and scale were chosen by
+  // measurement (docs/benchmarks.md, "Which cuts"):
+  // - a neck term, the smaller side's volume^(2/3) over the cut's area, both relative to
+  //   the solid, so that a narrow neck with a mild crease (a head on shoulders, a fish's
+  //   tail) can outrank a sharp crease across a wide section;
+  // - a sheet term, the cut's isoperimetric ratio 4π·area / perimeter² (1 for a disc, small
+  //   for a ribbon), so that a cut through a thin wall (a cup's or a vase's, whose inside
+  //   is concave all over) ranks low unless its crease is sharp: thin shells stay whole.
   const double smaller = std::min(cut.volume[0], cut.volume[1]);
   const double area = cut.area / std::cbrt(solidVolume * solidVolume);
   const double neck = area > 0 ? std::cbrt(smaller * smaller) / area : 1.0;
-  return (1.0 - cut.alpha) * std::pow(neck, kNeckExponent);
+  const double roundness = cut.perimeter > 0 ? 4 * std::numbers::pi * cut.area / (cut.perimeter * cut.perimeter) : 1.0;
+  const double sheet = std::min(1.0, roundness / kRoundCut);
+  return (1.0 - cut.alpha) * std::pow(neck, kNeckExponent) * std::pow(sheet, kSheetExponent);
 }
 
 std::vector<Index> rankCuts(const std::vector<RankedNode>& nodes, const std::vector<Index>& roots,

@@ -41,6 +41,14 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
     }
   }
   result.record.area = area;
+  // Where the cut meets the surface: the edges between input faces on either side.
+  double perimeter = 0;
+  auto sourceFace = [&](Index f) { return flow.sourceSide(local(T.faceTet[f])); };
+  forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
+    if (sourceFace(sub.faces[s]) != sourceFace(sub.faces[gs]))
+      perimeter += p.edgeLength[p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k]];
+  });
+  result.record.perimeter = perimeter;
   result.record.regionA = p.regionLabel[sub.pieces[choice.pieceA].region];
   result.record.regionB = p.regionLabel[sub.pieces[choice.pieceB].region];
   result.record.alpha = choice.alpha;
