@@ -149,3 +149,22 @@ TEST_CASE("hierarchy: the choice of the next cut is the same with 1 and 2 thread
     }
   }
 }
+
+TEST_CASE("hierarchy: the cup's handle is its first cut, and the cup is sealed") {
+  // The handle's junction is the sharpest crease; the inside of the cup, concave all over,
+  // ranks below it. (The cup is not yet split as a person would: docs/limits.md.)
+  const Shape cup = makeShape("cup");
+  DecomposeOptions options;
+  options.parts.count = 2;
+  const Decomposition d = decompose(cup.mesh, overSegment(cup, 4), options);
+  checkSealed(cup.mesh, d);
+  REQUIRE(d.parts.size() == 2);
+  // Most of the handle's area is in the smaller part (0.88: a stub at the lower junction
+  // stays with the body), and almost none of the body's.
+  std::vector<double> area(4, 0.0);  // [primitive][in the smaller part]
+  const Index smaller = d.parts[0].volume < d.parts[1].volume ? 0 : 1;
+  for (Index f = 0; f < cup.mesh.numFaces(); ++f)
+    area[2 * cup.labels[f] + (d.facePart[f] == smaller)] += faceArea(cup.mesh, f);
+  CHECK(area[3] / (area[2] + area[3]) > 0.8);
+  CHECK(area[1] / (area[0] + area[1]) < 0.02);
+}

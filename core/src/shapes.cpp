@@ -265,21 +265,23 @@ ShapeDefinition defineAnt() {
   return d;
 }
 
-// An open cup: a cylindrical body (radius 0.5, height 1) whose inside, a cylinder of
-// radius 0.37 from the floor (0.13 thick) up through the rim, is carved away, with a ring
-// handle (a torus around the y axis) outside. The ring's inner side runs within the wall
-// (0.42 from the axis, outside the carved void), so the union is the shell plus the torus
-// outside the body's cylinder, whose overlap torusInVerticalCylinder integrates. The gap
-// between the ring's hole and the wall is 0.09. The shell's inside is concave all over: a
-// shape for the rule that thin walls stay whole.
+// An open cup: a cylindrical body (radius 0.5, height 1) whose inside is carved away: a
+// capsule of radius 0.37 whose round end rests 0.13 above the floor, so that the inside,
+// like a real cup's, is smooth and concave all over. A ring handle (a torus around the y
+// axis) sits outside; the ring's inner side runs within the wall (0.42 from the axis,
+// outside the void), so the union is the shell plus the torus outside the body's cylinder,
+// whose overlap torusInVerticalCylinder integrates. The gap between the ring's hole and the
+// wall is 0.09. A shape for the rule that thin walls stay whole: people draw body + handle.
 ShapeDefinition defineCup() {
   const double R = 0.5, r = 0.37, height = 1.0, floor = 0.13;
   const double major = 0.25, tube = 0.085, inner = 0.42;
+  const double bowl = floor + r;  // the centre of the void's round end
   ShapeDefinition d;
   d.primitives = {cylinder("body", {0, 0, 0}, {0, 0, height}, R),
                   torus("handle", {inner + major + tube, 0, 0.5}, {0, 1, 0}, major, tube)};
-  d.carved = {cylinder("inside", {0, 0, floor}, {0, 0, height + 0.2}, r)};
-  d.analyticVolume = d.primitives[0].volume - kPi * r * r * (height - floor) + d.primitives[1].volume -
+  d.carved = {capsule("inside", {0, 0, bowl}, {0, 0, height + 0.5}, r)};
+  const double inside = 2.0 / 3.0 * kPi * r * r * r + kPi * r * r * (height - bowl);
+  d.analyticVolume = d.primitives[0].volume - inside + d.primitives[1].volume -
                      torusInVerticalCylinder(d.primitives[1], R);
   d.minThickness = R - r;
   d.minGap = inner + 2 * tube - R;

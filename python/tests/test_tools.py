@@ -21,7 +21,7 @@ def test_shape_is_the_clis_shape(tmp_path, cli):
     assert s.labels.tolist() == [int(x) for x in (tmp_path / "t.seg").read_text().split()]
     assert s.over_segment().tolist() == [int(x) for x in (tmp_path / "r.seg").read_text().split()]
     assert len(s.primitives) == len(set(s.labels.tolist())) and s.analytic_volume > 0
-    assert sealdec.shape_names() == ["sphere", "box", "dumbbell", "table", "lbracket", "tpipe", "ant"]
+    assert sealdec.shape_names() == ["sphere", "box", "dumbbell", "table", "lbracket", "tpipe", "ant", "cup"]
     with pytest.raises(sealdec.InvalidArgumentError, match="sphere"):
         sealdec.shape("teapot")
 
