@@ -208,10 +208,12 @@ void recordRun(const Decomposition& d, PreparedMesh& prepared) {
   info.repairFacesTouched = r.facesTouched;
   info.repairVolumeChange = r.volumeChange;
   if (const std::string line = describeRepair(r); !line.empty()) info.warnings.push_back(line);
-  if (d.partsShort)
-    info.warnings.push_back(std::to_string(d.parts.size()) + " parts instead of " +
-                            std::to_string(d.parts.size() + d.partsShort) +
-                            ": the shape has no further concave boundary to cut along");
+  if (d.partsShort) {
+    const std::size_t made = d.parts.size();
+    info.warnings.push_back(std::to_string(made) + (made == 1 ? " part" : " parts") + " of the " +
+                            std::to_string(made + d.partsShort) +
+                            " asked for: the shape has no further concave boundary to cut along");
+  }
   if (prepared.regions.empty()) {
     info.segmentationSeconds = d.stats.seconds.segment;
     info.proxies = static_cast<int>(d.stats.vsaProxies);
