@@ -115,7 +115,8 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                     {"alpha", c.alpha},
                     {"cost", number(c.cost)},
                     {"tets", c.tets},
-                    {"depth", c.depth}});
+                    {"depth", c.depth},
+                    {"banded", c.banded}});
   report["cuts"] = cuts;
   const DecomposeStats& s = d.stats;
   report["stats"] = {{"tetgen_tets", s.tetgenTets},

@@ -339,7 +339,8 @@ void bindResult(py::module_& m) {
                                for (const CutRecord& c : r.decomposition.cuts)
                                  cuts.append(py::dict(py::arg("region_a") = c.regionA, py::arg("region_b") = c.regionB,
                                                       py::arg("alpha") = c.alpha, py::arg("cost") = c.cost,
-                                                      py::arg("tets") = c.tets, py::arg("depth") = c.depth));
+                                                      py::arg("tets") = c.tets, py::arg("depth") = c.depth,
+                                                      py::arg("banded") = c.banded));
                                return cuts;
                              })
       .def_property_readonly("repair", [](const Result& r) { return repairDict(r.decomposition.repair); })

@@ -9,9 +9,16 @@
 // arrays inside solve(), so that part counts against ours). Markdown on stdout.
 //
 //   sealdec_maxflow_bench [MESH [REGIONS.seg]]... [--psb DIR] [--runs N] [--per-cut] [--ours-only]
+//   sealdec_maxflow_bench --banded [--exact-cut-tets N] [--coarsest N] [--rounds R] [--hops K] [MESH]...
 //
 // --ours-only times only ours with the hints (to compare two builds of it on large inputs,
 // where Boost's solve and its graph's construction take long); the other columns are 0.
+// --banded compares the exact cut with the multilevel banded cut (cut/banded_cut.h) instead:
+// the decomposition is replayed as the pipeline makes it with CutOptions::exactCutTets = N
+// (banded cuts above N tets), and every cut of more than N tets is solved both ways (median
+// of --runs each): seconds, the banded cost over the exact one, and the nodes whose side
+// differs. Exit 1 when a banded cost is below the exact one (impossible for a valid cut) or
+// differs from the pipeline's.
 
 #include <CLI/CLI.hpp>
 #include <boost/graph/adjacency_list.hpp>
@@ -26,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "cut/banded_cut.h"
 #include "cut/maxflow.h"
 #include "decompose_steps.h"
 #include "sealdec/error.h"
@@ -179,6 +187,84 @@ void printPerCut(const std::string& name, const Totals& t) {
   std::printf("\n");
 }
 
+struct BandedTotals {
+  std::size_t cuts = 0, banded = 0, nodes = 0, differingNodes = 0;
+  double exact = 0, bandedSeconds = 0, worstRatio = 1, exactCost = 0, bandedCost = 0;
+  int failures = 0;
+  std::vector<double> ratios;
+};
+
+/// The exact and the banded cut of one graph, `runs` times each, interleaved.
+void measureBanded(const std::string& name, std::size_t cut, const CutGraph& graph, const CutRecord& pipeline,
+                   const BandedCutOptions& banded, int runs, BandedTotals& totals) {
+  std::vector<double> exactTimes, bandedTimes;
+  CutSolution exact, approx;
+  for (int r = 0; r < runs; ++r) {
+    CutGraph copy = graph;
+    auto start = Clock::now();
+    exact = solveExactCut(std::move(copy));
+    exactTimes.push_back(secondsSince(start));
+    start = Clock::now();
+    approx = solveBandedCut(graph, banded);
+    bandedTimes.push_back(secondsSince(start));
+  }
+  std::size_t differing = 0;
+  for (Index u = 0; u < graph.nodes; ++u) differing += exact.sourceSide[u] != approx.sourceSide[u];
+  const double ratio = approx.cost / exact.cost;
+  const bool below = approx.cost < exact.cost * (1 - 1e-9);
+  const bool other = pipeline.banded ? approx.cost != pipeline.cost : !agree(exact.cost, pipeline.cost);
+  if (below || other) {
+    std::fprintf(stderr, "%s cut %zu (%u nodes): exact %.17g, banded %.17g, pipeline %.17g (%s)\n", name.c_str(), cut,
+                 graph.nodes, exact.cost, approx.cost, pipeline.cost, pipeline.banded ? "banded" : "exact");
+    ++totals.failures;
+  }
+  std::printf("| %s | %zu | %u | %.4f | %.4f | %.6f | %zu |\n", name.c_str(), cut, graph.nodes, median(exactTimes),
+              median(bandedTimes), ratio, differing);
+  std::fflush(stdout);
+  ++totals.cuts;
+  totals.banded += approx.banded;
+  totals.nodes += graph.nodes;
+  totals.differingNodes += differing;
+  totals.exact += median(exactTimes);
+  totals.bandedSeconds += median(bandedTimes);
+  totals.worstRatio = std::max(totals.worstRatio, ratio);
+  totals.exactCost += exact.cost;
+  totals.bandedCost += approx.cost;
+  totals.ratios.push_back(ratio);
+}
+
+/// Replays the decomposition of one mesh as the pipeline makes it with banded cuts above
+/// `exactCutTets`, and measures both cuts of every sub-mesh above it.
+BandedTotals benchBanded(const std::string& name, const TriMesh& mesh, const std::vector<std::int32_t>& regions,
+                         Index exactCutTets, const BandedCutOptions& banded, int runs) {
+  DecomposeOptions options;
+  options.cut.surfaceBoundary = SurfaceBoundary::Free;
+  options.cut.exactCutTets = exactCutTets;
+  DecomposeStats stats;
+  const std::unique_ptr<DecompositionProblem> problem = prepareProblem(mesh, regions, options, stats);
+  BandedTotals totals;
+  std::vector<SubMesh> pending;
+  pending.push_back(rootSubMesh(*problem));
+  std::size_t cut = 0;
+  while (!pending.empty()) {
+    SubMesh sub = std::move(pending.back());
+    pending.pop_back();
+    const std::optional<CutChoice> choice = chooseCut(*problem, sub);
+    if (!choice) continue;
+    const bool measured = sub.tets.size() > exactCutTets;
+    const CutGraph graph = measured ? buildCutGraph(*problem, sub, *choice, runBothInOrder) : CutGraph{};
+    CutResult result = cutSubMesh(*problem, sub, *choice, runBothInOrder);
+    if (measured) measureBanded(name, cut, graph, result.record, banded, runs, totals);
+    ++cut;
+    pending.push_back(std::move(result.sink));
+    pending.push_back(std::move(result.source));
+  }
+  std::fprintf(stderr, "%s: %u faces, %u tets, %zu cuts, %zu measured, exact %.3f s, banded %.3f s, worst ratio %.6f\n",
+               name.c_str(), mesh.numFaces(), stats.tets, cut, totals.cuts, totals.exact, totals.bandedSeconds,
+               totals.worstRatio);
+  return totals;
+}
+
 /// The regions `sealdec decompose` uses: the .seg file if given, else VSA with an automatic
 /// proxy count.
 std::vector<std::int32_t> regionsOf(const TriMesh& mesh, const std::string& seg) {
@@ -216,6 +302,45 @@ Totals benchMesh(const std::string& name, const TriMesh& mesh, const std::vector
   return totals;
 }
 
+struct Input {
+  std::string mesh, seg;
+};
+
+int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCutOptions& options, int runs) {
+  std::printf("| mesh | cut | nodes | exact s | banded s | banded / exact cost | nodes on the other side |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  BandedTotals all;
+  int failures = 0;
+  for (const Input& in : list) {
+    const std::string name = fs::path(in.mesh).stem().string();
+    try {
+      const TriMesh mesh = readMesh(in.mesh);
+      const BandedTotals t = benchBanded(name, mesh, regionsOf(mesh, in.seg), exactCutTets, options, runs);
+      all.cuts += t.cuts;
+      all.banded += t.banded;
+      all.nodes += t.nodes;
+      all.differingNodes += t.differingNodes;
+      all.exact += t.exact;
+      all.bandedSeconds += t.bandedSeconds;
+      all.worstRatio = std::max(all.worstRatio, t.worstRatio);
+      all.failures += t.failures;
+      all.ratios.insert(all.ratios.end(), t.ratios.begin(), t.ratios.end());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", in.mesh.c_str(), e.what());
+      ++failures;
+    }
+  }
+  std::sort(all.ratios.begin(), all.ratios.end());
+  auto quantile = [&](double q) { return all.ratios.empty() ? 1.0 : all.ratios[std::size_t(q * (all.ratios.size() - 1))]; };
+  std::size_t within = 0;
+  for (double r : all.ratios) within += r <= 1.01;
+  std::printf("\n%zu cuts (%zu banded), %zu nodes, %zu on the other side; exact %.3f s, banded %.3f s\n", all.cuts,
+              all.banded, all.nodes, all.differingNodes, all.exact, all.bandedSeconds);
+  std::printf("cost ratio: median %.6f, 90%% %.6f, 99%% %.6f, worst %.6f; within 1%%: %zu of %zu\n", quantile(0.5),
+              quantile(0.9), quantile(0.99), all.worstRatio, within, all.ratios.size());
+  return all.failures || failures ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -223,7 +348,9 @@ int main(int argc, char** argv) {
   std::string psb = (fs::path(__FILE__).parent_path() / "../../../shared/psb").lexically_normal().string();
   std::vector<std::string> inputs;
   int runs = 5;
-  bool perCut = false, oursOnly = false;
+  bool perCut = false, oursOnly = false, banded = false;
+  Index exactCutTets = CutOptions{}.exactCutTets;
+  BandedCutOptions bandedOptions;
   app.add_option("inputs", inputs,
                  "Meshes, each optionally followed by its regions (.seg); default: the paper's eight from --psb");
   app.add_option("--psb", psb, "Folder with off/ (for the default inputs)")->capture_default_str();
@@ -232,11 +359,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--per-cut", perCut, "Also a table of every cut, after the summary");
   app.add_flag("--ours-only", oursOnly, "Time only ours with the hints (no Boost, no run without hints)");
+  app.add_flag("--banded", banded, "Compare the exact cut with the banded cut instead (see the file's comment)");
+  app.add_option("--exact-cut-tets", exactCutTets, "--banded: cut exactly up to this many tets")->capture_default_str();
+  app.add_option("--coarsest", bandedOptions.coarsestNodes, "--banded: BandedCutOptions::coarsestNodes")
+      ->capture_default_str();
+  app.add_option("--rounds", bandedOptions.matchingRounds, "--banded: BandedCutOptions::matchingRounds")
+      ->capture_default_str();
+  app.add_option("--hops", bandedOptions.bandHops, "--banded: BandedCutOptions::bandHops")->capture_default_str();
+  app.add_option("--extra-rounds", bandedOptions.extraBandRounds, "--banded: BandedCutOptions::extraBandRounds")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  struct Input {
-    std::string mesh, seg;
-  };
   std::vector<Input> list;
   if (inputs.empty())
     for (const char* id : kPaperModels) list.push_back({(fs::path(psb) / "off" / (std::string(id) + ".off")).string(), ""});
@@ -244,6 +377,8 @@ int main(int argc, char** argv) {
     if (fs::path(arg).extension() == ".seg" && !list.empty() && list.back().seg.empty()) list.back().seg = arg;
     else list.push_back({arg, ""});
   }
+
+  if (banded) return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), runs);
 
   std::printf("| mesh | cuts | nodes (sum, max) | arcs (sum) | ours, hints s | ours, no hints s | Boost s | Boost / ours | "
               "Boost / ours without hints | Boost graph build s |\n");

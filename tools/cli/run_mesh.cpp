@@ -90,6 +90,10 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_flag("--no-smooth", args.noSmooth, "Leave the cut surfaces as the tets make them");
+  cmd.add_flag("--exact-cuts", args.exactCuts,
+               "Cut every sub-mesh by the exact min cut; by default one of more than " +
+                   std::to_string(CutOptions{}.exactCutTets) +
+                   " tets is cut by the faster multilevel banded cut (within a fraction of a percent of the minimum)");
   // thicken=T: T goes to args.thickness before the word is checked and converted.
   auto thickness = [&args](std::string& text) {
     if (text.rfind("thicken=", 0) != 0) return std::string();
@@ -128,6 +132,7 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   MeshRunSettings s;
   s.decompose = args.options;
   s.decompose.smooth.enabled = !args.noSmooth;
+  if (args.exactCuts) s.decompose.cut.exactCutTets = 0;
   s.decompose.cut.surfaceBoundary = args.surfaceBoundary;
   // CLI::Range accepts the closed interval; α's bound must lie strictly inside it.
   if (!(s.decompose.cut.concavity > 0 && s.decompose.cut.concavity < 2))

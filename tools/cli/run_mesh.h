@@ -35,6 +35,7 @@ struct MeshRunArgs {
   /// --max-memory as written; empty = the machine's memory (see machineMemoryBytes).
   std::string maxMemory;
   bool noSmooth = false;
+  bool exactCuts = false;  ///< --exact-cuts: every cut the exact min cut (CutOptions::exactCutTets = 0)
   bool force = false;  ///< --force: write into a folder that holds files sealdec did not write
   /// The options registered directly (λ, concavity, TetGen's switches).
   DecomposeOptions options;

@@ -69,6 +69,12 @@ struct CutOptions {
   /// A part holding less than this fraction of the input's volume — a skin of surface
   /// tets a cheap cut peeled off — merges into the neighbour it shares the most area with.
   double minPartVolumeFraction = 1e-4;
+  /// A sub-mesh of more tets than this is cut by the multilevel banded cut instead of the
+  /// exact min cut: the cut is found on a coarsened graph and solved exactly only in a band
+  /// of tets around it. It is no longer the global minimum (on large meshes within a
+  /// fraction of a percent of it, see docs/method.md) but costs about linear time where
+  /// the exact max-flow grows faster. 0 = always the exact min cut.
+  Index exactCutTets = 400000;
 };
 
 struct SmoothOptions {
@@ -141,9 +147,10 @@ struct Part {
 struct CutRecord {
   std::int32_t regionA = 0, regionB = 0;  ///< input labels of the two seed regions
   double alpha = 0;                       ///< of their boundary, in units of π
-  double cost = 0;                        ///< the min cut's value
+  double cost = 0;                        ///< the cut's value (capacities crossed)
   Index tets = 0;                         ///< of the sub-mesh cut
   Index depth = 0;                        ///< in the tree (0 = the first cut)
+  bool banded = false;                    ///< cut by the banded cut (CutOptions::exactCutTets), not the exact min cut
 };
 
 struct StageSeconds {

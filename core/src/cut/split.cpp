@@ -1,9 +1,10 @@
-// One cut of a sub-mesh: its flow graph (cut_graph.cpp) solved by max-flow, the tets and
-// input faces on either side of the min cut made the two halves.
+// One cut of a sub-mesh: its flow graph (cut_graph.cpp) solved by max-flow — exactly, or
+// above CutOptions::exactCutTets by the multilevel banded cut (banded_cut.h) — the tets and
+// input faces on either side of the cut made the two halves.
 
 #include <algorithm>
 
-#include "cut/maxflow.h"
+#include "cut/banded_cut.h"
 #include "cut/regions.h"
 #include "decompose_steps.h"
 
@@ -12,9 +13,12 @@ namespace sealdec {
 CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice, const RunBoth& runBoth) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
-  MaxFlow flow = toMaxFlow(buildCutGraph(p, sub, choice, runBoth));  // claims sub: local() below
+  CutGraph graph = buildCutGraph(p, sub, choice, runBoth);  // claims sub: local() below
   auto local = [&](Index t) { return p.tetLocal[t]; };
-  const double cost = flow.solve();
+  const bool banded = p.cut.exactCutTets > 0 && n > p.cut.exactCutTets;
+  const CutSolution cut = banded ? solveBandedCut(graph, bandedCutOptions(p.cut.exactCutTets))
+                                 : solveExactCut(std::move(graph));
+  auto sourceSide = [&](Index u) { return cut.sourceSide[u] != 0; };
 
   CutResult result;
   for (SubMesh* half : {&result.source, &result.sink}) {
@@ -23,13 +27,14 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
     const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
     half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
   }
-  for (Index u = 0; u < n; ++u) (flow.sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
-  for (Index f : sub.faces) (flow.sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
+  for (Index u = 0; u < n; ++u) (sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
+  for (Index f : sub.faces) (sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
   runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
   result.record.regionA = p.regionLabel[sub.pieces[choice.pieceA].region];
   result.record.regionB = p.regionLabel[sub.pieces[choice.pieceB].region];
   result.record.alpha = choice.alpha;
-  result.record.cost = cost;
+  result.record.cost = cut.cost;
+  result.record.banded = cut.banded;
   result.record.tets = n;
   result.record.depth = sub.depth;
   return result;
