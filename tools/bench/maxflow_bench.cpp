@@ -196,7 +196,8 @@ struct BandedTotals {
 
 /// The exact and the banded cut of one graph, `runs` times each, interleaved.
 void measureBanded(const std::string& name, std::size_t cut, const CutGraph& graph, const CutRecord& pipeline,
-                   const BandedCutOptions& banded, int runs, BandedTotals& totals) {
+                   const BandedCutOptions& banded, const std::vector<BandedCutOptions>& variants, int runs,
+                   BandedTotals& totals) {
   std::vector<double> exactTimes, bandedTimes;
   CutSolution exact, approx;
   for (int r = 0; r < runs; ++r) {
@@ -220,6 +221,17 @@ void measureBanded(const std::string& name, std::size_t cut, const CutGraph& gra
   }
   std::printf("| %s | %zu | %u | %.4f | %.4f | %.6f | %zu |\n", name.c_str(), cut, graph.nodes, median(exactTimes),
               median(bandedTimes), ratio, differing);
+  // --variants: the same graph by other banded options, one line each (not in the totals).
+  for (const BandedCutOptions& v : variants) {
+    const auto start = Clock::now();
+    const CutSolution other = solveBandedCut(graph, v);
+    const double s = secondsSince(start);
+    std::size_t d = 0;
+    for (Index u = 0; u < graph.nodes; ++u) d += exact.sourceSide[u] != other.sourceSide[u];
+    std::printf("| %s, coarsest %u rounds %d hops %d extra %d | %zu | %u | | %.4f | %.6f | %zu |\n", name.c_str(),
+                v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, cut, graph.nodes, s,
+                other.cost / exact.cost, d);
+  }
   std::fflush(stdout);
   ++totals.cuts;
   totals.banded += approx.banded;
@@ -236,7 +248,8 @@ void measureBanded(const std::string& name, std::size_t cut, const CutGraph& gra
 /// Replays the decomposition of one mesh as the pipeline makes it with banded cuts above
 /// `exactCutTets`, and measures both cuts of every sub-mesh above it.
 BandedTotals benchBanded(const std::string& name, const TriMesh& mesh, const std::vector<std::int32_t>& regions,
-                         Index exactCutTets, const BandedCutOptions& banded, int runs) {
+                         Index exactCutTets, const BandedCutOptions& banded,
+                         const std::vector<BandedCutOptions>& variants, int runs) {
   DecomposeOptions options;
   options.cut.surfaceBoundary = SurfaceBoundary::Free;
   options.cut.exactCutTets = exactCutTets;
@@ -254,7 +267,7 @@ BandedTotals benchBanded(const std::string& name, const TriMesh& mesh, const std
     const bool measured = sub.tets.size() > exactCutTets;
     const CutGraph graph = measured ? buildCutGraph(*problem, sub, *choice, runBothInOrder) : CutGraph{};
     CutResult result = cutSubMesh(*problem, sub, *choice, runBothInOrder);
-    if (measured) measureBanded(name, cut, graph, result.record, banded, runs, totals);
+    if (measured) measureBanded(name, cut, graph, result.record, banded, variants, runs, totals);
     ++cut;
     pending.push_back(std::move(result.sink));
     pending.push_back(std::move(result.source));
@@ -306,7 +319,8 @@ struct Input {
   std::string mesh, seg;
 };
 
-int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCutOptions& options, int runs) {
+int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCutOptions& options,
+              const std::vector<BandedCutOptions>& variants, int runs) {
   std::printf("| mesh | cut | nodes | exact s | banded s | banded / exact cost | nodes on the other side |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
   BandedTotals all;
@@ -315,7 +329,7 @@ int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCu
     const std::string name = fs::path(in.mesh).stem().string();
     try {
       const TriMesh mesh = readMesh(in.mesh);
-      const BandedTotals t = benchBanded(name, mesh, regionsOf(mesh, in.seg), exactCutTets, options, runs);
+      const BandedTotals t = benchBanded(name, mesh, regionsOf(mesh, in.seg), exactCutTets, options, variants, runs);
       all.cuts += t.cuts;
       all.banded += t.banded;
       all.nodes += t.nodes;
@@ -368,6 +382,9 @@ int main(int argc, char** argv) {
   app.add_option("--hops", bandedOptions.bandHops, "--banded: BandedCutOptions::bandHops")->capture_default_str();
   app.add_option("--extra-rounds", bandedOptions.extraBandRounds, "--banded: BandedCutOptions::extraBandRounds")
       ->capture_default_str();
+  std::vector<std::string> variantTexts;
+  app.add_option("--variants", variantTexts,
+                 "--banded: also solve every measured graph with these options, COARSEST:ROUNDS:HOPS:EXTRA each");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Input> list;
@@ -378,7 +395,16 @@ int main(int argc, char** argv) {
     else list.push_back({arg, ""});
   }
 
-  if (banded) return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), runs);
+  std::vector<BandedCutOptions> variants;
+  for (const std::string& v : variantTexts) {
+    BandedCutOptions o;
+    if (std::sscanf(v.c_str(), "%u:%d:%d:%d", &o.coarsestNodes, &o.matchingRounds, &o.bandHops, &o.extraBandRounds) != 4) {
+      std::fprintf(stderr, "--variants takes COARSEST:ROUNDS:HOPS:EXTRA, not %s\n", v.c_str());
+      return 2;
+    }
+    variants.push_back(o);
+  }
+  if (banded) return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), variants, runs);
 
   std::printf("| mesh | cuts | nodes (sum, max) | arcs (sum) | ours, hints s | ours, no hints s | Boost s | Boost / ours | "
               "Boost / ours without hints | Boost graph build s |\n");

@@ -69,8 +69,9 @@ std::vector<std::uint8_t> seedSides(const CutGraph& g, double infinite) {
 }
 
 /// One round of heavy-arc matching: each unmatched node, in index order, pairs with its
-/// unmatched neighbour across the arc of largest capacity (both directions summed; ties
-/// to the lower index), never a source seed with a sink seed. Sets each node's cluster,
+/// unmatched neighbour across the arc that is dearest to cut (the smaller of its two
+/// capacities, the least a cut between them may pay; ties to the lower index), never a
+/// source seed with a sink seed. Sets each node's cluster,
 /// clusters numbered in the order of their first node; returns their count.
 Index matchNodes(const CutGraph& g, const Adjacency& adj, const std::vector<std::uint8_t>& seed,
                  std::vector<Index>& cluster) {
@@ -84,7 +85,7 @@ Index matchNodes(const CutGraph& g, const Adjacency& adj, const std::vector<std:
       const Index v = adj.neighbour[i];
       if (cluster[v] != kInvalid || (seed[u] && seed[v] && seed[u] != seed[v])) continue;
       const FlowEdge& e = g.arcs[adj.arc[i]];
-      const double w = e.forward + e.backward;
+      const double w = std::min(e.forward, e.backward);
       if (w > bestWeight || (w == bestWeight && v < best)) best = v, bestWeight = w;
     }
     cluster[u] = clusters;
