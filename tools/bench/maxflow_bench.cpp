@@ -228,8 +228,9 @@ void measureBanded(const std::string& name, std::size_t cut, const CutGraph& gra
     const double s = secondsSince(start);
     std::size_t d = 0;
     for (Index u = 0; u < graph.nodes; ++u) d += exact.sourceSide[u] != other.sourceSide[u];
-    std::printf("| %s, coarsest %u rounds %d hops %d extra %d | %zu | %u | | %.4f | %.6f | %zu |\n", name.c_str(),
-                v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, cut, graph.nodes, s,
+    std::printf("| %s, coarsest %u rounds %d hops %d extra %d clusterings %d | %zu | %u | | %.4f | %.6f | %zu |\n",
+                name.c_str(), v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, v.clusterings, cut,
+                graph.nodes, s,
                 other.cost / exact.cost, d);
   }
   std::fflush(stdout);
@@ -382,9 +383,11 @@ int main(int argc, char** argv) {
   app.add_option("--hops", bandedOptions.bandHops, "--banded: BandedCutOptions::bandHops")->capture_default_str();
   app.add_option("--extra-rounds", bandedOptions.extraBandRounds, "--banded: BandedCutOptions::extraBandRounds")
       ->capture_default_str();
+  app.add_option("--clusterings", bandedOptions.clusterings, "--banded: BandedCutOptions::clusterings")
+      ->capture_default_str();
   std::vector<std::string> variantTexts;
   app.add_option("--variants", variantTexts,
-                 "--banded: also solve every measured graph with these options, COARSEST:ROUNDS:HOPS:EXTRA each");
+                 "--banded: also solve every measured graph with these options, COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS] each");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Input> list;
@@ -398,8 +401,9 @@ int main(int argc, char** argv) {
   std::vector<BandedCutOptions> variants;
   for (const std::string& v : variantTexts) {
     BandedCutOptions o;
-    if (std::sscanf(v.c_str(), "%u:%d:%d:%d", &o.coarsestNodes, &o.matchingRounds, &o.bandHops, &o.extraBandRounds) != 4) {
-      std::fprintf(stderr, "--variants takes COARSEST:ROUNDS:HOPS:EXTRA, not %s\n", v.c_str());
+    if (std::sscanf(v.c_str(), "%u:%d:%d:%d:%d", &o.coarsestNodes, &o.matchingRounds, &o.bandHops,
+                    &o.extraBandRounds, &o.clusterings) < 4) {
+      std::fprintf(stderr, "--variants takes COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS], not %s\n", v.c_str());
       return 2;
     }
     variants.push_back(o);

@@ -73,11 +73,12 @@ std::vector<std::uint8_t> seedSides(const CutGraph& g, double infinite) {
 /// capacities, the least a cut between them may pay; ties to the lower index), never a
 /// source seed with a sink seed. Sets each node's cluster,
 /// clusters numbered in the order of their first node; returns their count.
-Index matchNodes(const CutGraph& g, const Adjacency& adj, const std::vector<std::uint8_t>& seed,
+Index matchNodes(const CutGraph& g, const Adjacency& adj, const std::vector<std::uint8_t>& seed, bool reverse,
                  std::vector<Index>& cluster) {
   cluster.assign(g.nodes, kInvalid);
   Index clusters = 0;
-  for (Index u = 0; u < g.nodes; ++u) {
+  for (Index k = 0; k < g.nodes; ++k) {
+    const Index u = reverse ? g.nodes - 1 - k : k;
     if (cluster[u] != kInvalid) continue;
     Index best = kInvalid;
     double bestWeight = -1;
@@ -148,9 +149,10 @@ CutGraph contract(const CutGraph& g, const Adjacency& adj, const std::vector<Ind
   return coarse;
 }
 
-/// The next coarser level: `rounds` rounds of matching. `cluster` maps the graph's nodes
-/// onto the coarse graph's.
-CutGraph coarsen(const CutGraph& g, const Adjacency& adj, double infinite, int rounds, std::vector<Index>& cluster) {
+/// The next coarser level: `rounds` rounds of matching, in descending node order if
+/// `reverse`. `cluster` maps the graph's nodes onto the coarse graph's.
+CutGraph coarsen(const CutGraph& g, const Adjacency& adj, double infinite, int rounds, bool reverse,
+                 std::vector<Index>& cluster) {
   cluster.resize(g.nodes);
   for (Index u = 0; u < g.nodes; ++u) cluster[u] = u;
   CutGraph coarse;
@@ -159,7 +161,7 @@ CutGraph coarsen(const CutGraph& g, const Adjacency& adj, double infinite, int r
   for (int r = 0; r < rounds; ++r) {
     const Adjacency currentAdj = r == 0 ? Adjacency{} : adjacencyOf(*current);
     const Adjacency& a = r == 0 ? adj : currentAdj;
-    const Index clusters = matchNodes(*current, a, seedSides(*current, infinite), step);
+    const Index clusters = matchNodes(*current, a, seedSides(*current, infinite), reverse, step);
     CutGraph next = contract(*current, a, step, clusters);
     for (Index& c : cluster) c = step[c];
     coarse = std::move(next);
@@ -236,17 +238,17 @@ bool refineInBand(const CutGraph& g, const Adjacency& adj, int hops, std::vector
   return false;
 }
 
-CutSolution solveLevel(const CutGraph& g, const BandedCutOptions& options, double infinite) {
+CutSolution solveLevel(const CutGraph& g, const BandedCutOptions& options, double infinite, bool reverse) {
   if (g.nodes <= options.coarsestNodes) return solveExactCut(g);
   const Adjacency adj = adjacencyOf(g);
   std::vector<Index> cluster;
   std::vector<std::uint8_t> side(g.nodes);
   {
-    const CutGraph coarse = coarsen(g, adj, infinite, options.matchingRounds, cluster);
+    const CutGraph coarse = coarsen(g, adj, infinite, options.matchingRounds, reverse, cluster);
     // A graph that hardly coarsens (nodes without arcs, or seeds against seeds) would
     // only add levels.
     if (4 * std::size_t{coarse.nodes} > 3 * std::size_t{g.nodes}) return solveExactCut(g);
-    const CutSolution coarseCut = solveLevel(coarse, options, infinite);
+    const CutSolution coarseCut = solveLevel(coarse, options, infinite, reverse);
     for (Index u = 0; u < g.nodes; ++u) side[u] = coarseCut.sourceSide[cluster[u]];
   }
   for (int round = 0; refineInBand(g, adj, options.bandHops, side) && round < options.extraBandRounds; ++round) {
@@ -276,7 +278,13 @@ CutSolution solveExactCut(CutGraph graph) {
 }
 
 CutSolution solveBandedCut(const CutGraph& graph, const BandedCutOptions& options) {
-  return solveLevel(graph, options, infiniteCapacity(graph));
+  const double infinite = infiniteCapacity(graph);
+  CutSolution best = solveLevel(graph, options, infinite, false);
+  if (options.clusterings > 1 && best.banded) {
+    CutSolution other = solveLevel(graph, options, infinite, true);
+    if (other.cost < best.cost) best = std::move(other);
+  }
+  return best;
 }
 
 double cutCost(const CutGraph& graph, const std::vector<std::uint8_t>& sourceSide) {
