@@ -66,7 +66,7 @@ TEST_CASE("banded cut: a band over the whole graph gives the exact cut, node for
   const CutGraph g = gridGraph(60, 50, 23, 0.5, 7);
   BandedCutOptions options;
   options.coarsestNodes = 100;
-  options.bandHops = 1000;  // more than the grid's diameter
+  options.bandHops = options.finestBandHops = 1000;  // more than the grid's diameter
   const CutSolution exact = solveExactCut(g);
   const CutSolution banded = solveBandedCut(g, options);
   CHECK(banded.banded);
@@ -81,7 +81,7 @@ TEST_CASE("banded cut: finds the known min cut of a grid through a narrow band")
   const CutGraph g = gridGraph(width, height, weak, 0, 11);
   BandedCutOptions options;
   options.coarsestNodes = 200;
-  options.bandHops = 2;
+  options.bandHops = options.finestBandHops = 2;
   options.extraBandRounds = 0;
   const CutSolution banded = solveBandedCut(g, options);
   REQUIRE(banded.banded);

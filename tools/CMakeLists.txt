@@ -35,8 +35,8 @@ if(Boost_FOUND AND TARGET Boost::headers
    AND EXISTS "${SEALDEC_BOOST_GRAPH_INCLUDE_DIR}/boost/graph/boykov_kolmogorov_max_flow.hpp")
   add_executable(sealdec_maxflow_bench bench/maxflow_bench.cpp)
   target_include_directories(sealdec_maxflow_bench SYSTEM PRIVATE ${SEALDEC_BOOST_GRAPH_INCLUDE_DIR})
-  target_link_libraries(sealdec_maxflow_bench PRIVATE sealdec_io sealdec_core sealdec_core_internal CLI11::CLI11
-    Boost::headers)
+  target_link_libraries(sealdec_maxflow_bench PRIVATE sealdec_parallel sealdec_io sealdec_core sealdec_core_internal
+    CLI11::CLI11 Boost::headers)
   sealdec_warnings(sealdec_maxflow_bench)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # Once inlined, GCC takes the edge iterator Boost keeps in a boost::optional for

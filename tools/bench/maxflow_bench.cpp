@@ -9,7 +9,7 @@
 // arrays inside solve(), so that part counts against ours). Markdown on stdout.
 //
 //   sealdec_maxflow_bench [MESH [REGIONS.seg]]... [--psb DIR] [--runs N] [--per-cut] [--ours-only]
-//   sealdec_maxflow_bench --banded [--exact-cut-tets N] [--coarsest N] [--rounds R] [--hops K] [MESH]...
+//   sealdec_maxflow_bench --banded [--exact-cut-tets N] [--coarsest N] [--rounds R] [--hops K] [--labels] [MESH]...
 //
 // --ours-only times only ours with the hints (to compare two builds of it on large inputs,
 // where Boost's solve and its graph's construction take long); the other columns are 0.
@@ -18,7 +18,8 @@
 // (banded cuts above N tets), and every cut of more than N tets is solved both ways (median
 // of --runs each): seconds, the banded cost over the exact one, and the nodes whose side
 // differs. Exit 1 when a banded cost is below the exact one (impossible for a valid cut) or
-// differs from the pipeline's.
+// differs from the pipeline's. --labels also runs the whole decompose() (2 threads) with
+// exactCutTets = 0 and = N and counts the input faces whose final part differs.
 
 #include <CLI/CLI.hpp>
 #include <boost/graph/adjacency_list.hpp>
@@ -36,6 +37,7 @@
 #include "cut/banded_cut.h"
 #include "cut/maxflow.h"
 #include "decompose_steps.h"
+#include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/seg_io.h"
@@ -228,8 +230,9 @@ void measureBanded(const std::string& name, std::size_t cut, const CutGraph& gra
     const double s = secondsSince(start);
     std::size_t d = 0;
     for (Index u = 0; u < graph.nodes; ++u) d += exact.sourceSide[u] != other.sourceSide[u];
-    std::printf("| %s, coarsest %u rounds %d hops %d extra %d clusterings %d | %zu | %u | | %.4f | %.6f | %zu |\n",
-                name.c_str(), v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, v.clusterings, cut,
+    std::printf("| %s, coarsest %u rounds %d hops %d extra %d clusterings %d finest hops %d | %zu | %u | | %.4f | %.6f | %zu |\n",
+                name.c_str(), v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, v.clusterings,
+                v.finestBandHops, cut,
                 graph.nodes, s,
                 other.cost / exact.cost, d);
   }
@@ -320,8 +323,29 @@ struct Input {
   std::string mesh, seg;
 };
 
+/// The input faces whose final part differs between the exact and the banded decomposition
+/// (parts are numbered by their smallest input face in both), and the two part counts.
+void compareLabels(const std::string& name, const TriMesh& mesh, const std::vector<std::int32_t>& regions,
+                   Index exactCutTets, std::size_t& faces, std::size_t& differing) {
+  DecomposeOptions options;
+  options.threads = 2;
+  options.cut.exactCutTets = 0;
+  const Decomposition exact = decompose(mesh, regions, options);
+  options.cut.exactCutTets = exactCutTets;
+  const Decomposition banded = decompose(mesh, regions, options);
+  std::size_t d = 0;
+  for (std::size_t f = 0; f < exact.facePart.size(); ++f) d += exact.facePart[f] != banded.facePart[f];
+  std::fprintf(stderr, "%s labels: %zu of %zu faces in another part; parts %zu exact, %zu banded\n", name.c_str(), d,
+               exact.facePart.size(), exact.parts.size(), banded.parts.size());
+  std::printf("| %s, final parts | | | | | | %zu of %zu faces differ (parts %zu / %zu) |\n", name.c_str(), d,
+              exact.facePart.size(), exact.parts.size(), banded.parts.size());
+  faces += exact.facePart.size();
+  differing += d;
+}
+
 int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCutOptions& options,
-              const std::vector<BandedCutOptions>& variants, int runs) {
+              const std::vector<BandedCutOptions>& variants, int runs, bool labels) {
+  std::size_t labelFaces = 0, labelDiffering = 0;
   std::printf("| mesh | cut | nodes | exact s | banded s | banded / exact cost | nodes on the other side |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
   BandedTotals all;
@@ -330,7 +354,9 @@ int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCu
     const std::string name = fs::path(in.mesh).stem().string();
     try {
       const TriMesh mesh = readMesh(in.mesh);
-      const BandedTotals t = benchBanded(name, mesh, regionsOf(mesh, in.seg), exactCutTets, options, variants, runs);
+      const std::vector<std::int32_t> regions = regionsOf(mesh, in.seg);
+      const BandedTotals t = benchBanded(name, mesh, regions, exactCutTets, options, variants, runs);
+      if (labels) compareLabels(name, mesh, regions, exactCutTets, labelFaces, labelDiffering);
       all.cuts += t.cuts;
       all.banded += t.banded;
       all.nodes += t.nodes;
@@ -353,6 +379,9 @@ int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCu
               all.banded, all.nodes, all.differingNodes, all.exact, all.bandedSeconds);
   std::printf("cost ratio: median %.6f, 90%% %.6f, 99%% %.6f, worst %.6f; within 1%%: %zu of %zu\n", quantile(0.5),
               quantile(0.9), quantile(0.99), all.worstRatio, within, all.ratios.size());
+  if (labels)
+    std::printf("final parts: %zu of %zu input faces (%.4f%%) in another part than the exact run's\n", labelDiffering,
+                labelFaces, 100.0 * labelDiffering / std::max<std::size_t>(labelFaces, 1));
   return all.failures || failures ? 1 : 0;
 }
 
@@ -381,13 +410,17 @@ int main(int argc, char** argv) {
   app.add_option("--rounds", bandedOptions.matchingRounds, "--banded: BandedCutOptions::matchingRounds")
       ->capture_default_str();
   app.add_option("--hops", bandedOptions.bandHops, "--banded: BandedCutOptions::bandHops")->capture_default_str();
+  app.add_option("--finest-hops", bandedOptions.finestBandHops, "--banded: BandedCutOptions::finestBandHops")
+      ->capture_default_str();
   app.add_option("--extra-rounds", bandedOptions.extraBandRounds, "--banded: BandedCutOptions::extraBandRounds")
       ->capture_default_str();
   app.add_option("--clusterings", bandedOptions.clusterings, "--banded: BandedCutOptions::clusterings")
       ->capture_default_str();
+  bool labels = false;
+  app.add_flag("--labels", labels, "--banded: also compare the final parts of whole decompositions");
   std::vector<std::string> variantTexts;
   app.add_option("--variants", variantTexts,
-                 "--banded: also solve every measured graph with these options, COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS] each");
+                 "--banded: also solve every measured graph with these options, COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS[:FINEST_HOPS]] each");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Input> list;
@@ -401,14 +434,16 @@ int main(int argc, char** argv) {
   std::vector<BandedCutOptions> variants;
   for (const std::string& v : variantTexts) {
     BandedCutOptions o;
-    if (std::sscanf(v.c_str(), "%u:%d:%d:%d:%d", &o.coarsestNodes, &o.matchingRounds, &o.bandHops,
-                    &o.extraBandRounds, &o.clusterings) < 4) {
-      std::fprintf(stderr, "--variants takes COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS], not %s\n", v.c_str());
+    if (std::sscanf(v.c_str(), "%u:%d:%d:%d:%d:%d", &o.coarsestNodes, &o.matchingRounds, &o.bandHops,
+                    &o.extraBandRounds, &o.clusterings, &o.finestBandHops) < 4) {
+      std::fprintf(stderr, "--variants takes COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS[:FINEST_HOPS]], not %s\n",
+                   v.c_str());
       return 2;
     }
     variants.push_back(o);
   }
-  if (banded) return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), variants, runs);
+  if (banded) return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), variants, runs,
+                                 labels);
 
   std::printf("| mesh | cuts | nodes (sum, max) | arcs (sum) | ours, hints s | ours, no hints s | Boost s | Boost / ours | "
               "Boost / ours without hints | Boost graph build s |\n");

@@ -74,7 +74,7 @@ struct CutOptions {
   /// of tets around it. It is no longer the global minimum (on large meshes within a
   /// fraction of a percent of it, see docs/method.md) but costs about linear time where
   /// the exact max-flow grows faster. 0 = always the exact min cut.
-  Index exactCutTets = 400000;
+  Index exactCutTets = 500000;
 };
 
 struct SmoothOptions {

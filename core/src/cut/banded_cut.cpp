@@ -14,10 +14,13 @@
 namespace sealdec {
 namespace {
 
-/// Every node's arcs in both directions, in CSR order (self-loops left out): neighbour[i]
-/// is the other end of graph.arcs[arc[i]].
+/// Every node's arcs in both directions, in CSR order (self-loops left out): entry i of
+/// node u is the arc to neighbour[i] of capacity out[i] (u → neighbour) and in[i] (back).
+/// The capacities are copied beside the neighbours so that a pass over a node's arcs reads
+/// memory in order.
 struct Adjacency {
-  std::vector<Index> start, neighbour, arc;
+  std::vector<Index> start, neighbour;
+  std::vector<double> out, in;
 };
 
 Adjacency adjacencyOf(const CutGraph& g) {
@@ -30,15 +33,18 @@ Adjacency adjacencyOf(const CutGraph& g) {
   }
   for (Index u = 0; u < g.nodes; ++u) adj.start[u + 1] += adj.start[u];
   adj.neighbour.resize(adj.start.back());
-  adj.arc.resize(adj.start.back());
+  adj.out.resize(adj.start.back());
+  adj.in.resize(adj.start.back());
   std::vector<Index> fill(adj.start.begin(), adj.start.end() - 1);
-  for (Index a = 0; a < g.arcs.size(); ++a) {
-    const FlowEdge& e = g.arcs[a];
+  for (const FlowEdge& e : g.arcs) {
     if (e.u == e.v) continue;
-    adj.neighbour[fill[e.u]] = e.v;
-    adj.arc[fill[e.u]++] = a;
-    adj.neighbour[fill[e.v]] = e.u;
-    adj.arc[fill[e.v]++] = a;
+    const Index i = fill[e.u]++, j = fill[e.v]++;
+    adj.neighbour[i] = e.v;
+    adj.out[i] = e.forward;
+    adj.in[i] = e.backward;
+    adj.neighbour[j] = e.u;
+    adj.out[j] = e.backward;
+    adj.in[j] = e.forward;
   }
   return adj;
 }
@@ -85,8 +91,7 @@ Index matchNodes(const CutGraph& g, const Adjacency& adj, const std::vector<std:
     for (Index i = adj.start[u]; i < adj.start[u + 1]; ++i) {
       const Index v = adj.neighbour[i];
       if (cluster[v] != kInvalid || (seed[u] && seed[v] && seed[u] != seed[v])) continue;
-      const FlowEdge& e = g.arcs[adj.arc[i]];
-      const double w = std::min(e.forward, e.backward);
+      const double w = std::min(adj.out[i], adj.in[i]);
       if (w > bestWeight || (w == bestWeight && v < best)) best = v, bestWeight = w;
     }
     cluster[u] = clusters;
@@ -122,6 +127,7 @@ CutGraph contract(const CutGraph& g, const Adjacency& adj, const std::vector<Ind
   CutGraph coarse;
   coarse.nodes = clusters;
   coarse.terminals.assign(clusters, {0, 0});
+  coarse.arcs.reserve(g.arcs.size() / 2);
   std::vector<Index> slotOwner(clusters, kInvalid), slot(clusters, 0);
   for (Index c = 0; c < clusters; ++c) {
     for (Index m = memberStart[c]; m < memberStart[c + 1]; ++m) {
@@ -131,16 +137,14 @@ CutGraph contract(const CutGraph& g, const Adjacency& adj, const std::vector<Ind
       for (Index i = adj.start[u]; i < adj.start[u + 1]; ++i) {
         const Index d = cluster[adj.neighbour[i]];
         if (d <= c) continue;  // inside the cluster, or seen from the lower cluster d
-        const FlowEdge& e = g.arcs[adj.arc[i]];
-        const bool out = e.u == u;  // the arc runs u → neighbour
         if (slotOwner[d] != c) {
           slotOwner[d] = c;
           slot[d] = static_cast<Index>(coarse.arcs.size());
           coarse.arcs.push_back({c, d, 0, 0});
         }
         FlowEdge& merged = coarse.arcs[slot[d]];
-        merged.forward += out ? e.forward : e.backward;
-        merged.backward += out ? e.backward : e.forward;
+        merged.forward += adj.out[i];
+        merged.backward += adj.in[i];
       }
     }
   }
@@ -198,17 +202,24 @@ std::vector<Index> bandAround(const Adjacency& adj, const std::vector<std::uint8
 /// The graph of the band alone: arcs inside it as they are, and each arc to a node
 /// outside, whose side is fixed, turned into a t-link to that side (the capacity the cut
 /// crosses when the band's node takes the other side). Hints restricted to the band.
-CutGraph bandGraph(const CutGraph& g, const std::vector<Index>& band, const std::vector<Index>& local,
-                   const std::vector<std::uint8_t>& side) {
+CutGraph bandGraph(const CutGraph& g, const Adjacency& adj, const std::vector<Index>& band,
+                   const std::vector<Index>& local, const std::vector<std::uint8_t>& side) {
   CutGraph b;
   b.nodes = static_cast<Index>(band.size());
   b.terminals.resize(band.size());
-  for (Index i = 0; i < band.size(); ++i) b.terminals[i] = g.terminals[band[i]];
-  for (const FlowEdge& e : g.arcs) {
-    const Index lu = local[e.u], lv = local[e.v];
-    if (lu != kInvalid && lv != kInvalid) b.arcs.push_back({lu, lv, e.forward, e.backward});
-    else if (lu != kInvalid) (side[e.v] ? b.terminals[lu][0] += e.backward : b.terminals[lu][1] += e.forward);
-    else if (lv != kInvalid) (side[e.u] ? b.terminals[lv][0] += e.forward : b.terminals[lv][1] += e.backward);
+  for (Index i = 0; i < band.size(); ++i) {
+    const Index u = band[i];
+    b.terminals[i] = g.terminals[u];
+    for (Index k = adj.start[u]; k < adj.start[u + 1]; ++k) {
+      const Index v = adj.neighbour[k];
+      if (local[v] != kInvalid) {
+        if (u < v) b.arcs.push_back({i, local[v], adj.out[k], adj.in[k]});  // once, from its lower end
+      } else if (side[v]) {
+        b.terminals[i][0] += adj.in[k];  // v → u crosses when u is on the sink side
+      } else {
+        b.terminals[i][1] += adj.out[k];  // u → v crosses when u is on the source side
+      }
+    }
   }
   auto restrict = [&](const std::vector<double>& field, const std::vector<Index>& order, std::vector<double>& bandField,
                       std::vector<Index>& bandOrder) {
@@ -230,7 +241,7 @@ bool refineInBand(const CutGraph& g, const Adjacency& adj, int hops, std::vector
   const std::vector<Index> band = bandAround(adj, side, hops);
   std::vector<Index> local(g.nodes, kInvalid);
   for (Index i = 0; i < band.size(); ++i) local[band[i]] = i;
-  const CutSolution inner = solveExactCut(bandGraph(g, band, local, side));
+  const CutSolution inner = solveExactCut(bandGraph(g, adj, band, local, side));
   for (Index i = 0; i < band.size(); ++i) side[band[i]] = inner.sourceSide[i];
   for (Index u : band)
     for (Index i = adj.start[u]; i < adj.start[u + 1]; ++i)
@@ -238,23 +249,26 @@ bool refineInBand(const CutGraph& g, const Adjacency& adj, int hops, std::vector
   return false;
 }
 
-CutSolution solveLevel(const CutGraph& g, const BandedCutOptions& options, double infinite, bool reverse) {
+/// The banded cut of one level; `adj` is the graph's adjacency when the caller has it
+/// (nullptr: made here). The sides only: the caller evaluates the cost it needs.
+CutSolution solveLevel(const CutGraph& g, const Adjacency* adj, const BandedCutOptions& options, double infinite,
+                       bool reverse, int hops) {
   if (g.nodes <= options.coarsestNodes) return solveExactCut(g);
-  const Adjacency adj = adjacencyOf(g);
+  Adjacency own;
+  if (!adj) adj = &(own = adjacencyOf(g));
   std::vector<Index> cluster;
   std::vector<std::uint8_t> side(g.nodes);
   {
-    const CutGraph coarse = coarsen(g, adj, infinite, options.matchingRounds, reverse, cluster);
+    const CutGraph coarse = coarsen(g, *adj, infinite, options.matchingRounds, reverse, cluster);
     // A graph that hardly coarsens (nodes without arcs, or seeds against seeds) would
     // only add levels.
     if (4 * std::size_t{coarse.nodes} > 3 * std::size_t{g.nodes}) return solveExactCut(g);
-    const CutSolution coarseCut = solveLevel(coarse, options, infinite, reverse);
+    const CutSolution coarseCut = solveLevel(coarse, nullptr, options, infinite, reverse, options.bandHops);
     for (Index u = 0; u < g.nodes; ++u) side[u] = coarseCut.sourceSide[cluster[u]];
   }
-  for (int round = 0; refineInBand(g, adj, options.bandHops, side) && round < options.extraBandRounds; ++round) {
+  for (int round = 0; refineInBand(g, *adj, hops, side) && round < options.extraBandRounds; ++round) {
   }
   CutSolution solution;
-  solution.cost = cutCost(g, side);
   solution.sourceSide = std::move(side);
   solution.banded = true;
   return solution;
@@ -278,11 +292,15 @@ CutSolution solveExactCut(CutGraph graph) {
 }
 
 CutSolution solveBandedCut(const CutGraph& graph, const BandedCutOptions& options) {
+  if (graph.nodes <= options.coarsestNodes) return solveExactCut(graph);
   const double infinite = infiniteCapacity(graph);
-  CutSolution best = solveLevel(graph, options, infinite, false);
-  if (options.clusterings > 1 && best.banded) {
-    CutSolution other = solveLevel(graph, options, infinite, true);
-    if (other.cost < best.cost) best = std::move(other);
+  const Adjacency adj = adjacencyOf(graph);
+  CutSolution best;
+  for (int k = 0; k < std::max(options.clusterings, 1); ++k) {
+    CutSolution cut = solveLevel(graph, &adj, options, infinite, k % 2 == 1, options.finestBandHops);
+    if (!cut.banded) return cut;  // did not coarsen: the exact cut
+    cut.cost = cutCost(graph, cut.sourceSide);
+    if (k == 0 || cut.cost < best.cost) best = std::move(cut);
   }
   return best;
 }

@@ -20,13 +20,17 @@ struct BandedCutOptions {
   /// Rounds of heavy-arc matching from one level to the next coarser one: each round at
   /// most halves the nodes, so a cluster holds up to 2^rounds nodes of the finer level.
   int matchingRounds = 2;
-  /// The band: nodes within this many arcs of an arc the projected cut crosses.
+  /// The band: nodes within this many arcs of an arc the projected cut crosses, on the
+  /// coarser levels (cheap: they are small) ...
   int bandHops = 12;
+  /// ... and on the full graph, where the band's exact cut is most of the work: the levels
+  /// below have put the cut within a few tets of its place.
+  int finestBandHops = 12;
   /// When the band's cut runs along the band's own border (it wanted to go further), the
   /// band is laid again around that cut and solved again, at most this many more times.
   int extraBandRounds = 2;
   /// 2: the whole multilevel cut is made a second time from clusters matched in the
-  /// opposite node order, and the cheaper of the two cuts kept. A coarse level may pick
+  /// opposite node order, and the cheaper of the two cuts kept (more: alternating orders). A coarse level may pick
   /// the wrong one of two far-apart cuts of similar cost when its clusters straddle the
   /// right one; two clusterings seldom both do.
   int clusterings = 2;
