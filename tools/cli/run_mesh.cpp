@@ -93,7 +93,8 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
   cmd.add_flag("--exact-cuts", args.exactCuts,
                "Cut every sub-mesh by the exact min cut; by default one of more than " +
                    std::to_string(CutOptions{}.exactCutTets) +
-                   " tets is cut by the faster multilevel banded cut (within a fraction of a percent of the minimum)");
+                   " tets is cut by a multilevel banded cut, near the minimum (within 0.2% on the measured large "
+                   "meshes) and much faster where the exact max-flow is slow");
   // thicken=T: T goes to args.thickness before the word is checked and converted.
   auto thickness = [&args](std::string& text) {
     if (text.rfind("thicken=", 0) != 0) return std::string();

@@ -71,10 +71,13 @@ struct CutOptions {
   double minPartVolumeFraction = 1e-4;
   /// A sub-mesh of more tets than this is cut by the multilevel banded cut instead of the
   /// exact min cut: the cut is found on a coarsened graph and solved exactly only in a band
-  /// of tets around it. It is no longer the global minimum (on large meshes within a
-  /// fraction of a percent of it, see docs/method.md) but costs about linear time where
-  /// the exact max-flow grows faster. 0 = always the exact min cut.
-  Index exactCutTets = 500000;
+  /// of tets around it. It is no longer the global minimum (on the measured large meshes
+  /// within 0.2% of it, see docs/method.md) but takes about linear time, where the exact
+  /// max-flow grows faster on some solids (Hand 189 ×3: 92 s for its first cut of 3.9M tets,
+  /// 15 s banded). Below a million tets no exact cut measured took more than 6.4 s, while
+  /// the banded cut is 2–4× slower than the exact one where that is near-linear (Ant 91).
+  /// 0 = always the exact min cut.
+  Index exactCutTets = 1000000;
 };
 
 struct SmoothOptions {
