@@ -266,8 +266,10 @@ CutSolution solveLevel(const CutGraph& g, const Adjacency* adj, const BandedCutO
     const CutSolution coarseCut = solveLevel(coarse, nullptr, options, infinite, reverse, options.bandHops);
     for (Index u = 0; u < g.nodes; ++u) side[u] = coarseCut.sourceSide[cluster[u]];
   }
-  for (int round = 0; refineInBand(g, *adj, hops, side) && round < options.extraBandRounds; ++round) {
-  }
+  // While the band's cut runs along the band's border, the band is laid again around it.
+  bool touchesBorder = refineInBand(g, *adj, hops, side);
+  for (int round = 0; touchesBorder && round < options.extraBandRounds; ++round)
+    touchesBorder = refineInBand(g, *adj, hops, side);
   CutSolution solution;
   solution.sourceSide = std::move(side);
   solution.banded = true;
