@@ -127,7 +127,8 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                     {"perimeter", number(c.perimeter)},
                     {"volumes", {number(c.volume[0]), number(c.volume[1])}},
                     {"tets", c.tets},
-                    {"depth", c.depth}});
+                    {"depth", c.depth},
+                    {"banded", c.banded}});
   report["cuts"] = cuts;
   report["hierarchy"] = {{"solids", d.solids}, {"parts_short", d.partsShort}};
   const DecomposeStats& s = d.stats;

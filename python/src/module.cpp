@@ -339,7 +339,10 @@ void bindResult(py::module_& m) {
                                for (const CutRecord& c : r.decomposition.cuts)
                                  cuts.append(py::dict(py::arg("region_a") = c.regionA, py::arg("region_b") = c.regionB,
                                                       py::arg("alpha") = c.alpha, py::arg("cost") = c.cost,
-                                                      py::arg("tets") = c.tets, py::arg("depth") = c.depth));
+                                                      py::arg("tets") = c.tets, py::arg("depth") = c.depth,
+                                                      py::arg("banded") = c.banded, py::arg("rank") = c.rank,
+                                                      py::arg("score") = c.score, py::arg("node") = c.node,
+                                                      py::arg("children") = py::make_tuple(c.children[0], c.children[1])));
                                return cuts;
                              })
       .def_property_readonly("repair", [](const Result& r) { return repairDict(r.decomposition.repair); })

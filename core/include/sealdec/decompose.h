@@ -71,6 +71,15 @@ struct CutOptions {
   /// A part holding less than this fraction of the input's volume — a skin of surface
   /// tets a cheap cut peeled off — merges into the neighbour it shares the most area with.
   double minPartVolumeFraction = 1e-4;
+  /// A sub-mesh of more tets than this is cut by the multilevel banded cut instead of the
+  /// exact min cut: the cut is found on a coarsened graph and solved exactly only in a band
+  /// of tets around it. It is no longer the global minimum (on the measured large meshes
+  /// within 0.2% of it, see docs/method.md) but takes about linear time, where the exact
+  /// max-flow grows faster on some solids (Hand 189 ×3: 92 s for its first cut of 3.9M tets,
+  /// 15 s banded). Below a million tets no exact cut measured took more than 6.4 s, while
+  /// the banded cut is 2–4× slower than the exact one where that is near-linear (Ant 91).
+  /// 0 = always the exact min cut.
+  Index exactCutTets = 1000000;
 };
 
 /// Which cuts are made. Every cut the recursion can make is a candidate; each gets a score
@@ -172,7 +181,7 @@ struct Part {
 struct CutRecord {
   std::int32_t regionA = 0, regionB = 0;  ///< input labels of the two seed regions
   double alpha = 0;                       ///< of their boundary, in units of π
-  double cost = 0;                        ///< the min cut's value
+  double cost = 0;                        ///< the cut's value (capacities crossed)
   double score = 0;                       ///< what ranked it (higher first)
   double area = 0;                        ///< of the cut surface
   double perimeter = 0;                   ///< length of the curves where it meets the input surface
@@ -182,6 +191,7 @@ struct CutRecord {
   Index rank = 0;                         ///< 1 = the first cut made
   Index node = 0;                         ///< the node it splits
   Index children[2] = {0, 0};             ///< the nodes it makes: source side, sink side
+  bool banded = false;                    ///< cut by the banded cut (CutOptions::exactCutTets), not the exact min cut
 };
 
 struct StageSeconds {
