@@ -33,7 +33,8 @@ CutGraph gridGraph(Index width, Index height, Index weak, double terminal, unsig
   auto node = [&](Index x, Index y) { return y * width + x; };
   for (Index y = 0; y < height; ++y)
     for (Index x = 0; x < width; ++x) {
-      if (x + 1 < width) g.arcs.push_back({node(x, y), node(x + 1, y), x == weak ? 0.1 : 1 + unit(random), 3 + unit(random)});
+      if (x + 1 < width)
+        g.arcs.push_back({node(x, y), node(x + 1, y), x == weak ? 0.1 : 1 + unit(random), 3 + unit(random)});
       if (y + 1 < height) {
         const double c = 1 + unit(random);
         g.arcs.push_back({node(x, y), node(x, y + 1), c, c});

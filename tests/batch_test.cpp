@@ -92,7 +92,8 @@ TEST_CASE("batch: results are in input order and equal to lone decompositions, w
   }
 }
 
-TEST_CASE("batch: with two jobs, two solids in one mesh, a failing mesh and lone solids come out as decompose() makes them") {
+TEST_CASE(
+    "batch: with two jobs, two solids in one mesh, a failing mesh and lone solids come out as decompose() makes them") {
   // Every mesh of a batch comes out as decompose() makes it alone, whatever kind of input
   // it is: one solid, several in one mesh (decomposed solid by solid) or one the check
   // refuses (no repair), with meshes running concurrently.
@@ -297,7 +298,10 @@ TEST_CASE("batch: the CLI writes a folder per mesh and batch.json, and exits 1 w
   CHECK(j["results"][2]["exit_status"] == 10);
 
   // A list file, relative to its own folder: all succeed, exit 0.
-  { std::ofstream(dir / "in" / "list.txt") << "# two meshes\nbracket.off\n\n" << (dir / "in" / "dumbbell.off").string() << "\n"; }
+  {
+    std::ofstream(dir / "in" / "list.txt") << "# two meshes\nbracket.off\n\n"
+                                           << (dir / "in" / "dumbbell.off").string() << "\n";
+  }
   CHECK(run(quoted(dir / "in" / "list.txt") + " -o " + quoted(dir / "out2") + " --jobs 1 -q") == 0);
   CHECK(slurp(dir / "stdout.txt").empty());
   CHECK(nlohmann::json::parse(slurp(dir / "out2" / "batch.json"))["succeeded"] == 2);

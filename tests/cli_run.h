@@ -46,11 +46,14 @@ inline Run sealdecCli(const std::string& args, const fs::path& scratch, const st
 struct Scratch {
   fs::path dir;
   Scratch() {
-    dir = fs::temp_directory_path() / ("sealdec-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(std::rand()));
+    dir = fs::temp_directory_path() /
+          ("sealdec-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(std::rand()));
     fs::create_directories(dir);
   }
   ~Scratch() { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return std::string(1, '\'').append((dir / name).string()).append(1, '\''); }
+  std::string path(const std::string& name) const {
+    return std::string(1, '\'').append((dir / name).string()).append(1, '\'');
+  }
 };
 
 /// Names in `dir` that start with '.' and `stem`: staging or set-aside folders of an output.

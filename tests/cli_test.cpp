@@ -169,7 +169,8 @@ TEST_CASE("cli: decompose writes closed parts, faces.seg and a report") {
     CHECK(report["seconds"].contains(stage));
   CHECK(report["cuts"].size() == 2);
   // No staging folder is left beside the output.
-  for (const auto& entry : fs::directory_iterator(s.dir)) CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
+  for (const auto& entry : fs::directory_iterator(s.dir))
+    CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
 TEST_CASE("cli: bad inputs and options end in one line and their own exit status") {
@@ -191,9 +192,11 @@ TEST_CASE("cli: bad inputs and options end in one line and their own exit status
   CHECK(r.status == 2);
   CHECK(r.err.find("5 labels") != std::string::npos);
 
-  r = sealdecCli("decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " --lambda -1 -o " + s.path("out"), s.dir);
+  r = sealdecCli("decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " --lambda -1 -o " + s.path("out"),
+                 s.dir);
   CHECK(r.status == 2);
-  r = sealdecCli("decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " --concavity 2 -o " + s.path("out"), s.dir);
+  r = sealdecCli(
+      "decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " --concavity 2 -o " + s.path("out"), s.dir);
   CHECK(r.status == 2);
   r = sealdecCli("decompose " + s.path("box.off") + " --no-such-flag -o " + s.path("out"), s.dir);
   CHECK(r.status == 2);
@@ -209,14 +212,15 @@ TEST_CASE("cli: bad inputs and options end in one line and their own exit status
   // Two overlapping boxes in one mesh: refused before TetGen sees them.
   writeOff(s.dir / "overlap.off", test::join(test::box(), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5})));
   writeSeg(s.dir / "overlap.seg", std::vector<std::int32_t>(24, 0));
-  r = sealdecCli("decompose " + s.path("overlap.off") + " --seg " + s.path("overlap.seg") + " --repair never -o " +
-                     s.path("out"),
-                 s.dir);
+  r = sealdecCli(
+      "decompose " + s.path("overlap.off") + " --seg " + s.path("overlap.seg") + " --repair never -o " + s.path("out"),
+      s.dir);
   CHECK(r.status == 14);
   CHECK(r.err.find("pairs of faces cross") != std::string::npos);
 
   // An output path below a file cannot be created.
-  r = sealdecCli("decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " -o " + s.path("box.off/sub"), s.dir);
+  r = sealdecCli("decompose " + s.path("box.off") + " --seg " + s.path("box.seg") + " -o " + s.path("box.off/sub"),
+                 s.dir);
   CHECK(r.status == 5);
 }
 
@@ -401,17 +405,17 @@ TEST_CASE("cli: --max-memory refuses a mesh whose estimated peak is above it, be
   CHECK(hiddenSiblings(s.dir, "parts").empty());
 
   // The limit is compared byte for byte, and K, M, G are binary.
-  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory " + std::to_string(need - 1),
-                 s.dir);
+  r = sealdecCli(
+      "decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory " + std::to_string(need - 1), s.dir);
   CHECK(r.status == 22);
   r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " -q --max-memory " + std::to_string(need),
                  s.dir);
   CHECK(r.status == 0);
   CHECK(fs::exists(s.dir / "parts" / "report.json"));
   fs::remove_all(s.dir / "parts");
-  r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory " +
-                     std::to_string(need >> 10) + "K",
-                 s.dir);
+  r = sealdecCli(
+      "decompose " + s.path("d.off") + " -o " + s.path("parts") + " --max-memory " + std::to_string(need >> 10) + "K",
+      s.dir);
   CHECK(r.status == (need % 1024 ? 22 : 0));
   r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("parts") + " -q --max-memory " +
                      std::to_string((need >> 20) + 1) + "MiB",
@@ -451,7 +455,8 @@ constexpr bool kSanitizedBuild = true;
 constexpr bool kSanitizedBuild = false;
 #endif
 
-TEST_CASE("cli: the memory estimate lies above a real run's peak, and not far above it" * doctest::skip(kSanitizedBuild)) {
+TEST_CASE("cli: the memory estimate lies above a real run's peak, and not far above it" *
+          doctest::skip(kSanitizedBuild)) {
   Scratch s;
   Run r = sealdecCli("shape table --resolution 96 -o " + s.path("t.off"), s.dir);
   REQUIRE(r.status == 0);
@@ -466,14 +471,16 @@ TEST_CASE("cli: the memory estimate lies above a real run's peak, and not far ab
   CHECK(estimate <= peak * 2.5);
 }
 
-TEST_CASE("cli: a full disk ends in one line and exit status 5, with no output, no staging folder, the old output whole") {
+TEST_CASE(
+    "cli: a full disk ends in one line and exit status 5, with no output, no staging folder, the old output whole") {
   Scratch s;
   Run r = sealdecCli("shape dumbbell -o " + s.path("d.off") + " --regions " + s.path("d.seg"), s.dir);
   REQUIRE(r.status == 0);
   // A file-size limit of 512 bytes with SIGXFSZ ignored: every write past it fails with
   // EFBIG, as on a full disk (the error line itself fits under it).
   const std::string fullDisk = "trap '' XFSZ; ulimit -f 1; ";
-  const std::string decompose = "decompose " + s.path("d.off") + " --seg " + s.path("d.seg") + " -o " + s.path("parts") + " -q";
+  const std::string decompose =
+      "decompose " + s.path("d.off") + " --seg " + s.path("d.seg") + " -o " + s.path("parts") + " -q";
   r = sealdecCli(decompose, s.dir, fullDisk);
   CHECK(r.status == 5);
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
@@ -588,7 +595,9 @@ TEST_CASE("cli: batch in worker processes writes what it writes in threads; a wo
 TEST_CASE("cli: a file name that is not UTF-8 and holds a newline is decomposed, alone and in a batch") {
   Scratch s;
   fs::create_directories(s.dir / "in");
-  const std::string name = "b\xe9" "ar\nx";  // Latin-1 'é' and a newline
+  const std::string name =
+      "b\xe9"
+      "ar\nx";  // Latin-1 'é' and a newline
   writeOff(s.dir / "in" / (name + ".off"), test::box());
   // Through a shell variable: the test's command line cannot quote the newline portably.
   const std::string mesh = "\"$MESH\"";
@@ -598,7 +607,8 @@ TEST_CASE("cli: a file name that is not UTF-8 and holds a newline is decomposed,
   REQUIRE(r.status == 0);
   const auto report = nlohmann::json::parse(slurpFile(s.dir / "out" / "report.json"));
   // The byte that is not UTF-8 is shown as U+FFFD; the newline is escaped by JSON.
-  CHECK(report["input"]["path"].get<std::string>().find("b\xef\xbf\xbd" "ar\nx.off") != std::string::npos);
+  CHECK(report["input"]["path"].get<std::string>().find("b\xef\xbf\xbd"
+                                                        "ar\nx.off") != std::string::npos);
   for (const char* workers : {"processes", "threads"}) {
     CAPTURE(workers);
     const std::string out = std::string("batch-") + workers;

@@ -132,7 +132,9 @@ TEST_CASE("decompose: the free rule never splits the two seed regions of a cut")
       if (sub.facePiece[s] == choice->pieceB) seedB.push_back(sub.faces[s]);
     }
     CutResult result = cutSubMesh(*problem, sub, *choice, runBothInOrder);
-    auto holds = [](const SubMesh& half, Index f) { return std::binary_search(half.faces.begin(), half.faces.end(), f); };
+    auto holds = [](const SubMesh& half, Index f) {
+      return std::binary_search(half.faces.begin(), half.faces.end(), f);
+    };
     for (Index f : seedA) CHECK(holds(result.source, f));
     for (Index f : seedB) CHECK(holds(result.sink, f));
     CHECK(result.record.alpha < options.cut.concavity);
@@ -325,7 +327,8 @@ TEST_CASE("tetrahedralize: a cavity's void is left without tets") {
     // (tetrahedralize throws otherwise), and every tet lies in the solid.
     std::vector<Index> all(mesh->numFaces());
     for (Index f = 0; f < mesh->numFaces(); ++f) all[f] = f;
-    for (Index t = 0; t < tets.numTets(); ++t) CHECK(windingNumber(*mesh, all, tets.centroid(t)) == doctest::Approx(1.0));
+    for (Index t = 0; t < tets.numTets(); ++t)
+      CHECK(windingNumber(*mesh, all, tets.centroid(t)) == doctest::Approx(1.0));
     // Nothing but the input's points lies in the void: no Steiner point is left unused.
     std::vector<int> used(tets.points.size(), 0);
     for (const Tet& tet : tets.tets)

@@ -23,14 +23,22 @@ const fs::path kFuzzDir = fs::path(__FILE__).parent_path() / "fuzz";
 
 /// Runs one input through the target its name starts with; false for an unknown target.
 bool replay(const std::string& target, const std::string& bytes) {
-  if (target == "off") fuzz::runReader(MeshFormat::Off, bytes);
-  else if (target == "obj") fuzz::runReader(MeshFormat::Obj, bytes);
-  else if (target == "ply") fuzz::runReader(MeshFormat::Ply, bytes);
-  else if (target == "stl") fuzz::runReader(MeshFormat::Stl, bytes);
-  else if (target == "seg") fuzz::runSeg(bytes);
-  else if (target == "repair") fuzz::runRepair(bytes);
-  else if (target == "decompose") fuzz::runDecompose(bytes);
-  else return false;
+  if (target == "off")
+    fuzz::runReader(MeshFormat::Off, bytes);
+  else if (target == "obj")
+    fuzz::runReader(MeshFormat::Obj, bytes);
+  else if (target == "ply")
+    fuzz::runReader(MeshFormat::Ply, bytes);
+  else if (target == "stl")
+    fuzz::runReader(MeshFormat::Stl, bytes);
+  else if (target == "seg")
+    fuzz::runSeg(bytes);
+  else if (target == "repair")
+    fuzz::runRepair(bytes);
+  else if (target == "decompose")
+    fuzz::runDecompose(bytes);
+  else
+    return false;
   return true;
 }
 
@@ -54,8 +62,10 @@ TEST_CASE("fuzz: every seed of every target is accepted and keeps the invariants
       CHECK_NOTHROW(replay(target, bytes));
       ++seeds[target];
       // Seeds are valid files: the readers must accept them, not just fail cleanly.
-      if (std::string(target) == "seg") CHECK_NOTHROW(readSeg(bytes, file.string()));
-      else if (std::string(target) == "repair") CHECK_NOTHROW(readOff(bytes, file.string()));
+      if (std::string(target) == "seg")
+        CHECK_NOTHROW(readSeg(bytes, file.string()));
+      else if (std::string(target) == "repair")
+        CHECK_NOTHROW(readOff(bytes, file.string()));
       else if (std::string(target) != "decompose")
         CHECK_NOTHROW(readMeshFromBuffer(bytes, *meshFormatFromPath("x." + std::string(target)), file.string()));
     }

@@ -67,8 +67,8 @@ TEST_CASE("cli hierarchy: --parts N gives N parts, and a coarser faces.seg follo
   for (int parts : {2, 4}) {
     CAPTURE(parts);
     const std::string out = "parts-" + std::to_string(parts);
-    r = sealdecCli("decompose " + s.path("ant.off") + " -o " + s.path(out) + " --parts " + std::to_string(parts) + " -q",
-                   s.dir);
+    r = sealdecCli(
+        "decompose " + s.path("ant.off") + " -o " + s.path(out) + " --parts " + std::to_string(parts) + " -q", s.dir);
     REQUIRE(r.status == 0);
     CHECK(r.err.find("warning") == std::string::npos);
     CHECK(report(s.dir / out)["parts"].size() == parts);

@@ -34,8 +34,8 @@ struct TempDir {
   fs::path path;
   TempDir() {
     static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("sealdec_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    path =
+        fs::temp_directory_path() / ("sealdec_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -314,8 +314,9 @@ TEST_CASE("io: PLY property types, other elements and big-endian binary") {
   const std::vector<Triangle> faces = {{0, 1, 2}, {0, 3, 1}};
 
   std::string ascii = header("ascii");
-  for (const Vec3& p : pts) ascii += "200 " + std::to_string(p.x) + " " + std::to_string(p.y) + " " +
-                                     std::to_string(static_cast<int>(p.z)) + " 2 0.1 0.2 9\n";
+  for (const Vec3& p : pts)
+    ascii += "200 " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(static_cast<int>(p.z)) +
+             " 2 0.1 0.2 9\n";
   ascii += "0 1\n2 3\n";
   ascii += "7 3 0 1 2 2 0.5 0.5\n7 3 0 3 1 0\n";
   const ReadResult ra = readPly(ascii, "a.ply");
@@ -435,8 +436,8 @@ TEST_CASE("io: truncated data is ParseError with the line") {
   std::string bin = encodePly(m);
   expectError([&] { readMesh(writeBytes(dir.file("tb.ply"), bin.substr(0, bin.size() - 5))); }, ErrorCode::ParseError,
               {"tb.ply", "truncated"});
-  expectError([&] { readMesh(writeBytes(dir.file("tv.ply"), bin.substr(0, bin.size() - 60))); },
-              ErrorCode::ParseError, {"tv.ply", "truncated"});
+  expectError([&] { readMesh(writeBytes(dir.file("tv.ply"), bin.substr(0, bin.size() - 60))); }, ErrorCode::ParseError,
+              {"tv.ply", "truncated"});
   // Binary STL: one byte short.
   std::string stl = encodeStl(m);
   expectError([&] { readMesh(writeBytes(dir.file("t.stl"), stl.substr(0, stl.size() - 1))); }, ErrorCode::ParseError,
@@ -464,7 +465,8 @@ TEST_CASE("io: wrong counts and malformed headers are ParseError with the line")
   // PLY header problems.
   expectParseError(writeBytes(dir.file("noend.ply"), "ply\nformat ascii 1.0\nelement vertex 1\n"));
   expectParseError(writeBytes(dir.file("notply.ply"), "plx\n"));
-  expectParseError(writeBytes(dir.file("type.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n"), 4);
+  expectParseError(
+      writeBytes(dir.file("type.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n"), 4);
   expectParseError(writeBytes(dir.file("noz.ply"),
                               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                               "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0\n3 0 0 0\n"),
@@ -506,10 +508,10 @@ TEST_CASE("io: NaN and infinite coordinates are ParseError") {
 TEST_CASE("io: vertex index out of range or negative is ParseError") {
   TempDir dir;
   const std::string v3 = "0 0 0\n1 0 0\n0 1 0\n";
-  expectError([&] { readMesh(writeBytes(dir.file("r.off"), "OFF\n3 1 0\n" + v3 + "3 0 1 3\n")); }, ErrorCode::ParseError,
-              {"r.off:6:", "vertex index 3 out of range"});
-  expectError([&] { readMesh(writeBytes(dir.file("n.off"), "OFF\n3 1 0\n" + v3 + "3 0 -1 2\n")); }, ErrorCode::ParseError,
-              {"n.off:6:", "negative"});
+  expectError([&] { readMesh(writeBytes(dir.file("r.off"), "OFF\n3 1 0\n" + v3 + "3 0 1 3\n")); },
+              ErrorCode::ParseError, {"r.off:6:", "vertex index 3 out of range"});
+  expectError([&] { readMesh(writeBytes(dir.file("n.off"), "OFF\n3 1 0\n" + v3 + "3 0 -1 2\n")); },
+              ErrorCode::ParseError, {"n.off:6:", "negative"});
   expectError([&] { readMesh(writeBytes(dir.file("r.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n")); },
               ErrorCode::ParseError, {"r.obj:5:", "out of range"});
   expectParseError(writeBytes(dir.file("z.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), 4);
@@ -525,18 +527,22 @@ TEST_CASE("io: vertex index out of range or negative is ParseError") {
   const std::size_t lastIndex = bin.size() - 4;
   std::int32_t bad = 4;
   std::memcpy(bin.data() + lastIndex, &bad, 4);
-  expectError([&] { readMesh(writeBytes(dir.file("rb.ply"), bin)); }, ErrorCode::ParseError, {"rb.ply", "face 3", "out of range"});
+  expectError([&] { readMesh(writeBytes(dir.file("rb.ply"), bin)); }, ErrorCode::ParseError,
+              {"rb.ply", "face 3", "out of range"});
   bad = -2;
   std::memcpy(bin.data() + lastIndex, &bad, 4);
   expectError([&] { readMesh(writeBytes(dir.file("nb.ply"), bin)); }, ErrorCode::ParseError, {"nb.ply", "negative"});
   // Faces before vertices: checked after the whole file is read.
   const std::string swapped =
       "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nelement vertex 3\n"
-      "property float x\nproperty float y\nproperty float z\nend_header\n3 0 1 5\n" + v3;
-  expectError([&] { readMesh(writeBytes(dir.file("late.ply"), swapped)); }, ErrorCode::ParseError, {"late.ply", "vertex 5"});
+      "property float x\nproperty float y\nproperty float z\nend_header\n3 0 1 5\n" +
+      v3;
+  expectError([&] { readMesh(writeBytes(dir.file("late.ply"), swapped)); }, ErrorCode::ParseError,
+              {"late.ply", "vertex 5"});
   const std::string swappedOk =
       "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nelement vertex 3\n"
-      "property float x\nproperty float y\nproperty float z\nend_header\n3 0 1 2\n" + v3;
+      "property float x\nproperty float y\nproperty float z\nend_header\n3 0 1 2\n" +
+      v3;
   CHECK(readPly(swappedOk, "ok.ply").mesh.faces.size() == 1);
 }
 
@@ -564,19 +570,19 @@ TEST_CASE("io: headers claiming billions of elements fail without allocating for
   std::string stl(80, ' ');
   put(stl, std::uint32_t{0xFFFFFFFF});
   stl += std::string(100, '\0');
-  expectError([&] { readMesh(writeBytes(dir.file("huge.stl"), stl)); }, ErrorCode::ParseError, {"huge.stl", "4294967295"});
+  expectError([&] { readMesh(writeBytes(dir.file("huge.stl"), stl)); }, ErrorCode::ParseError,
+              {"huge.stl", "4294967295"});
 }
 
 TEST_CASE("io: binary garbage and random corruption never crash, always Error") {
   std::mt19937_64 rng(12345);
   const TriMesh m = floatTetrahedron();
-  const std::vector<std::pair<MeshFormat, std::string>> seeds = {
-      {MeshFormat::Off, encodeOff(m)},
-      {MeshFormat::Obj, encodeObj(m)},
-      {MeshFormat::Ply, encodePly(m, Encoding::Binary)},
-      {MeshFormat::Ply, encodePly(m, Encoding::Ascii)},
-      {MeshFormat::Stl, encodeStl(m, Encoding::Binary)},
-      {MeshFormat::Stl, encodeStl(m, Encoding::Ascii)}};
+  const std::vector<std::pair<MeshFormat, std::string>> seeds = {{MeshFormat::Off, encodeOff(m)},
+                                                                 {MeshFormat::Obj, encodeObj(m)},
+                                                                 {MeshFormat::Ply, encodePly(m, Encoding::Binary)},
+                                                                 {MeshFormat::Ply, encodePly(m, Encoding::Ascii)},
+                                                                 {MeshFormat::Stl, encodeStl(m, Encoding::Binary)},
+                                                                 {MeshFormat::Stl, encodeStl(m, Encoding::Ascii)}};
   int accepted = 0, rejected = 0;
   for (const auto& [format, seed] : seeds) {
     for (int iter = 0; iter < 1500; ++iter) {

@@ -109,8 +109,10 @@ TEST_CASE("maxflow: agrees with Edmonds-Karp on random graphs, with infinite arc
     // The reported cut has exactly the flow's value.
     double cut = 0;
     for (int u = 0; u < n; ++u) {
-      if (flow.sourceSide(u)) cut += terminal[u][1];
-      else cut += terminal[u][0];
+      if (flow.sourceSide(u))
+        cut += terminal[u][1];
+      else
+        cut += terminal[u][0];
     }
     for (const Arc& a : arcs)
       if (flow.sourceSide(a.u) && !flow.sourceSide(a.v)) cut += a.c;

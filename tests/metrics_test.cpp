@@ -38,8 +38,10 @@ TriMesh strip() {
     m.points.push_back({x, 1, 0});
   }
   for (Index i = 0; i < 6; ++i) {
-    if (i % 2 == 0) m.faces.push_back({i, i + 2, i + 1});  // counter-clockwise from +z
-    else m.faces.push_back({i, i + 1, i + 2});
+    if (i % 2 == 0)
+      m.faces.push_back({i, i + 2, i + 1});  // counter-clockwise from +z
+    else
+      m.faces.push_back({i, i + 1, i + 2});
   }
   return m;
 }
@@ -74,8 +76,7 @@ void checkSame(const SegmentationScores& a, const SegmentationScores& b) {
   CHECK(a.hammingRm == doctest::Approx(b.hammingRm).epsilon(kTol));
   CHECK(a.hammingRf == doctest::Approx(b.hammingRf).epsilon(kTol));
   CHECK(std::isnan(a.cutDiscrepancy) == std::isnan(b.cutDiscrepancy));
-  if (!std::isnan(a.cutDiscrepancy))
-    CHECK(a.cutDiscrepancy == doctest::Approx(b.cutDiscrepancy).epsilon(kTol));
+  if (!std::isnan(a.cutDiscrepancy)) CHECK(a.cutDiscrepancy == doctest::Approx(b.cutDiscrepancy).epsilon(kTol));
 }
 
 }  // namespace
@@ -307,23 +308,21 @@ TEST_CASE("metrics: psb human leave-one-out over every mesh (SEALDEC_LONG_TESTS,
   std::vector<std::string> ids;
   for (const auto& entry : std::filesystem::directory_iterator(psbDir() / "seg"))
     if (entry.is_directory()) ids.push_back(entry.path().filename().string());
-  std::sort(ids.begin(), ids.end(), [](const std::string& a, const std::string& b) {
-    return std::stoi(a) < std::stoi(b);
-  });
+  std::sort(ids.begin(), ids.end(),
+            [](const std::string& a, const std::string& b) { return std::stoi(a) < std::stoi(b); });
   std::vector<SegmentationScores> perMesh;
   for (const std::string& id : ids) {
     const SegmentationEvaluator e(sealdec::readMesh(psbDir() / "off" / (id + ".off")));
     perMesh.push_back(leaveOneOut(e, humanSegs(id)));
     const SegmentationScores& s = perMesh.back();
-    MESSAGE("mesh " << id << ": 1-RI " << s.randIndex << "  GCE " << s.gce << "  LCE " << s.lce
-                    << "  Hamming " << s.hamming << " (Rm " << s.hammingRm << ", Rf " << s.hammingRf
-                    << ")  CD " << s.cutDiscrepancy);
+    MESSAGE("mesh " << id << ": 1-RI " << s.randIndex << "  GCE " << s.gce << "  LCE " << s.lce << "  Hamming "
+                    << s.hamming << " (Rm " << s.hammingRm << ", Rf " << s.hammingRf << ")  CD " << s.cutDiscrepancy);
   }
   const SegmentationScores mean = sealdec::meanScores(perMesh);
   MESSAGE("mean over " << ids.size() << " meshes: 1-RI " << mean.randIndex << " (the paper: 0.103 over 380)"
                        << "  GCE " << mean.gce << " (faces: " << mean.gceFaces << ")  LCE " << mean.lce
-                       << " (faces: " << mean.lceFaces << ")  Hamming " << mean.hamming << " (Rm "
-                       << mean.hammingRm << ", Rf " << mean.hammingRf << ")  CD " << mean.cutDiscrepancy);
+                       << " (faces: " << mean.lceFaces << ")  Hamming " << mean.hamming << " (Rm " << mean.hammingRm
+                       << ", Rf " << mean.hammingRf << ")  CD " << mean.cutDiscrepancy);
   CHECK(mean.randIndex > 0.05);
   CHECK(mean.randIndex < 0.2);
 }

@@ -275,8 +275,8 @@ TEST_CASE("output: an interrupted batch exits 20, says which meshes finished and
   for (const std::string workers : {"processes", "threads"}) {
     CAPTURE(workers);
     fs::remove_all(s.dir / "out");
-    std::vector<std::string> args = {"batch", (s.dir / "in").string(), "-o", (s.dir / "out").string(),
-                                     "--jobs", "1", "--workers", workers};
+    std::vector<std::string> args = {
+        "batch", (s.dir / "in").string(), "-o", (s.dir / "out").string(), "--jobs", "1", "--workers", workers};
     const pid_t pid = startCli(args, s.dir);
     std::this_thread::sleep_for(std::chrono::milliseconds(2500));
     ::kill(pid, SIGINT);

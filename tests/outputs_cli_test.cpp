@@ -63,7 +63,8 @@ TEST_CASE("cli outputs: --hulls writes a hull beside each part and reports conve
     CHECK(hull.numVertices() <= 32);
     CHECK(part["hull"]["vertices"] == hull.numVertices());
     CHECK(part["hull"]["volume"].get<double>() == doctest::Approx(signedVolume(hull)).epsilon(1e-12));
-    CHECK(part["hull"]["convexity"].get<double>() == doctest::Approx(signedVolume(mesh) / signedVolume(hull)).epsilon(1e-9));
+    CHECK(part["hull"]["convexity"].get<double>() ==
+          doctest::Approx(signedVolume(mesh) / signedVolume(hull)).epsilon(1e-9));
     CHECK(part["hull"]["convexity"].get<double>() <= 1);
     hullVolume += signedVolume(hull);
   }
@@ -85,8 +86,8 @@ TEST_CASE("cli outputs: --single-file writes one OBJ with its MTL, or one GLB, a
   Run r = sealdecCli(decompose(s) + "-o " + s.path("obj") + " --single-file --hulls -q", s.dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
-  CHECK(namesIn(s.dir / "obj") == std::vector<std::string>{"faces.seg", "hulls.mtl", "hulls.obj", "parts.mtl",
-                                                           "parts.obj", "report.json"});
+  CHECK(namesIn(s.dir / "obj") ==
+        std::vector<std::string>{"faces.seg", "hulls.mtl", "hulls.obj", "parts.mtl", "parts.obj", "report.json"});
   const nlohmann::json j = report(s.dir / "obj");
   const std::vector<ReadNamedMesh> parts =
       readObjScene(slurpFile(s.dir / "obj" / "parts.obj"), slurpFile(s.dir / "obj" / "parts.mtl"), "parts.obj");
@@ -122,9 +123,9 @@ TEST_CASE("cli outputs: --single-file writes one OBJ with its MTL, or one GLB, a
 TEST_CASE("cli outputs: --labels-ply colours the input's faces by part, --tets writes the conforming tet mesh") {
   Scratch s;
   writeDumbbell(s);
-  Run r = sealdecCli(decompose(s) + "-o " + s.path("out") + " --labels-ply " + s.path("l.ply") + " --tets " +
-                         s.path("t.vtu") + " -q",
-                     s.dir);
+  Run r = sealdecCli(
+      decompose(s) + "-o " + s.path("out") + " --labels-ply " + s.path("l.ply") + " --tets " + s.path("t.vtu") + " -q",
+      s.dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
   const TriMesh input = readMesh(s.dir / "d.off");
@@ -170,14 +171,16 @@ TEST_CASE("cli outputs: --tets and --labels-ply never overwrite a file sealdec d
   CHECK(!fs::exists(s.dir / "out"));
   // A wrong extension, and a file inside the output folder, are usage errors.
   CHECK(sealdecCli(decompose(s) + "-o " + s.path("out") + " --tets " + s.path("t.vtk") + " -q", s.dir).status == 2);
-  CHECK(sealdecCli(decompose(s) + "-o " + s.path("out") + " --labels-ply " + s.path("l.obj") + " -q", s.dir).status == 2);
+  CHECK(sealdecCli(decompose(s) + "-o " + s.path("out") + " --labels-ply " + s.path("l.obj") + " -q", s.dir).status ==
+        2);
   r = sealdecCli(decompose(s) + "-o " + s.path("out") + " --tets " + s.path("out/t.vtu") + " -q", s.dir);
   CHECK(r.status == 2);
   CHECK(r.err.find("output folder") != std::string::npos);
   // What sealdec wrote itself it replaces; --force replaces a user's file.
   REQUIRE(sealdecCli(decompose(s) + "-o " + s.path("out") + " --tets " + s.path("t.vtu") + " -q", s.dir).status == 0);
   CHECK(sealdecCli(decompose(s) + "-o " + s.path("out") + " --tets " + s.path("t.vtu") + " -q", s.dir).status == 0);
-  CHECK(sealdecCli(decompose(s) + "-o " + s.path("out") + " --tets " + s.path("mine.vtu") + " --force -q", s.dir).status == 0);
+  CHECK(sealdecCli(decompose(s) + "-o " + s.path("out") + " --tets " + s.path("mine.vtu") + " --force -q", s.dir)
+            .status == 0);
   CHECK(readTetMesh(s.dir / "mine.vtu").tets.size() == readTetMesh(s.dir / "t.vtu").tets.size());
 }
 

@@ -90,8 +90,8 @@ std::string pythonWithMeshio() {
 }
 
 struct TempDir {
-  fs::path dir = fs::temp_directory_path() / ("sealdec-outputs-test-" + std::to_string(::getpid()) + "-" +
-                                              std::to_string(std::rand()));
+  fs::path dir = fs::temp_directory_path() /
+                 ("sealdec-outputs-test-" + std::to_string(::getpid()) + "-" + std::to_string(std::rand()));
   TempDir() { fs::create_directories(dir); }
   ~TempDir() { fs::remove_all(dir); }
 };
@@ -345,7 +345,8 @@ TEST_CASE("tet mesh: VTU and Gmsh files read back to the same mesh and parts") {
       CHECK(back.boundary == m.boundary);
     }
     const std::vector<double> volume = partVolumes(back, d.parts.size());
-    for (std::size_t p = 0; p < d.parts.size(); ++p) CHECK(volume[p] == doctest::Approx(d.parts[p].volume).epsilon(1e-12));
+    for (std::size_t p = 0; p < d.parts.size(); ++p)
+      CHECK(volume[p] == doctest::Approx(d.parts[p].volume).epsilon(1e-12));
   }
   CHECK_THROWS_AS(readVtu("<VTKFile type=\"UnstructuredGrid\"></VTKFile>", "bad.vtu"), Error);
   CHECK_THROWS_AS(readGmsh("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", "old.msh"), Error);

@@ -29,9 +29,9 @@ TEST_CASE("point location: a box's corners, edges and faces are on it; rays alon
     Vec3 p;
     int winding;
   };
-  for (const Case& c : {Case{{0.5, 0.5, 0.5}, 1}, Case{{-1, 0.5, 0.5}, 0}, Case{{2, 0.5, 0.5}, 0},
-                        Case{{-1, 0, 0}, 0}, Case{{2, 1, 1}, 0}, Case{{-1, 1, 1}, 0}, Case{{-0.5, 0, 0.5}, 0},
-                        Case{{0.5, 0.25, 0.75}, 1}, Case{{0.5, 2, 0.5}, 0}}) {
+  for (const Case& c : {Case{{0.5, 0.5, 0.5}, 1}, Case{{-1, 0.5, 0.5}, 0}, Case{{2, 0.5, 0.5}, 0}, Case{{-1, 0, 0}, 0},
+                        Case{{2, 1, 1}, 0}, Case{{-1, 1, 1}, 0}, Case{{-0.5, 0, 0.5}, 0}, Case{{0.5, 0.25, 0.75}, 1},
+                        Case{{0.5, 2, 0.5}, 0}}) {
     CAPTURE(c.p.x);
     CAPTURE(c.p.y);
     CAPTURE(c.p.z);
@@ -71,7 +71,8 @@ TEST_CASE("point location: a row's points in one call, and a line through a hole
   CHECK(PointLocator(open).locateRow(0.5, 2, xs, places) == 0);  // a line that misses the box
 }
 
-TEST_CASE("point location: agrees with the generalized winding number on a built-in shape, on its vertices' lines too") {
+TEST_CASE(
+    "point location: agrees with the generalized winding number on a built-in shape, on its vertices' lines too") {
   const Shape shape = makeShape("ant");
   const TriMesh& mesh = shape.mesh;
   const PointLocator locator(mesh);

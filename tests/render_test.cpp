@@ -84,7 +84,8 @@ std::vector<PixelBox> partBoxes(const RenderResult& r, std::size_t parts) {
   std::vector<PixelBox> boxes(parts);
   for (int y = 0; y < r.image.height; ++y)
     for (int x = 0; x < r.image.width; ++x) {
-      const std::int32_t p = r.partAt[static_cast<std::size_t>(y) * static_cast<std::size_t>(r.image.width) + static_cast<std::size_t>(x)];
+      const std::int32_t p =
+          r.partAt[static_cast<std::size_t>(y) * static_cast<std::size_t>(r.image.width) + static_cast<std::size_t>(x)];
       if (p < 0) continue;
       PixelBox& b = boxes[static_cast<std::size_t>(p)];
       b.x0 = std::min(b.x0, x);
@@ -240,8 +241,10 @@ TEST_CASE("render: the same parts give the same PNG bytes, across runs and threa
   CHECK(once.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
   CHECK(once.substr(12, 4) == "IHDR");
   auto be32 = [&](std::size_t at) {
-    return (unsigned(static_cast<unsigned char>(once[at])) << 24) | (unsigned(static_cast<unsigned char>(once[at + 1])) << 16) |
-           (unsigned(static_cast<unsigned char>(once[at + 2])) << 8) | unsigned(static_cast<unsigned char>(once[at + 3]));
+    return (unsigned(static_cast<unsigned char>(once[at])) << 24) |
+           (unsigned(static_cast<unsigned char>(once[at + 1])) << 16) |
+           (unsigned(static_cast<unsigned char>(once[at + 2])) << 8) |
+           unsigned(static_cast<unsigned char>(once[at + 3]));
   };
   CHECK(be32(16) == 320u);
   CHECK(be32(20) == 240u);
@@ -255,8 +258,8 @@ TEST_CASE("render: the same parts give the same PNG bytes, across runs and threa
 
 TEST_CASE("render: an output folder renders as the decomposition it was written from") {
   const Decomposition& d = dumbbellParts();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("sealdec-render-test-" + std::to_string(std::random_device{}()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sealdec-render-test-" + std::to_string(std::random_device{}()));
   RunInfo info;
   writeDecomposition(dir, d, info);
   const std::vector<TriMesh> parts = readPartMeshes(dir);

@@ -142,14 +142,10 @@ TEST_CASE("self_intersect: orient3d agrees with integer determinants, zeros incl
   int zeros = 0;
   for (int t = 0; t < 20000; ++t) {
     const Vec3 a = rnd(), b = rnd(), c = rnd(), d = rnd();
-    const std::int64_t e1[3] = {std::int64_t(b.x - a.x), std::int64_t(b.y - a.y),
-                                std::int64_t(b.z - a.z)};
-    const std::int64_t e2[3] = {std::int64_t(c.x - a.x), std::int64_t(c.y - a.y),
-                                std::int64_t(c.z - a.z)};
-    const std::int64_t e3[3] = {std::int64_t(d.x - a.x), std::int64_t(d.y - a.y),
-                                std::int64_t(d.z - a.z)};
-    const std::int64_t det = e3[0] * (e1[1] * e2[2] - e1[2] * e2[1]) +
-                             e3[1] * (e1[2] * e2[0] - e1[0] * e2[2]) +
+    const std::int64_t e1[3] = {std::int64_t(b.x - a.x), std::int64_t(b.y - a.y), std::int64_t(b.z - a.z)};
+    const std::int64_t e2[3] = {std::int64_t(c.x - a.x), std::int64_t(c.y - a.y), std::int64_t(c.z - a.z)};
+    const std::int64_t e3[3] = {std::int64_t(d.x - a.x), std::int64_t(d.y - a.y), std::int64_t(d.z - a.z)};
+    const std::int64_t det = e3[0] * (e1[1] * e2[2] - e1[2] * e2[1]) + e3[1] * (e1[2] * e2[0] - e1[0] * e2[2]) +
                              e3[2] * (e1[0] * e2[1] - e1[1] * e2[0]);
     const int expected = (det > 0) - (det < 0);
     zeros += expected == 0;
@@ -174,9 +170,9 @@ TEST_CASE("self_intersect: orient3d agrees with integer determinants, zeros incl
 // --- Self-intersection: meshes ------------------------------------------------------
 
 TEST_CASE("self_intersect: clean closed meshes have none") {
-  for (const TriMesh& m : {box({0, 0, 0}, {1, 1, 1}), octahedron(),
-                           cubeWithFanTop({0.5, 0.5, 1}),  // flat fan: coplanar neighbours
-                           box({0.1, 0.2, 0.3}, {0.7, 0.8, 0.9})}) {
+  for (const TriMesh& m :
+       {box({0, 0, 0}, {1, 1, 1}), octahedron(), cubeWithFanTop({0.5, 0.5, 1}),  // flat fan: coplanar neighbours
+        box({0.1, 0.2, 0.3}, {0.7, 0.8, 0.9})}) {
     const SelfIntersectionReport r = findSelfIntersections(m);
     CHECK(r.numPairs == 0);
     CHECK(r.pairs.empty());
@@ -205,8 +201,7 @@ TEST_CASE("self_intersect: two overlapping boxes") {
   TriMesh m = box({0, 0, 0}, {1, 1, 1});
   appendBox(m, {0.25, 0.375, 0.5}, {0.75, 0.625, 1.5});
   const SelfIntersectionReport r = findSelfIntersections(m);
-  const Pairs expected = {{2, 18}, {2, 19}, {2, 20}, {2, 21}, {2, 23},
-                          {3, 16}, {3, 17}, {3, 21}, {3, 22}, {3, 23}};
+  const Pairs expected = {{2, 18}, {2, 19}, {2, 20}, {2, 21}, {2, 23}, {3, 16}, {3, 17}, {3, 21}, {3, 22}, {3, 23}};
   CHECK(r.numPairs == 10);
   CHECK(r.pairs == expected);
   CHECK(r.faces == std::vector<Index>{2, 3, 16, 17, 18, 19, 20, 21, 22, 23});
@@ -265,11 +260,11 @@ TEST_CASE("self_intersect: faces sharing an edge") {
     m.faces = {{0, 1, 2}, {1, 0, 3}};
     return findSelfIntersections(m).numPairs;
   };
-  CHECK(sharedEdge({0.5, -0.5, 0}) == 0);    // coplanar, unfolded
-  CHECK(sharedEdge({0.5, 0.5, 0}) == 1);     // folded flat onto the other face
-  CHECK(sharedEdge({3, 0.1, 0}) == 1);       // folded, reaching beyond the other face
+  CHECK(sharedEdge({0.5, -0.5, 0}) == 0);     // coplanar, unfolded
+  CHECK(sharedEdge({0.5, 0.5, 0}) == 1);      // folded flat onto the other face
+  CHECK(sharedEdge({3, 0.1, 0}) == 1);        // folded, reaching beyond the other face
   CHECK(sharedEdge({0.5, 0.5, 1e-12}) == 0);  // a sharp fold, but not coplanar
-  CHECK(sharedEdge({0.2, 0.3, 1}) == 0);     // an ordinary dihedral
+  CHECK(sharedEdge({0.2, 0.3, 1}) == 0);      // an ordinary dihedral
 }
 
 TEST_CASE("self_intersect: faces sharing a vertex") {
@@ -280,37 +275,35 @@ TEST_CASE("self_intersect: faces sharing a vertex") {
     m.faces = {{0, 1, 2}, {0, 3, 4}};
     return findSelfIntersections(m).numPairs;
   };
-  CHECK(sharedVertex({-1, 0, 0}, {0, -1, 1}) == 0);    // touching at the vertex only
-  CHECK(sharedVertex({-1, 0.5, 0}, {-1, -1, 0}) == 0);  // coplanar, corners apart
-  CHECK(sharedVertex({0, -1, 0}, {-1, 0, 0}) == 0);    // coplanar, corners apart at 90°
-  CHECK(sharedVertex({1, 1, -1}, {1, 1, 1}) == 1);     // interiors cross
-  CHECK(sharedVertex({1, 1, 0}, {0.2, 2, 0}) == 1);    // coplanar, corners overlap
+  CHECK(sharedVertex({-1, 0, 0}, {0, -1, 1}) == 0);        // touching at the vertex only
+  CHECK(sharedVertex({-1, 0.5, 0}, {-1, -1, 0}) == 0);     // coplanar, corners apart
+  CHECK(sharedVertex({0, -1, 0}, {-1, 0, 0}) == 0);        // coplanar, corners apart at 90°
+  CHECK(sharedVertex({1, 1, -1}, {1, 1, 1}) == 1);         // interiors cross
+  CHECK(sharedVertex({1, 1, 0}, {0.2, 2, 0}) == 1);        // coplanar, corners overlap
   CHECK(sharedVertex({0.5, 0.5, 0}, {0.5, 0.5, 1}) == 1);  // an edge lies in the other face
-  CHECK(sharedVertex({2, 0, 0}, {0, 0, 1}) == 1);      // an edge runs along the other's edge
-  CHECK(sharedVertex({-1, 0, 0}, {0, 0, 1}) == 0);     // edges collinear but opposite
+  CHECK(sharedVertex({2, 0, 0}, {0, 0, 1}) == 1);          // an edge runs along the other's edge
+  CHECK(sharedVertex({-1, 0, 0}, {0, 0, 1}) == 0);         // edges collinear but opposite
   CHECK(sharedVertex({0.3, 0.3, 1}, {0.1, 0.9, 0}) == 1);  // the far corner touches
   CHECK(sharedVertex({0.5, 0.5, 1}, {1, 1, 0}) == 1);      // an edge from o runs through it
   CHECK(sharedVertex({0.6, 0.6, 1}, {1, 1, 1}) == 0);      // above, meeting at o only
 
   // Faces that meet at equal coordinates but different vertex indices do intersect.
-  const SelfIntersectionReport r =
-      findSelfIntersections(twoTriangles(o, x, y, {0, 0, 0}, {-1, 0, 0}, {0, -1, 1}));
+  const SelfIntersectionReport r = findSelfIntersections(twoTriangles(o, x, y, {0, 0, 0}, {-1, 0, 0}, {0, -1, 1}));
   CHECK(r.numPairs == 1);
 }
 
 TEST_CASE("self_intersect: disjoint-index faces and degenerate faces") {
   const Vec3 a{0, 0, 0}, b{1, 0, 0}, c{0, 1, 0};
   // Crossing, touching at a point, coplanar overlap, coplanar apart.
-  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.2, 0.2, -1}, {0.2, 0.2, 1}, {2, 2, 0}))
-            .numPairs == 1);
-  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.5, 0.5, 0}, {1, 1, 1}, {1, 1, -1}))
-            .numPairs == 1);  // touches the hypotenuse
-  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.1, 0.1, 0}, {0.3, 0.1, 0}, {0.1, 0.3, 0}))
-            .numPairs == 1);  // coplanar, one inside the other
-  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.6, 0.6, 0}, {2, 0.6, 0}, {0.6, 2, 0}))
-            .numPairs == 0);  // coplanar, apart by a hair of 0.1
-  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.5, 0.5, 0}, {2, 0.5, 0}, {0.5, 2, 0}))
-            .numPairs == 1);  // coplanar, corner on the hypotenuse
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.2, 0.2, -1}, {0.2, 0.2, 1}, {2, 2, 0})).numPairs == 1);
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.5, 0.5, 0}, {1, 1, 1}, {1, 1, -1})).numPairs ==
+        1);  // touches the hypotenuse
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.1, 0.1, 0}, {0.3, 0.1, 0}, {0.1, 0.3, 0})).numPairs ==
+        1);  // coplanar, one inside the other
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.6, 0.6, 0}, {2, 0.6, 0}, {0.6, 2, 0})).numPairs ==
+        0);  // coplanar, apart by a hair of 0.1
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.5, 0.5, 0}, {2, 0.5, 0}, {0.5, 2, 0})).numPairs ==
+        1);  // coplanar, corner on the hypotenuse
   // A degenerate face (collinear corners) piercing a proper one still counts; it is
   // reported among the degenerate faces.
   const SelfIntersectionReport d =
@@ -356,8 +349,8 @@ TEST_CASE("self_intersect: near contacts are reported only below the contact tol
   fan.faces = {{0, 1, 2}, {0, 3, 2}};
   CHECK(count(fan).second == 0);
   // Separate pieces are not near contacts (each is a solid of its own to decompose()).
-  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.2, 0.2, 1e-7}, {0.3, 0.2, 1}, {0.2, 0.3, 1}), near)
-            .numPairs == 0);
+  CHECK(findSelfIntersections(twoTriangles(a, b, c, {0.2, 0.2, 1e-7}, {0.3, 0.2, 1}, {0.2, 0.3, 1}), near).numPairs ==
+        0);
   // A clean closed mesh has none at a tolerance far below its edges.
   CHECK(count(box({0, 0, 0}, {1, 1, 1})) == P{0, 0});
 }
@@ -370,8 +363,7 @@ TEST_CASE("self_intersect: exact decisions where doubles are marginal") {
   const Vec3 a{0.1, 0.1, 0.3}, b{0.7, 0.7, 0.2}, c{0.3, 0.3, 0.9};
   const double s = 0.35;
   auto with = [&](double px) {
-    return findSelfIntersections(twoTriangles(a, b, c, {px, s, 0.45}, {1, 0, 0.45}, {1, 0, 0.5}))
-        .numPairs;
+    return findSelfIntersections(twoTriangles(a, b, c, {px, s, 0.45}, {1, 0, 0.45}, {1, 0, 0.5})).numPairs;
   };
   CHECK(with(s) == 1);
   CHECK(with(std::nextafter(s, 1.0)) == 0);
@@ -385,8 +377,7 @@ TEST_CASE("self_intersect: exact decisions where doubles are marginal") {
   for (int i = 0; i < 16; ++i) {
     for (int j = 0; j < 16; ++j) {
       const Vec3 d{0.5 + i * u, 0.5 + j * u, 0.25};
-      const std::size_t n =
-          findSelfIntersections(twoTriangles(p1, p2, p3, d, {0, 5, 0.25}, {0, 5, 1})).numPairs;
+      const std::size_t n = findSelfIntersections(twoTriangles(p1, p2, p3, d, {0, 5, 0.25}, {0, 5, 1})).numPairs;
       REQUIRE(n == (i >= j ? 1u : 0u));
     }
   }

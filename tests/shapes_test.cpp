@@ -17,8 +17,7 @@ using namespace sealdec;
 
 namespace {
 
-const std::vector<std::string> kRequired = {"sphere", "box",   "dumbbell", "table",
-                                            "lbracket", "tpipe", "ant"};
+const std::vector<std::string> kRequired = {"sphere", "box", "dumbbell", "table", "lbracket", "tpipe", "ant"};
 
 /// Volume of the union by stratified sampling, one jittered point per cell of a lattice `n`
 /// cells across the largest extent: an estimate independent of both the inclusion–exclusion
@@ -50,8 +49,7 @@ double sampledVolume(const Shape& shape, int n) {
 
 TEST_CASE("shapes: names include every built-in shape and unknown names are rejected") {
   const std::vector<std::string> names = shapeNames();
-  for (const std::string& name : kRequired)
-    CHECK(std::find(names.begin(), names.end(), name) != names.end());
+  for (const std::string& name : kRequired) CHECK(std::find(names.begin(), names.end(), name) != names.end());
   try {
     makeShape("teapot");
     FAIL("expected an error");

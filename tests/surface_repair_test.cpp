@@ -101,11 +101,11 @@ RepairedSurface repairCase(const char* name, const TriMesh& input, double refere
   RepairedSurface r = repairSurface(input, options);
   const double t = seconds(start);
   const double change = signedVolume(r.mesh) / referenceVolume - 1;
-  MESSAGE(std::string(name) << ": " << toString(r.method) << ", faces " << input.numFaces() << " -> " << r.mesh.numFaces()
-               << ", touched " << r.facesTouched << ", volume change " << 100 * change << "% (reported "
-               << 100 * r.volumeChange << "%), voxel " << r.voxelSize << ", " << r.attempts << " attempts, " << t
-               << " s; input: " << r.inputProblems
-               << std::string(r.localFailure.empty() ? "" : "; not locally: ") << r.localFailure);
+  MESSAGE(std::string(name) << ": " << toString(r.method) << ", faces " << input.numFaces() << " -> "
+                            << r.mesh.numFaces() << ", touched " << r.facesTouched << ", volume change " << 100 * change
+                            << "% (reported " << 100 * r.volumeChange << "%), voxel " << r.voxelSize << ", "
+                            << r.attempts << " attempts, " << t << " s; input: " << r.inputProblems
+                            << std::string(r.localFailure.empty() ? "" : "; not locally: ") << r.localFailure);
   checkValid(r);
   CHECK(std::abs(change) < 0.01);
   checkMapping(input, r);
@@ -335,7 +335,7 @@ TEST_CASE("repair: a hole longer than the dynamic programme's limit is split, th
 TEST_CASE("repair: degenerate and duplicate faces are dropped locally") {
   const TriMesh full = sphere();
   TriMesh bad = full;
-  bad.faces.push_back(full.faces[5]);                                    // a duplicate
+  bad.faces.push_back(full.faces[5]);                                           // a duplicate
   bad.faces.push_back({full.faces[7][0], full.faces[7][0], full.faces[7][1]});  // a repeated corner
   const RepairedSurface r = repairCase("sphere with bad faces", bad, signedVolume(full));
   checkLocal(bad, r);
@@ -555,8 +555,9 @@ TEST_CASE("repair: the hole measure is the share of the closed surface the fans 
   CHECK(closed.holes == 0);
   CHECK(closed.holeAreaFraction() == 0);
   // A flat sheet: the fan covers it again, half of the closed surface.
-  CHECK(measureOpenness(test::sheet(4, 4, [](double u, double v) { return Vec3{u, v, 0}; })).holeAreaFraction() ==
-        doctest::Approx(0.5));
+  CHECK(measureOpenness(test::sheet(4, 4, [](double u, double v) {
+          return Vec3{u, v, 0};
+        })).holeAreaFraction() == doctest::Approx(0.5));
   // Every face of a double-sided surface has its twin, welded by coordinates or not.
   const TriMesh cup = makeDoubleSidedCup(16);
   CHECK(measureOpenness(cup).twinnedFraction() == 1.0);
@@ -577,10 +578,11 @@ TEST_CASE("repair: open sheets are refused as open surfaces, not rebuilt into in
   triangle.faces = {{0, 1, 2}};
   quad.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   quad.faces = {{0, 1, 2}, {0, 2, 3}};
-  const std::vector<std::pair<const char*, TriMesh>> sheets = {
-      {"one triangle", triangle},     {"one quad", quad},
-      {"height field", test::heightField()}, {"folded strip", test::foldedStrip()},
-      {"channel shell", test::channelShell()}};
+  const std::vector<std::pair<const char*, TriMesh>> sheets = {{"one triangle", triangle},
+                                                               {"one quad", quad},
+                                                               {"height field", test::heightField()},
+                                                               {"folded strip", test::foldedStrip()},
+                                                               {"channel shell", test::channelShell()}};
   RepairOptions always;
   always.mode = RepairMode::Always;
   for (const auto& [name, mesh] : sheets) {

@@ -11,8 +11,7 @@ namespace sealdec::test {
 /// Axis-aligned box [lo, hi], 8 vertices and 12 outward triangles.
 inline TriMesh box(Vec3 lo = {0, 0, 0}, Vec3 hi = {1, 1, 1}) {
   TriMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.points.push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
+  for (int i = 0; i < 8; ++i) m.points.push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
   m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
              {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return m;

@@ -111,10 +111,8 @@ TEST_CASE("geometry: exterior dihedral angle is above pi at convex edges, below 
   const double pi = std::numbers::pi;
   // Box edge along +y at x = 1, z = 1: top face normal +z, side face normal +x. In the
   // top face (CCW from above) that edge runs in +y.
-  CHECK(exteriorDihedralAngle({1, 0, 1}, {1, 1, 1}, {0, 0, 1}, {1, 0, 0}) ==
-        doctest::Approx(1.5 * pi));
+  CHECK(exteriorDihedralAngle({1, 0, 1}, {1, 1, 1}, {0, 0, 1}, {1, 0, 0}) == doctest::Approx(1.5 * pi));
   // The same edge seen from an L-bracket's inside corner: normals +z and -x.
-  CHECK(exteriorDihedralAngle({1, 0, 1}, {1, 1, 1}, {0, 0, 1}, {-1, 0, 0}) ==
-        doctest::Approx(0.5 * pi));
+  CHECK(exteriorDihedralAngle({1, 0, 1}, {1, 1, 1}, {0, 0, 1}, {-1, 0, 0}) == doctest::Approx(0.5 * pi));
   CHECK(exteriorDihedralAngle({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0, 0, 1}) == doctest::Approx(pi));
 }

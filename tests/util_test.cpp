@@ -33,7 +33,8 @@ TEST_CASE("spatial trees: closest points and nearest points as a search of every
     double best = std::numeric_limits<double>::infinity();
     for (Index f = 0; f < mesh.numFaces(); ++f) {
       const Triangle& t = mesh.faces[f];
-      best = std::min(best, squaredNorm(closestPointOnTriangle(p, mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]]) - p));
+      best = std::min(
+          best, squaredNorm(closestPointOnTriangle(p, mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]]) - p));
     }
     const auto [point, face] = triangles.closest(p);
     REQUIRE(face != kInvalid);

@@ -126,14 +126,15 @@ TEST_CASE("verify: decompositions of the built-in shapes pass") {
     for (const PartVerdict& p : r.parts) {
       worstVoxel = std::max(worstVoxel, voxelError(p, r.voxelSize));
       CHECK(p.leakedVolume <= p.voxelTolerance);
-      if (p.leakedVolume > 0) MESSAGE(p.name << " leaked " << p.leakedVolume << " = " << p.leakedVolume / std::pow(r.voxelSize, 3) << " voxels, tolerance " << p.voxelTolerance);
+      if (p.leakedVolume > 0)
+        MESSAGE(p.name << " leaked " << p.leakedVolume << " = " << p.leakedVolume / std::pow(r.voxelSize, 3)
+                       << " voxels, tolerance " << p.voxelTolerance);
     }
     for (const OverlapVerdict& o : r.overlaps) worstOverlap = std::max(worstOverlap, o.volume);
-    MESSAGE(name << ": " << shape.mesh.numFaces() << " faces, " << parts.size() << " parts, "
-                 << r.overlaps.size() << " pairs tested, " << r.seconds << " s; worst |voxel-exact|/(area h) "
-                 << worstVoxel << ", worst overlap " << worstOverlap << ", missing " << r.missingVolume
-                 << ", extra " << r.extraVolume << " (tolerance " << r.missingTolerance << "), volume error "
-                 << r.volumeSumError);
+    MESSAGE(name << ": " << shape.mesh.numFaces() << " faces, " << parts.size() << " parts, " << r.overlaps.size()
+                 << " pairs tested, " << r.seconds << " s; worst |voxel-exact|/(area h) " << worstVoxel
+                 << ", worst overlap " << worstOverlap << ", missing " << r.missingVolume << ", extra " << r.extraVolume
+                 << " (tolerance " << r.missingTolerance << "), volume error " << r.volumeSumError);
     CHECK(r.faces.ok);
     CHECK(r.faces.cutFaces > 0);
   }
@@ -173,12 +174,13 @@ TEST_CASE("verify: a face deleted from a part fails, with the topology test on o
         coarse.voxelSize = 16 * h;
         const VerifyReport c = verifyDecomposition(f.shape.mesh, parts, coarse);
         CHECK(hasFailure(c, "part 0: not closed: vector area"));
-        MESSAGE("at 16x the voxel size: |voxel-exact|/(area h) " << voxelError(c.parts[0], coarse.voxelSize)
-                                                                 << ", voxel test " << std::string(c.parts[0].voxelOk ? "passes" : "fails"));
+        MESSAGE("at 16x the voxel size: |voxel-exact|/(area h) "
+                << voxelError(c.parts[0], coarse.voxelSize) << ", voxel test "
+                << std::string(c.parts[0].voxelOk ? "passes" : "fails"));
         MESSAGE("deleted " << std::string(cutFace ? "cut" : "input") << " face of area " << deletedArea << " = "
                            << deletedArea / (h * h) << " voxels^2: closure " << r.parts[0].closure
-                           << ", |voxel-exact|/(area h) " << voxelError(r.parts[0], h) << ", leaked " << r.parts[0].leakedVolume << " (good part 1: "
-                           << voxelError(r.parts[1], h) << ")");
+                           << ", |voxel-exact|/(area h) " << voxelError(r.parts[0], h) << ", leaked "
+                           << r.parts[0].leakedVolume << " (good part 1: " << voxelError(r.parts[1], h) << ")");
       }
     }
   }
@@ -219,8 +221,8 @@ TEST_CASE("verify: a part translated into its neighbour fails the overlap test")
   for (Vec3& p : parts[a].points) p += step;
   const VerifyReport r = verifyDecomposition(f.shape.mesh, parts);
   INFO(allFailures(r));
-  const std::string pair = "overlap: part " + std::to_string(std::min(a, b)) + " and part " +
-                           std::to_string(std::max(a, b));
+  const std::string pair =
+      "overlap: part " + std::to_string(std::min(a, b)) + " and part " + std::to_string(std::max(a, b));
   CHECK(hasFailure(r, pair));
   CHECK(r.parts[a].ok);  // still a closed solid of the right volume
   CHECK_FALSE(r.overlapsOk);
@@ -385,8 +387,7 @@ namespace {
 /// into two triangles the same way wherever it appears. Surfaces of unions of cells of one
 /// grid thus share their faces exactly where they touch, as the parts of a decomposition
 /// and its input do.
-TriMesh cellsSurface(const std::array<std::vector<double>, 3>& breaks,
-                     const std::set<std::array<int, 3>>& cells) {
+TriMesh cellsSurface(const std::array<std::vector<double>, 3>& breaks, const std::set<std::array<int, 3>>& cells) {
   TriMesh m;
   std::map<std::array<int, 3>, Index> vertex;
   auto point = [&](std::array<int, 3> g) {
@@ -433,8 +434,8 @@ struct SlotCase {
 
 SlotCase slotCase(double thickness, double shift = 0) {
   const double x0 = 0.403, z0 = 0.3037;
-  const std::array<std::vector<double>, 3> breaks{
-      std::vector<double>{0, x0, x0 + thickness, 1}, std::vector<double>{0, 1}, std::vector<double>{0, z0, 1}};
+  const std::array<std::vector<double>, 3> breaks{std::vector<double>{0, x0, x0 + thickness, 1},
+                                                  std::vector<double>{0, 1}, std::vector<double>{0, z0, 1}};
   std::set<std::array<int, 3>> all, body;
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 2; ++k) all.insert({i, 0, k});
@@ -525,10 +526,9 @@ TEST_CASE("verify: a slab about a voxel thick pushed into its neighbour fails th
     INFO(allFailures(r));
     const OverlapVerdict* pair = overlapOf(r, 0, 1);
     REQUIRE(pair != nullptr);
-    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick, pushed in: " << pair->exact.confirmedVoxels
-                    << " of " << pair->exact.flaggedVoxels << " voxels confirmed, volume "
-                    << pair->exact.confirmedVolume << " (slab " << r.parts[1].exactVolume << ", tolerance "
-                    << pair->tolerance << ")");
+    MESSAGE("slab " << thickness / o.voxelSize << " voxels thick, pushed in: " << pair->exact.confirmedVoxels << " of "
+                    << pair->exact.flaggedVoxels << " voxels confirmed, volume " << pair->exact.confirmedVolume
+                    << " (slab " << r.parts[1].exactVolume << ", tolerance " << pair->tolerance << ")");
     CHECK_FALSE(r.overlapsOk);
     CHECK_FALSE(pair->ok);
     CHECK(pair->exact.ran);
@@ -565,7 +565,8 @@ TEST_CASE("verify: a gap between a part and its neighbour fails the missing-volu
 }
 
 #ifdef SEALDEC_CLI
-TEST_CASE("verify: sealdec check says which test decided: the slab in its slot passes by the exact test, pushed in fails") {
+TEST_CASE(
+    "verify: sealdec check says which test decided: the slab in its slot passes by the exact test, pushed in fails") {
   std::string output;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sealdec_verify_cli_slot";
   for (bool pushed : {false, true}) {
@@ -629,10 +630,11 @@ TEST_CASE("verify: a comb holding eight slabs about a voxel thick passes, its le
   INFO(allFailures(r));
   const PartVerdict& body = r.parts[0];
   MESSAGE("comb: voxel volume " << body.voxelVolume << " vs exact " << body.exactVolume << " (tolerance "
-                                << body.voxelTolerance << "), leaked " << body.leakedVolume << "; exact: "
-                                << body.voxelVolumeExact.confirmedVoxels << " of " << body.voxelVolumeExact.flaggedVoxels
-                                << " and " << body.leakExact.confirmedVoxels << " of " << body.leakExact.flaggedVoxels
-                                << " confirmed, " << r.exactSeconds << " s of " << r.seconds);
+                                << body.voxelTolerance << "), leaked " << body.leakedVolume
+                                << "; exact: " << body.voxelVolumeExact.confirmedVoxels << " of "
+                                << body.voxelVolumeExact.flaggedVoxels << " and " << body.leakExact.confirmedVoxels
+                                << " of " << body.leakExact.flaggedVoxels << " confirmed, " << r.exactSeconds
+                                << " s of " << r.seconds);
   CHECK(r.ok());
   CHECK(body.voxelVolumeExact.ran);
   CHECK(body.voxelVolumeExact.confirmedVoxels == 0);

@@ -29,8 +29,7 @@ TriMesh gridBox(Vec3 size, int m, std::vector<int>* side = nullptr) {
   std::map<std::array<int, 3>, Index> vertexOf;
   auto vertex = [&](std::array<int, 3> lattice) {
     auto [it, inserted] = vertexOf.try_emplace(lattice, mesh.numVertices());
-    if (inserted)
-      mesh.points.push_back({size.x * lattice[0] / m, size.y * lattice[1] / m, size.z * lattice[2] / m});
+    if (inserted) mesh.points.push_back({size.x * lattice[0] / m, size.y * lattice[1] / m, size.z * lattice[2] / m});
     return it->second;
   };
   for (int axis = 0; axis < 3; ++axis)
@@ -373,8 +372,8 @@ TEST_CASE("vsa: on the lbracket a region boundary runs along the concave crease"
       Index from = edges.vertices[e][0], to = edges.vertices[e][1];
       for (int k = 0; k < 3; ++k)
         if (t[k] == edges.vertices[e][1] && t[(k + 1) % 3] == edges.vertices[e][0]) std::swap(from, to);
-      const double psi = exteriorDihedralAngle(mesh.points[from], mesh.points[to], faceNormal(mesh, f0),
-                                               faceNormal(mesh, f1));
+      const double psi =
+          exteriorDihedralAngle(mesh.points[from], mesh.points[to], faceNormal(mesh, f0), faceNormal(mesh, f1));
       if (psi > 0.9 * std::numbers::pi) continue;
       const Vec3 mid = (mesh.points[from] + mesh.points[to]) * 0.5;
       CHECK(std::abs(mid.x - 0.5) < 0.15);  // the only concave feature is the crease

@@ -30,13 +30,13 @@ struct DecompositionProblem {
   const TriMesh* surface = nullptr;
   TetMesh tets;
   EdgeTable edges;
-  std::vector<Index> faceNeighbours;   ///< 3 per face, across edge k
-  std::vector<double> edgeAngle;       ///< exterior dihedral angle ψ per edge
+  std::vector<Index> faceNeighbours;  ///< 3 per face, across edge k
+  std::vector<double> edgeAngle;      ///< exterior dihedral angle ψ per edge
   std::vector<double> edgeLength;
   double meanEdgeLength = 0;
   std::vector<double> faceArea;
   double totalArea = 0;
-  std::vector<Index> faceRegion;       ///< connected input region of each face
+  std::vector<Index> faceRegion;          ///< connected input region of each face
   std::vector<std::int32_t> regionLabel;  ///< input label of each region
   std::vector<double> regionArea;
   std::vector<Index> regionFaceCount;
@@ -59,9 +59,9 @@ struct RegionPiece {
 /// A sub-mesh: a set of tets of the shared TetMesh, with the surface faces it holds
 /// grouped into region pieces.
 struct SubMesh {
-  std::vector<Index> tets;            ///< ascending
-  std::vector<Index> faces;           ///< input faces held, ascending
-  std::vector<Index> facePiece;       ///< per entry of `faces`
+  std::vector<Index> tets;       ///< ascending
+  std::vector<Index> faces;      ///< input faces held, ascending
+  std::vector<Index> facePiece;  ///< per entry of `faces`
   std::vector<RegionPiece> pieces;
   std::vector<std::array<Index, 2>> cutRegionPairs;  ///< region pairs cut in the lineage
   /// Regions that seeded a cut not made here or in an ancestor, because their side would

@@ -30,7 +30,8 @@ void forEachInOrder(Index n, const std::function<void(Index)>& body) {
 // relaxed atomic access makes those reads well defined, and contains() is exact whatever
 // value it reads.
 void SubMesh::claim(const DecompositionProblem& problem) const {
-  for (Index i = 0; i < tets.size(); ++i) std::atomic_ref<Index>(problem.tetLocal[tets[i]]).store(i, std::memory_order_relaxed);
+  for (Index i = 0; i < tets.size(); ++i)
+    std::atomic_ref<Index>(problem.tetLocal[tets[i]]).store(i, std::memory_order_relaxed);
 }
 
 namespace {

@@ -83,11 +83,11 @@ void checkMemoryLimit(const TriMesh& mesh, const DecomposeOptions& options) {
   const double volume = volumeForEstimate(mesh, options.tet);
   const std::uint64_t need = estimatePeakMemory(mesh.numFaces(), volume, options);
   if (need <= options.maxMemoryBytes) return;
-  throw Error(ErrorCode::ResourceLimit,
-              "decomposing " + std::to_string(mesh.numFaces()) + " faces (about " +
-                  std::to_string(estimateTetCount(mesh.numFaces(), volume, options.tet)) +
-                  " tets) would need up to " + formatBytes(need) + " (estimated), more than the memory limit of " +
-                  formatBytes(options.maxMemoryBytes));
+  throw Error(ErrorCode::ResourceLimit, "decomposing " + std::to_string(mesh.numFaces()) + " faces (about " +
+                                            std::to_string(estimateTetCount(mesh.numFaces(), volume, options.tet)) +
+                                            " tets) would need up to " + formatBytes(need) +
+                                            " (estimated), more than the memory limit of " +
+                                            formatBytes(options.maxMemoryBytes));
 }
 
 std::string formatBytes(std::uint64_t bytes) {
@@ -99,8 +99,10 @@ std::string formatBytes(std::uint64_t bytes) {
     ++unit;
   }
   char text[32];
-  if (unit == 0) std::snprintf(text, sizeof text, "%llu B", static_cast<unsigned long long>(bytes));
-  else std::snprintf(text, sizeof text, value < 10 ? "%.2f %s" : value < 100 ? "%.1f %s" : "%.0f %s", value, kUnits[unit]);
+  if (unit == 0)
+    std::snprintf(text, sizeof text, "%llu B", static_cast<unsigned long long>(bytes));
+  else
+    std::snprintf(text, sizeof text, value < 10 ? "%.2f %s" : value < 100 ? "%.1f %s" : "%.0f %s", value, kUnits[unit]);
   return text;
 }
 

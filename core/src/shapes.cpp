@@ -7,7 +7,6 @@
 #include <numeric>
 #include <string>
 
-
 #include "openvdb/openvdb_api.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
@@ -24,8 +23,7 @@ constexpr double kPi = std::numbers::pi;
 // Primitives and the closed-form volumes of the overlaps the shapes are designed around.
 
 ShapePrimitive sphere(std::string name, Vec3 centre, double radius) {
-  return {std::move(name), PrimitiveKind::Sphere, centre, centre, radius,
-          4.0 / 3.0 * kPi * radius * radius * radius};
+  return {std::move(name), PrimitiveKind::Sphere, centre, centre, radius, 4.0 / 3.0 * kPi * radius * radius * radius};
 }
 
 ShapePrimitive box(std::string name, Vec3 lo, Vec3 hi) {
@@ -34,18 +32,26 @@ ShapePrimitive box(std::string name, Vec3 lo, Vec3 hi) {
 }
 
 ShapePrimitive cylinder(std::string name, Vec3 a, Vec3 b, double radius) {
-  return {std::move(name), PrimitiveKind::Cylinder, a, b, radius,
-          kPi * radius * radius * norm(b - a)};
+  return {std::move(name), PrimitiveKind::Cylinder, a, b, radius, kPi * radius * radius * norm(b - a)};
 }
 
 ShapePrimitive capsule(std::string name, Vec3 a, Vec3 b, double radius) {
-  return {std::move(name), PrimitiveKind::Capsule, a, b, radius,
+  return {std::move(name),
+          PrimitiveKind::Capsule,
+          a,
+          b,
+          radius,
           kPi * radius * radius * norm(b - a) + 4.0 / 3.0 * kPi * radius * radius * radius};
 }
 
 ShapePrimitive torus(std::string name, Vec3 centre, Vec3 axis, double major, double tube) {
-  return {std::move(name), PrimitiveKind::Torus, centre, centre + normalized(axis), major,
-          2 * kPi * kPi * major * tube * tube, tube};
+  return {std::move(name),
+          PrimitiveKind::Torus,
+          centre,
+          centre + normalized(axis),
+          major,
+          2 * kPi * kPi * major * tube * tube,
+          tube};
 }
 
 /// Volume of the part of a torus (ShapePrimitive of kind Torus, axis along y) inside the
@@ -192,8 +198,8 @@ ShapeDefinition defineDumbbell() {
   ShapeDefinition d;
   d.primitives = {sphere("ball_left", {-c, 0, 0}, R), sphere("ball_right", {c, 0, 0}, R),
                   cylinder("bar", {-c, 0, 0}, {c, 0, 0}, r)};
-  d.analyticVolume = d.primitives[0].volume + d.primitives[1].volume + d.primitives[2].volume -
-                     2 * cylinderFromCentreInBall(R, r);
+  d.analyticVolume =
+      d.primitives[0].volume + d.primitives[1].volume + d.primitives[2].volume - 2 * cylinderFromCentreInBall(R, r);
   d.minThickness = 2 * r;
   return d;
 }
@@ -206,8 +212,7 @@ ShapeDefinition defineTable() {
   d.primitives = {box("top", {-1.5, -1.0, slabLo}, {1.5, 1.0, slabHi})};
   const char* names[4] = {"leg_front_left", "leg_front_right", "leg_back_left", "leg_back_right"};
   const double xs[4] = {1.2, 1.2, -1.2, -1.2}, ys[4] = {0.7, -0.7, 0.7, -0.7};
-  for (int i = 0; i < 4; ++i)
-    d.primitives.push_back(cylinder(names[i], {xs[i], ys[i], 0}, {xs[i], ys[i], legTop}, r));
+  for (int i = 0; i < 4; ++i) d.primitives.push_back(cylinder(names[i], {xs[i], ys[i], 0}, {xs[i], ys[i], legTop}, r));
   d.analyticVolume = d.primitives[0].volume + 4 * kPi * r * r * slabLo;
   d.minThickness = std::min(slabHi - slabLo, 2 * r);
   return d;
@@ -217,8 +222,8 @@ ShapeDefinition defineTable() {
 ShapeDefinition defineLBracket() {
   ShapeDefinition d;
   d.primitives = {box("base", {0, 0, 0}, {2, 1, 0.5}), box("upright", {0, 0, 0}, {0.5, 1, 2})};
-  d.analyticVolume = d.primitives[0].volume + d.primitives[1].volume -
-                     boxIntersectionVolume(d.primitives[0], d.primitives[1]);
+  d.analyticVolume =
+      d.primitives[0].volume + d.primitives[1].volume - boxIntersectionVolume(d.primitives[0], d.primitives[1]);
   d.minThickness = 0.5;
   return d;
 }
@@ -227,8 +232,7 @@ ShapeDefinition defineLBracket() {
 ShapeDefinition defineTPipe() {
   const double R = 0.5, r = 0.35;
   ShapeDefinition d;
-  d.primitives = {cylinder("main", {-1.5, 0, 0}, {1.5, 0, 0}, R),
-                  cylinder("branch", {0, 0, 0}, {0, 0, 1.5}, r)};
+  d.primitives = {cylinder("main", {-1.5, 0, 0}, {1.5, 0, 0}, R), cylinder("branch", {0, 0, 0}, {0, 0, 1.5}, r)};
   d.analyticVolume = d.primitives[0].volume + d.primitives[1].volume - branchInCylinder(R, r);
   d.minThickness = 2 * r;
   return d;
@@ -245,8 +249,7 @@ ShapeDefinition defineAnt() {
   const double Rt = 0.55, Rh = 0.4, Ra = 0.7, r = 0.14, legLength = 1.4, drop = 0.6;
   const Vec3 thorax{0, 0, 0}, head{0.78, 0, 0.2}, abdomen{-1.1, 0, 0.3};
   ShapeDefinition d;
-  d.primitives = {sphere("thorax", thorax, Rt), sphere("head", head, Rh),
-                  sphere("abdomen", abdomen, Ra)};
+  d.primitives = {sphere("thorax", thorax, Rt), sphere("head", head, Rh), sphere("abdomen", abdomen, Ra)};
   const char* names[6] = {"leg_front_left",  "leg_middle_left",  "leg_rear_left",
                           "leg_front_right", "leg_middle_right", "leg_rear_right"};
   const double azimuths[6] = {45, 90, 135, -45, -90, -135};
@@ -255,11 +258,10 @@ ShapeDefinition defineAnt() {
     const Vec3 dir = normalized(Vec3{std::cos(t), std::sin(t), -drop});
     d.primitives.push_back(capsule(names[i], thorax, thorax + legLength * dir, r));
   }
-  const double legOutside = kPi * r * r * legLength + 2.0 / 3.0 * kPi * r * r * r -
-                            cylinderFromCentreInBall(Rt, r);
+  const double legOutside = kPi * r * r * legLength + 2.0 / 3.0 * kPi * r * r * r - cylinderFromCentreInBall(Rt, r);
   d.analyticVolume = d.primitives[0].volume + d.primitives[1].volume + d.primitives[2].volume -
-                     lensVolume(Rt, Rh, norm(head - thorax)) -
-                     lensVolume(Rt, Ra, norm(abdomen - thorax)) + 6 * legOutside;
+                     lensVolume(Rt, Rh, norm(head - thorax)) - lensVolume(Rt, Ra, norm(abdomen - thorax)) +
+                     6 * legOutside;
   d.minThickness = 2 * r;
   d.minGap = 0.17;
   return d;
@@ -281,8 +283,8 @@ ShapeDefinition defineCup() {
                   torus("handle", {inner + major + tube, 0, 0.5}, {0, 1, 0}, major, tube)};
   d.carved = {capsule("inside", {0, 0, bowl}, {0, 0, height + 0.5}, r)};
   const double inside = 2.0 / 3.0 * kPi * r * r * r + kPi * r * r * (height - bowl);
-  d.analyticVolume = d.primitives[0].volume - inside + d.primitives[1].volume -
-                     torusInVerticalCylinder(d.primitives[1], R);
+  d.analyticVolume =
+      d.primitives[0].volume - inside + d.primitives[1].volume - torusInVerticalCylinder(d.primitives[1], R);
   d.minThickness = R - r;
   d.minGap = inner + 2 * tube - R;
   return d;
@@ -293,9 +295,8 @@ struct NamedDefinition {
   ShapeDefinition (*define)();
 };
 constexpr NamedDefinition kShapes[] = {
-    {"sphere", defineSphere},     {"box", defineBox},     {"dumbbell", defineDumbbell},
-    {"table", defineTable},       {"lbracket", defineLBracket}, {"tpipe", defineTPipe},
-    {"ant", defineAnt},           {"cup", defineCup},
+    {"sphere", defineSphere},     {"box", defineBox},     {"dumbbell", defineDumbbell}, {"table", defineTable},
+    {"lbracket", defineLBracket}, {"tpipe", defineTPipe}, {"ant", defineAnt},           {"cup", defineCup},
 };
 
 constexpr int kMaxResolution = 2048;
@@ -355,9 +356,9 @@ double solidDistance(const SolidPrimitives& solid, Vec3 p) {
 constexpr int kHalfWidth = 3;
 /// The lattice is shifted (latticeShift) so that no plane of a box (all at round
 /// coordinates) falls on lattice points, where a zero sample would put several dual
-/// vertices at one position and create zero-area faces. Even so, at rare resolutions two neighbouring cells' dual vertices land on the same point
-/// (both cells' edge crossings lie on their shared face), giving a zero-area face. Such a
-/// coincidence depends on where the lattice falls, so makeShape retries with other shifts.
+/// vertices at one position and create zero-area faces. Even so, at rare resolutions two neighbouring cells' dual
+/// vertices land on the same point (both cells' edge crossings lie on their shared face), giving a zero-area face. Such
+/// a coincidence depends on where the lattice falls, so makeShape retries with other shifts.
 constexpr int kLatticeAttempts = 4;
 
 /// Samples the union's signed distance on a narrow-band level set and meshes its zero
@@ -376,9 +377,7 @@ openvdb_module::Isosurface sampleAndMesh(const SolidPrimitives& primitives, cons
     lo[i] = static_cast<int>(std::floor(lo[i] / 8.0)) * 8;  // align with leaf nodes
   }
   const double skipDistance = band + 3.5 * std::sqrt(3.0) * voxel;
-  auto world = [&](int i, int j, int k) {
-    return Vec3{i * voxel + shift.x, j * voxel + shift.y, k * voxel + shift.z};
-  };
+  auto world = [&](int i, int j, int k) { return Vec3{i * voxel + shift.x, j * voxel + shift.y, k * voxel + shift.z}; };
   std::vector<openvdb_module::SampleBlock> blocks;
   openvdb_module::SampleBlock block;
   for (int bi = lo[0]; bi <= hi[0]; bi += 8)
@@ -443,8 +442,7 @@ void projectOntoSurface(TriMesh& mesh, const SolidPrimitives& primitives, double
     reverted = false;
     for (const Triangle& t : mesh.faces) {
       const Vec3 before = cross(original[t[1]] - original[t[0]], original[t[2]] - original[t[0]]);
-      const Vec3 after =
-          cross(mesh.points[t[1]] - mesh.points[t[0]], mesh.points[t[2]] - mesh.points[t[0]]);
+      const Vec3 after = cross(mesh.points[t[1]] - mesh.points[t[0]], mesh.points[t[2]] - mesh.points[t[0]]);
       const double nb = norm(before), na = norm(after);
       if (na >= 0.01 * nb && dot(before, after) >= 0.35 * nb * na) continue;
       for (Index v : t)
@@ -456,8 +454,7 @@ void projectOntoSurface(TriMesh& mesh, const SolidPrimitives& primitives, double
   }
 }
 
-std::vector<std::int32_t> labelFaces(const TriMesh& mesh, std::span<const ShapePrimitive> primitives,
-                                     double extent) {
+std::vector<std::int32_t> labelFaces(const TriMesh& mesh, std::span<const ShapePrimitive> primitives, double extent) {
   // Coplanar faces of two primitives (the lbracket's shared outer walls) give equal
   // distances up to rounding; a tolerance makes the lower index win them consistently.
   const double tie = 1e-9 * extent;
@@ -482,11 +479,16 @@ std::vector<std::int32_t> labelFaces(const TriMesh& mesh, std::span<const ShapeP
 
 const char* toString(PrimitiveKind kind) {
   switch (kind) {
-    case PrimitiveKind::Sphere: return "sphere";
-    case PrimitiveKind::Box: return "box";
-    case PrimitiveKind::Cylinder: return "cylinder";
-    case PrimitiveKind::Capsule: return "capsule";
-    case PrimitiveKind::Torus: return "torus";
+    case PrimitiveKind::Sphere:
+      return "sphere";
+    case PrimitiveKind::Box:
+      return "box";
+    case PrimitiveKind::Cylinder:
+      return "cylinder";
+    case PrimitiveKind::Capsule:
+      return "capsule";
+    case PrimitiveKind::Torus:
+      return "torus";
   }
   return "unknown";
 }
@@ -527,9 +529,7 @@ double signedDistance(const ShapePrimitive& q, Vec3 p) {
   return std::numeric_limits<double>::infinity();
 }
 
-double signedDistance(const Shape& shape, Vec3 p) {
-  return solidDistance({shape.primitives, shape.carved}, p);
-}
+double signedDistance(const Shape& shape, Vec3 p) { return solidDistance({shape.primitives, shape.carved}, p); }
 
 std::vector<std::string> shapeNames() {
   std::vector<std::string> names;
@@ -543,10 +543,9 @@ Shape makeShape(const std::string& name, const ShapeOptions& options) {
   ShapeDefinition definition = lookup(name);
   const int minimum = minResolutionOf(definition);
   if (options.resolution < minimum || options.resolution > kMaxResolution)
-    throw Error(ErrorCode::InvalidArgument,
-                "shape '" + name + "': resolution " + std::to_string(options.resolution) +
-                    " out of range [" + std::to_string(minimum) + ", " +
-                    std::to_string(kMaxResolution) + "]");
+    throw Error(ErrorCode::InvalidArgument, "shape '" + name + "': resolution " + std::to_string(options.resolution) +
+                                                " out of range [" + std::to_string(minimum) + ", " +
+                                                std::to_string(kMaxResolution) + "]");
   const Box bounds = definitionBounds(definition);
   const double extent = largestExtent(bounds);
   Shape shape;
@@ -559,9 +558,8 @@ Shape makeShape(const std::string& name, const ShapeOptions& options) {
     const TopologyReport report = checkTopology(shape.mesh);
     if (report.isClosedSolid()) break;
     if (attempt + 1 == kLatticeAttempts)
-      throw Error(ErrorCode::NonManifold,
-                  "shape '" + name + "' at resolution " + std::to_string(options.resolution) +
-                      " did not mesh as a closed solid: " + report.problems());
+      throw Error(ErrorCode::NonManifold, "shape '" + name + "' at resolution " + std::to_string(options.resolution) +
+                                              " did not mesh as a closed solid: " + report.problems());
   }
   shape.labels = labelFaces(shape.mesh, definition.primitives, extent);
   shape.primitives = std::move(definition.primitives);

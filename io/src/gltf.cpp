@@ -93,8 +93,8 @@ std::string encodeGlb(std::span<const NamedMesh> meshes) {
     for (const Triangle& t : m.mesh->faces)
       for (Index v : t)
         if (v >= m.mesh->points.size())
-          throw Error(ErrorCode::InvalidArgument, "cannot write a glTF file: a face of " + m.name +
-                                                      " references a vertex out of range");
+          throw Error(ErrorCode::InvalidArgument,
+                      "cannot write a glTF file: a face of " + m.name + " references a vertex out of range");
     bytes += 12 * m.mesh->points.size() + 12 * m.mesh->faces.size();
   }
   // The GLB header's lengths are 32-bit.
@@ -147,11 +147,13 @@ std::vector<T> accessorValues(const tinygltf::Model& model, int index, int compo
   if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size()) fail("an accessor index out of range");
   const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
   if (a.componentType != componentType || a.type != type) fail("an accessor of an unexpected type");
-  if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size()) fail("a sparse or viewless accessor");
+  if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
+    fail("a sparse or viewless accessor");
   const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
   const std::size_t components = type == TINYGLTF_TYPE_VEC3 ? 3 : 1;
   const std::size_t stride = view.byteStride ? view.byteStride : components * sizeof(T);
-  if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) fail("a buffer index out of range");
+  if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+    fail("a buffer index out of range");
   const std::vector<unsigned char>& data = model.buffers[static_cast<std::size_t>(view.buffer)].data;
   if (a.count > data.size()) fail("an accessor counts more elements than its buffer has bytes");
   const std::size_t begin = view.byteOffset + a.byteOffset;
@@ -170,7 +172,8 @@ std::vector<std::uint32_t> primitiveIndices(const tinygltf::Model& model, int in
     throw Error(ErrorCode::ParseError, name + ": a primitive without indices");
   switch (model.accessors[static_cast<std::size_t>(index)].componentType) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-      return accessorValues<std::uint32_t>(model, index, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, name);
+      return accessorValues<std::uint32_t>(model, index, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                           name);
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
       const auto v = accessorValues<std::uint16_t>(model, index, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
                                                    TINYGLTF_TYPE_SCALAR, name);
@@ -184,13 +187,16 @@ std::vector<std::uint32_t> primitiveIndices(const tinygltf::Model& model, int in
 /// Adds a triangle primitive's geometry to `mesh`.
 void addPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, TriMesh& mesh,
                   const std::string& name) {
-  if (primitive.mode != TINYGLTF_MODE_TRIANGLES) throw Error(ErrorCode::ParseError, name + ": a primitive that is not triangles");
+  if (primitive.mode != TINYGLTF_MODE_TRIANGLES)
+    throw Error(ErrorCode::ParseError, name + ": a primitive that is not triangles");
   const auto position = primitive.attributes.find("POSITION");
-  if (position == primitive.attributes.end()) throw Error(ErrorCode::ParseError, name + ": a primitive without positions");
+  if (position == primitive.attributes.end())
+    throw Error(ErrorCode::ParseError, name + ": a primitive without positions");
   const std::vector<float> xyz =
       accessorValues<float>(model, position->second, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, name);
   const std::vector<std::uint32_t> indices = primitiveIndices(model, primitive.indices, name);
-  if (indices.size() % 3 != 0) throw Error(ErrorCode::ParseError, name + ": an index count that is not a multiple of 3");
+  if (indices.size() % 3 != 0)
+    throw Error(ErrorCode::ParseError, name + ": an index count that is not a multiple of 3");
   const Index offset = mesh.numVertices();
   const std::size_t vertices = xyz.size() / 3;
   for (std::size_t i = 0; i < xyz.size(); i += 3) mesh.points.push_back({xyz[i], xyz[i + 1], xyz[i + 2]});
@@ -209,11 +215,13 @@ std::vector<ReadNamedMesh> readGlb(std::string_view bytes, const std::string& na
   std::string error, warning;
   if (!loader.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
                                    static_cast<unsigned int>(bytes.size())))
-    throw Error(ErrorCode::ParseError, name + ": " + (error.empty() ? "not a glTF binary" : error.substr(0, error.find('\n'))));
+    throw Error(ErrorCode::ParseError,
+                name + ": " + (error.empty() ? "not a glTF binary" : error.substr(0, error.find('\n'))));
   std::vector<ReadNamedMesh> out;
   for (const tinygltf::Node& node : model.nodes) {
     if (node.mesh < 0) continue;
-    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) throw Error(ErrorCode::ParseError, name + ": a node's mesh is out of range");
+    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size())
+      throw Error(ErrorCode::ParseError, name + ": a node's mesh is out of range");
     const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
     ReadNamedMesh read;
     read.name = node.name.empty() ? mesh.name : node.name;

@@ -132,7 +132,8 @@ class TextCursor {
   double coordinate() {
     const char* start = p_;
     const double v = number("a coordinate");
-    if (!std::isfinite(v)) fail("non-finite coordinate " + quote(std::string_view(start, static_cast<std::size_t>(p_ - start))));
+    if (!std::isfinite(v))
+      fail("non-finite coordinate " + quote(std::string_view(start, static_cast<std::size_t>(p_ - start))));
     return v;
   }
 
@@ -165,9 +166,7 @@ class TextCursor {
     return false;
   }
   /// True if the next character can start a decimal integer.
-  bool startsNumber() const {
-    return p_ != end_ && ((*p_ >= '0' && *p_ <= '9') || *p_ == '-' || *p_ == '+');
-  }
+  bool startsNumber() const { return p_ != end_ && ((*p_ >= '0' && *p_ <= '9') || *p_ == '-' || *p_ == '+'); }
   /// True at whitespace, the end, or a comment.
   bool atDelimiter() const { return p_ == end_ || isSpace(*p_) || (comment_ != '\0' && *p_ == comment_); }
 
@@ -299,9 +298,9 @@ inline void checkWritable(const TriMesh& mesh) {
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     for (Index v : mesh.faces[f]) {
       if (v >= nv) {
-        throw Error(ErrorCode::InvalidArgument, "cannot write mesh: face " + std::to_string(f) +
-                                                    " references vertex " + std::to_string(v) + " but there are " +
-                                                    std::to_string(nv) + " vertices");
+        throw Error(ErrorCode::InvalidArgument, "cannot write mesh: face " + std::to_string(f) + " references vertex " +
+                                                    std::to_string(v) + " but there are " + std::to_string(nv) +
+                                                    " vertices");
       }
     }
   }

@@ -17,7 +17,6 @@ constexpr std::string_view kFaceProperties =
     "property list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
     "property int part\nend_header\n";
 
-
 template <class T>
 T getLittle(const char* p) {
   unsigned char b[sizeof(T)];
@@ -29,8 +28,9 @@ T getLittle(const char* p) {
 }
 
 std::string header(std::size_t vertices, std::size_t faces) {
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by sealdec: faces coloured by part\n"
-                    "element vertex ";
+  std::string out =
+      "ply\nformat binary_little_endian 1.0\ncomment written by sealdec: faces coloured by part\n"
+      "element vertex ";
   detail::appendUint(out, vertices);
   out += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
   detail::appendUint(out, faces);
@@ -58,7 +58,8 @@ std::string encodeLabelsPly(const TriMesh& mesh, std::span<const Index> facePart
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     if (facePart[f] >= partColours.size())
       throw Error(ErrorCode::InvalidArgument, "cannot write the labelled mesh: face " + std::to_string(f) +
-                                                  " is in part " + std::to_string(facePart[f]) + ", which has no colour");
+                                                  " is in part " + std::to_string(facePart[f]) +
+                                                  ", which has no colour");
     out += static_cast<char>(3);
     for (Index v : mesh.faces[f]) detail::putLittle(out, static_cast<std::int32_t>(v));
     const Rgb c = partColours[facePart[f]];
@@ -105,8 +106,8 @@ LabelsPly readLabelsPly(std::string_view data, const std::string& name) {
       t[k] = static_cast<Index>(v);
     }
     out.mesh.faces.push_back(t);
-    out.faceColour.push_back({static_cast<std::uint8_t>(p[13]), static_cast<std::uint8_t>(p[14]),
-                              static_cast<std::uint8_t>(p[15])});
+    out.faceColour.push_back(
+        {static_cast<std::uint8_t>(p[13]), static_cast<std::uint8_t>(p[14]), static_cast<std::uint8_t>(p[15])});
     const std::int32_t part = getLittle<std::int32_t>(p + 16);
     if (part < 0) detail::fail(name, "a negative part");
     out.facePart.push_back(static_cast<Index>(part));

@@ -17,10 +17,14 @@ namespace fs = std::filesystem;
 
 const char* toString(MeshFormat format) {
   switch (format) {
-    case MeshFormat::Off: return "off";
-    case MeshFormat::Obj: return "obj";
-    case MeshFormat::Ply: return "ply";
-    case MeshFormat::Stl: return "stl";
+    case MeshFormat::Off:
+      return "off";
+    case MeshFormat::Obj:
+      return "obj";
+    case MeshFormat::Ply:
+      return "ply";
+    case MeshFormat::Stl:
+      return "stl";
   }
   return "unknown";
 }
@@ -59,7 +63,8 @@ std::string readFileBytes(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) throw Error(ErrorCode::FileNotFound, "cannot open " + path.string() + ": no such file");
-  if (fs::is_directory(status)) throw Error(ErrorCode::FileNotFound, "cannot read " + path.string() + ": it is a directory");
+  if (fs::is_directory(status))
+    throw Error(ErrorCode::FileNotFound, "cannot read " + path.string() + ": it is a directory");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::FileNotFound, "cannot open " + path.string() + systemReason());
@@ -97,10 +102,14 @@ void writeFileBytes(const fs::path& path, std::string_view bytes) {
 
 ReadResult readMeshFromBuffer(std::string_view data, MeshFormat format, const std::string& name) {
   switch (format) {
-    case MeshFormat::Off: return readOff(data, name);
-    case MeshFormat::Obj: return readObj(data, name);
-    case MeshFormat::Ply: return readPly(data, name);
-    case MeshFormat::Stl: return readStl(data, name);
+    case MeshFormat::Off:
+      return readOff(data, name);
+    case MeshFormat::Obj:
+      return readObj(data, name);
+    case MeshFormat::Ply:
+      return readPly(data, name);
+    case MeshFormat::Stl:
+      return readStl(data, name);
   }
   throw Error(ErrorCode::InvalidArgument, "unknown mesh format");
 }
@@ -117,10 +126,14 @@ TriMesh readMesh(const fs::path& path, MeshFormat format) { return readMeshWithW
 
 std::string encodeMesh(const TriMesh& mesh, MeshFormat format, const WriteOptions& options) {
   switch (format) {
-    case MeshFormat::Off: return encodeOff(mesh);
-    case MeshFormat::Obj: return encodeObj(mesh);
-    case MeshFormat::Ply: return encodePly(mesh, options.encoding);
-    case MeshFormat::Stl: return encodeStl(mesh, options.encoding);
+    case MeshFormat::Off:
+      return encodeOff(mesh);
+    case MeshFormat::Obj:
+      return encodeObj(mesh);
+    case MeshFormat::Ply:
+      return encodePly(mesh, options.encoding);
+    case MeshFormat::Stl:
+      return encodeStl(mesh, options.encoding);
   }
   throw Error(ErrorCode::InvalidArgument, "unknown mesh format");
 }
@@ -151,8 +164,10 @@ std::vector<Index> labelsOfFileFaces(const ReadResult& read, const std::vector<I
     for (end = begin; end < labels.size() && read.polygonOfTriangle[end] == f; ++end) {
       const double a = faceArea(read.mesh, static_cast<Index>(end));
       auto it = std::find_if(areas.begin(), areas.end(), [&](const auto& e) { return e.first == labels[end]; });
-      if (it == areas.end()) areas.emplace_back(labels[end], a);
-      else it->second += a;
+      if (it == areas.end())
+        areas.emplace_back(labels[end], a);
+      else
+        it->second += a;
     }
     auto best = areas.begin();
     for (auto it = areas.begin(); it != areas.end(); ++it)

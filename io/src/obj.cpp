@@ -13,11 +13,11 @@ namespace {
 
 // Statements that carry no surface geometry; skipped without a word.
 bool isQuietlyIgnored(std::string_view keyword) {
-  static constexpr std::string_view kQuiet[] = {"vt", "vn", "vp", "g", "o", "s", "usemtl", "mtllib", "usemap",
-                                                "maplib", "mg", "lod", "bevel", "c_interp", "d_interp", "shadow_obj",
-                                                "trace_obj", "cstype", "deg", "bmat", "step", "curv", "curv2",
-                                                "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "ctech",
-                                                "stech"};
+  static constexpr std::string_view kQuiet[] = {
+      "vt",     "vn",   "vp",   "g",     "o",        "s",        "usemtl",     "mtllib",    "usemap",
+      "maplib", "mg",   "lod",  "bevel", "c_interp", "d_interp", "shadow_obj", "trace_obj", "cstype",
+      "deg",    "bmat", "step", "curv",  "curv2",    "surf",     "parm",       "trim",      "hole",
+      "scrv",   "sp",   "end",  "con",   "ctech",    "stech"};
   for (std::string_view q : kQuiet) {
     if (keyword == q) return true;
   }
@@ -87,7 +87,8 @@ ReadResult readObj(std::string_view data, const std::string& name) {
         }
         corners.push_back(static_cast<Index>(absolute - 1));
       }
-      if (corners.size() < 3) in.fail("face with " + std::to_string(corners.size()) + " corners (a face needs at least 3)");
+      if (corners.size() < 3)
+        in.fail("face with " + std::to_string(corners.size()) + " corners (a face needs at least 3)");
       if (corners.size() == 3) {
         mesh.faces.push_back({corners[0], corners[1], corners[2]});
       } else {
@@ -116,8 +117,9 @@ ReadResult readObj(std::string_view data, const std::string& name) {
   }
   polygons.finish(result, name, "line");
   if (ignored.count != 0) {
-    result.warnings.push_back(name + ": " + std::to_string(ignored.count) + " statements other than v and f ignored (first " +
-                              ignored.firstKeyword + " on line " + std::to_string(ignored.firstLine) + ")");
+    result.warnings.push_back(name + ": " + std::to_string(ignored.count) +
+                              " statements other than v and f ignored (first " + ignored.firstKeyword + " on line " +
+                              std::to_string(ignored.firstLine) + ")");
   }
   return result;
 }

@@ -59,7 +59,8 @@ std::map<std::string, Rgb, std::less<>> readMtlColours(std::string_view mtl, con
       detail::TextCursor in(rest, name, '#');
       in.setLine(lineNumber);
       std::uint8_t c[3];
-      for (auto& v : c) v = static_cast<std::uint8_t>(std::lround(std::clamp(in.number("a colour value"), 0.0, 1.0) * 255));
+      for (auto& v : c)
+        v = static_cast<std::uint8_t>(std::lround(std::clamp(in.number("a colour value"), 0.0, 1.0) * 255));
       colours[current] = {c[0], c[1], c[2]};
     }
   }

@@ -54,7 +54,8 @@ ReadResult readOff(std::string_view data, const std::string& name) {
   if (in.moreOnLine()) in.integer("the edge count");
   if (in.moreOnLine()) in.fail("unexpected " + detail::quote(in.peekToken()) + " after the counts");
   if (nv < 0 || nf < 0) in.fail("negative vertex or face count");
-  if (static_cast<std::uint64_t>(nv) >= kInvalid) in.fail("too many vertices (" + std::to_string(nv) + ") for 32-bit indices");
+  if (static_cast<std::uint64_t>(nv) >= kInvalid)
+    in.fail("too many vertices (" + std::to_string(nv) + ") for 32-bit indices");
   if (nf == 0) in.fail("the header declares no faces");
 
   TriMesh& mesh = result.mesh;
@@ -77,7 +78,8 @@ ReadResult readOff(std::string_view data, const std::string& name) {
     }
   }
   if (extraValuesLine != 0 && result.warnings.empty()) {
-    result.warnings.push_back(name + ": values after x y z ignored (first on line " + std::to_string(extraValuesLine) + ")");
+    result.warnings.push_back(name + ": values after x y z ignored (first on line " + std::to_string(extraValuesLine) +
+                              ")");
   }
 
   const std::uint64_t vertexCount = static_cast<std::uint64_t>(nv);

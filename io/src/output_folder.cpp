@@ -121,7 +121,8 @@ FolderInspection inspectBatchFolder(const std::vector<fs::directory_entry>& entr
 void checkNotProtected(const fs::path& given, const fs::path& target, const std::vector<fs::path>& inputs) {
   auto refuse = [&](const std::string& why) {
     throw Error(ErrorCode::WriteFailed, "refusing to write the output into " + given.string() + ": " + why +
-                                            "; name a new folder for it (e.g. " + (given / "parts").lexically_normal().string() + ")");
+                                            "; name a new folder for it (e.g. " +
+                                            (given / "parts").lexically_normal().string() + ")");
   };
   if (target == target.root_path()) refuse("it is the filesystem's root");
   if (const char* home = std::getenv("HOME"); home && *home && holds(target, resolved(home)))
@@ -148,7 +149,8 @@ bool isSealdecPage(const fs::path& file) {
 /// A label file: nothing but integers and white space (in its first 64 KiB).
 bool isLabels(const fs::path& file) {
   const std::string bytes = head(file, 65536);
-  return std::all_of(bytes.begin(), bytes.end(), [](unsigned char c) { return std::isdigit(c) || std::isspace(c) || c == '-'; });
+  return std::all_of(bytes.begin(), bytes.end(),
+                     [](unsigned char c) { return std::isdigit(c) || std::isspace(c) || c == '-'; });
 }
 
 bool isMesh(const fs::path& file) {
@@ -167,17 +169,24 @@ bool isSealdecTetMesh(const fs::path& file) {
          (bytes.rfind("<?xml", 0) == 0 || bytes.rfind("$MeshFormat", 0) == 0);
 }
 bool isSealdecLabelsPly(const fs::path& file) {
-  return head(file, 256).rfind("ply\nformat binary_little_endian 1.0\ncomment written by sealdec: faces coloured by part\n", 0) == 0;
+  return head(file, 256).rfind(
+             "ply\nformat binary_little_endian 1.0\ncomment written by sealdec: faces coloured by part\n", 0) == 0;
 }
 
 const char* describe(OutputFileKind kind) {
   switch (kind) {
-    case OutputFileKind::Png: return "a PNG image";
-    case OutputFileKind::Html: return "a page sealdec wrote";
-    case OutputFileKind::Labels: return "a label file";
-    case OutputFileKind::Mesh: return "a mesh file";
-    case OutputFileKind::TetMesh: return "a tet mesh sealdec wrote";
-    case OutputFileKind::LabelsPly: return "a labelled PLY sealdec wrote";
+    case OutputFileKind::Png:
+      return "a PNG image";
+    case OutputFileKind::Html:
+      return "a page sealdec wrote";
+    case OutputFileKind::Labels:
+      return "a label file";
+    case OutputFileKind::Mesh:
+      return "a mesh file";
+    case OutputFileKind::TetMesh:
+      return "a tet mesh sealdec wrote";
+    case OutputFileKind::LabelsPly:
+      return "a labelled PLY sealdec wrote";
   }
   return "?";
 }
@@ -236,7 +245,8 @@ void checkOutputFile(const fs::path& file, OutputFileKind kind, const std::vecto
   const fs::path target = resolved(file);
   for (const fs::path& input : inputs)
     if (!input.empty() && resolved(input) == target)
-      throw Error(ErrorCode::WriteFailed, "refusing to write over " + file.string() + ": it is an input of this command");
+      throw Error(ErrorCode::WriteFailed,
+                  "refusing to write over " + file.string() + ": it is an input of this command");
   std::error_code ec;
   const fs::file_status status = fs::status(file, ec);
   if (ec || status.type() == fs::file_type::not_found) return;

@@ -22,8 +22,8 @@ std::string numbered(const char* prefix, std::size_t part, const char* extension
 void forEachPartFile(const Decomposition& d, std::span<const ConvexHull> hulls, const PartFileOptions& options,
                      const std::function<void(OutputFile)>& emit) {
   if (!hulls.empty() && hulls.size() != d.parts.size())
-    throw Error(ErrorCode::InvalidArgument, std::to_string(hulls.size()) + " hulls for " +
-                                                std::to_string(d.parts.size()) + " parts");
+    throw Error(ErrorCode::InvalidArgument,
+                std::to_string(hulls.size()) + " hulls for " + std::to_string(d.parts.size()) + " parts");
   const PartFormat format = options.format;
   if (options.singleFile && format != PartFormat::Obj && format != PartFormat::Glb)
     throw Error(ErrorCode::InvalidArgument,
@@ -56,10 +56,18 @@ void forEachPartFile(const Decomposition& d, std::span<const ConvexHull> hulls, 
           emit({file, encodeGlb({&one, 1})});
           break;
         }
-        case PartFormat::Obj: emit({file, encodeMesh(mesh, MeshFormat::Obj)}); break;
-        case PartFormat::Off: emit({file, encodeMesh(mesh, MeshFormat::Off)}); break;
-        case PartFormat::Ply: emit({file, encodeMesh(mesh, MeshFormat::Ply, {options.encoding})}); break;
-        case PartFormat::Stl: emit({file, encodeMesh(mesh, MeshFormat::Stl, {options.encoding})}); break;
+        case PartFormat::Obj:
+          emit({file, encodeMesh(mesh, MeshFormat::Obj)});
+          break;
+        case PartFormat::Off:
+          emit({file, encodeMesh(mesh, MeshFormat::Off)});
+          break;
+        case PartFormat::Ply:
+          emit({file, encodeMesh(mesh, MeshFormat::Ply, {options.encoding})});
+          break;
+        case PartFormat::Stl:
+          emit({file, encodeMesh(mesh, MeshFormat::Stl, {options.encoding})});
+          break;
       }
     }
   }
@@ -69,11 +77,16 @@ void forEachPartFile(const Decomposition& d, std::span<const ConvexHull> hulls, 
 
 const char* toString(PartFormat format) {
   switch (format) {
-    case PartFormat::Obj: return "obj";
-    case PartFormat::Off: return "off";
-    case PartFormat::Ply: return "ply";
-    case PartFormat::Stl: return "stl";
-    case PartFormat::Glb: return "glb";
+    case PartFormat::Obj:
+      return "obj";
+    case PartFormat::Off:
+      return "off";
+    case PartFormat::Ply:
+      return "ply";
+    case PartFormat::Stl:
+      return "stl";
+    case PartFormat::Glb:
+      return "glb";
   }
   return "?";
 }
@@ -149,8 +162,9 @@ OutputParts readOutputParts(const std::filesystem::path& dir) {
     }
     return out;
   }
-  throw Error(ErrorCode::FileNotFound, (dir / partFileName(0, PartFormat::Obj)).string() +
-                                           ": no such file, nor parts in another format (not a sealdec output folder?)");
+  throw Error(ErrorCode::FileNotFound,
+              (dir / partFileName(0, PartFormat::Obj)).string() +
+                  ": no such file, nor parts in another format (not a sealdec output folder?)");
 }
 
 }  // namespace sealdec

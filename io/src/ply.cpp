@@ -21,11 +21,11 @@ bool parseType(std::string_view s, PlyType& type) {
     PlyType type;
   };
   static constexpr Entry kTypes[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},      {"uchar", PlyType::Uint8},
-      {"uint8", PlyType::Uint8},   {"short", PlyType::Int16},    {"int16", PlyType::Int16},
-      {"ushort", PlyType::Uint16}, {"uint16", PlyType::Uint16},  {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::Uint32},    {"uint32", PlyType::Uint32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::Uint8},
+      {"uint8", PlyType::Uint8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::Uint16},  {"uint16", PlyType::Uint16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::Uint32},     {"uint32", PlyType::Uint32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
       {"float64", PlyType::Float64}};
   for (const Entry& e : kTypes) {
     if (s == e.name) {
@@ -39,13 +39,17 @@ bool parseType(std::string_view s, PlyType& type) {
 std::size_t sizeOf(PlyType t) {
   switch (t) {
     case PlyType::Int8:
-    case PlyType::Uint8: return 1;
+    case PlyType::Uint8:
+      return 1;
     case PlyType::Int16:
-    case PlyType::Uint16: return 2;
+    case PlyType::Uint16:
+      return 2;
     case PlyType::Int32:
     case PlyType::Uint32:
-    case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
   }
   return 1;
 }
@@ -169,7 +173,8 @@ Layout findLayout(const Header& h, const std::string& name) {
         break;
       }
     }
-    if (l.xyz[k] < 0) detail::failAt(name, l.vertex->line, std::string("the vertex element has no property ") + axes[k]);
+    if (l.xyz[k] < 0)
+      detail::failAt(name, l.vertex->line, std::string("the vertex element has no property ") + axes[k]);
   }
   for (std::size_t i = 0; i < l.face->properties.size(); ++i) {
     const Property& p = l.face->properties[i];
@@ -181,7 +186,8 @@ Layout findLayout(const Header& h, const std::string& name) {
     }
   }
   if (l.indices < 0) detail::failAt(name, l.face->line, "the face element has no list property vertex_indices");
-  if (l.vertex->count >= kInvalid) detail::fail(name, "too many vertices (" + std::to_string(l.vertex->count) + ") for 32-bit indices");
+  if (l.vertex->count >= kInvalid)
+    detail::fail(name, "too many vertices (" + std::to_string(l.vertex->count) + ") for 32-bit indices");
   if (l.face->count == 0) detail::fail(name, "the header declares no faces");
   return l;
 }
@@ -225,7 +231,8 @@ std::string indexMessage(const char* problem, std::int64_t v, const TriMesh& mes
 // ---------------------------------------------------------------------------------
 // ASCII body
 
-void readAsciiBody(std::string_view body, const Header& h, const Layout& l, ReadResult& result, const std::string& name) {
+void readAsciiBody(std::string_view body, const Header& h, const Layout& l, ReadResult& result,
+                   const std::string& name) {
   TextCursor in(body, name, '\0');
   in.setLine(h.bodyLine);
   TriMesh& mesh = result.mesh;
@@ -320,7 +327,8 @@ void readAsciiBody(std::string_view body, const Header& h, const Layout& l, Read
       }
     }
   }
-  if (in.nextToken()) in.fail("unexpected " + detail::quote(in.peekToken()) + " after the last element the header declares");
+  if (in.nextToken())
+    in.fail("unexpected " + detail::quote(in.peekToken()) + " after the last element the header declares");
   polygons.finish(result, name, "line");
 }
 
@@ -334,7 +342,8 @@ class BinaryCursor {
 
   std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
   [[noreturn]] void truncated(const Element& e, std::uint64_t i) const {
-    detail::fail(name_, "truncated data: file ends in " + e.name + " " + std::to_string(i) + " of " + std::to_string(e.count));
+    detail::fail(name_,
+                 "truncated data: file ends in " + e.name + " " + std::to_string(i) + " of " + std::to_string(e.count));
   }
   void need(std::size_t bytes, const Element& e, std::uint64_t i) const {
     if (bytes > remaining()) truncated(e, i);
@@ -345,27 +354,42 @@ class BinaryCursor {
   /// One value as a double; the caller has checked there are sizeOf(t) bytes.
   double real(PlyType t) {
     switch (t) {
-      case PlyType::Int8: return get<std::int8_t>();
-      case PlyType::Uint8: return get<std::uint8_t>();
-      case PlyType::Int16: return get<std::int16_t>();
-      case PlyType::Uint16: return get<std::uint16_t>();
-      case PlyType::Int32: return get<std::int32_t>();
-      case PlyType::Uint32: return get<std::uint32_t>();
-      case PlyType::Float32: return get<float>();
-      case PlyType::Float64: return get<double>();
+      case PlyType::Int8:
+        return get<std::int8_t>();
+      case PlyType::Uint8:
+        return get<std::uint8_t>();
+      case PlyType::Int16:
+        return get<std::int16_t>();
+      case PlyType::Uint16:
+        return get<std::uint16_t>();
+      case PlyType::Int32:
+        return get<std::int32_t>();
+      case PlyType::Uint32:
+        return get<std::uint32_t>();
+      case PlyType::Float32:
+        return get<float>();
+      case PlyType::Float64:
+        return get<double>();
     }
     return 0;
   }
   /// One integer value (integer types only).
   std::int64_t integer(PlyType t) {
     switch (t) {
-      case PlyType::Int8: return get<std::int8_t>();
-      case PlyType::Uint8: return get<std::uint8_t>();
-      case PlyType::Int16: return get<std::int16_t>();
-      case PlyType::Uint16: return get<std::uint16_t>();
-      case PlyType::Int32: return get<std::int32_t>();
-      case PlyType::Uint32: return get<std::uint32_t>();
-      default: return static_cast<std::int64_t>(real(t));
+      case PlyType::Int8:
+        return get<std::int8_t>();
+      case PlyType::Uint8:
+        return get<std::uint8_t>();
+      case PlyType::Int16:
+        return get<std::int16_t>();
+      case PlyType::Uint16:
+        return get<std::uint16_t>();
+      case PlyType::Int32:
+        return get<std::int32_t>();
+      case PlyType::Uint32:
+        return get<std::uint32_t>();
+      default:
+        return static_cast<std::int64_t>(real(t));
     }
   }
 
@@ -414,7 +438,8 @@ void skipList(BinaryCursor& in, const Property& p, const Element& e, std::uint64
   in.skip(static_cast<std::size_t>(bytes));
 }
 
-void readBinaryBody(std::string_view body, const Header& h, const Layout& l, ReadResult& result, const std::string& name) {
+void readBinaryBody(std::string_view body, const Header& h, const Layout& l, ReadResult& result,
+                    const std::string& name) {
   const bool fileLittle = h.format == Format::BinaryLittle;
   const bool hostLittle = std::endian::native == std::endian::little;
   BinaryCursor in(body, fileLittle != hostLittle, name);
@@ -426,8 +451,9 @@ void readBinaryBody(std::string_view body, const Header& h, const Layout& l, Rea
     if (e.properties.empty()) continue;
     const std::size_t fixed = fixedSize(e);
     if (fixed != 0 && e.count > in.remaining() / fixed) {
-      detail::fail(name, "truncated data: the header declares " + std::to_string(e.count) + " " + e.name + " elements of " +
-                             std::to_string(fixed) + " bytes but " + std::to_string(in.remaining()) + " bytes remain");
+      detail::fail(name, "truncated data: the header declares " + std::to_string(e.count) + " " + e.name +
+                             " elements of " + std::to_string(fixed) + " bytes but " + std::to_string(in.remaining()) +
+                             " bytes remain");
     }
     if (&e == l.vertex) {
       mesh.points.reserve(detail::safeReserve(e.count, in.remaining(), minimumSize(e)));
@@ -471,7 +497,9 @@ void readBinaryBody(std::string_view body, const Header& h, const Layout& l, Rea
           }
           in.need(sizeOf(prop.countType), e, i);
           const std::int64_t n = in.integer(prop.countType);
-          if (n < 3) detail::fail(name, "face " + std::to_string(i) + " has " + std::to_string(n) + " corners (a face needs at least 3)");
+          if (n < 3)
+            detail::fail(
+                name, "face " + std::to_string(i) + " has " + std::to_string(n) + " corners (a face needs at least 3)");
           const std::uint64_t bytes = static_cast<std::uint64_t>(n) * sizeOf(prop.type);
           if (bytes > in.remaining()) in.truncated(e, i);
           sink.begin();
@@ -527,8 +555,8 @@ ReadResult readPly(std::string_view data, const std::string& name) {
   for (std::size_t f = 0; f < result.mesh.faces.size(); ++f) {
     for (Index v : result.mesh.faces[f]) {
       if (v >= nv) {
-        detail::fail(name, "triangle " + std::to_string(f) + " references vertex " + std::to_string(v) + " but there are " +
-                               std::to_string(nv) + " vertices");
+        detail::fail(name, "triangle " + std::to_string(f) + " references vertex " + std::to_string(v) +
+                               " but there are " + std::to_string(nv) + " vertices");
       }
     }
   }

@@ -95,24 +95,28 @@ void warnCollapsed(const TriMesh& mesh, std::vector<std::string>& warnings, cons
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) ++collapsed;
   }
   if (collapsed != 0) {
-    warnings.push_back(name + ": " + std::to_string(collapsed) + " triangles have corners that weld to the same vertex");
+    warnings.push_back(name + ": " + std::to_string(collapsed) +
+                       " triangles have corners that weld to the same vertex");
   }
 }
 
 ReadResult readBinaryStl(std::string_view data, const std::string& name) {
   ReadResult result;
-  if (data.size() < 84) detail::fail(name, "truncated binary STL: " + std::to_string(data.size()) + " bytes, the header alone is 84");
+  if (data.size() < 84)
+    detail::fail(name, "truncated binary STL: " + std::to_string(data.size()) + " bytes, the header alone is 84");
   std::uint32_t n = 0;
   std::memcpy(&n, data.data() + 80, 4);
   if constexpr (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
   const std::uint64_t expected = 84 + 50 * std::uint64_t{n};
   if (data.size() < expected) {
     detail::fail(name, "truncated binary STL: the header declares " + std::to_string(n) + " triangles (" +
-                           std::to_string(expected) + " bytes) but the file has " + std::to_string(data.size()) + " bytes");
+                           std::to_string(expected) + " bytes) but the file has " + std::to_string(data.size()) +
+                           " bytes");
   }
   if (n == 0) detail::fail(name, "no triangles (the binary STL header declares 0)");
   if (data.size() > expected) {
-    result.warnings.push_back(name + ": " + std::to_string(data.size() - expected) + " bytes after the last triangle ignored");
+    result.warnings.push_back(name + ": " + std::to_string(data.size() - expected) +
+                              " bytes after the last triangle ignored");
   }
   TriMesh& mesh = result.mesh;
   mesh.faces.reserve(n);

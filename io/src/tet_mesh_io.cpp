@@ -26,9 +26,12 @@ constexpr int kGmshTetra = 4, kGmshTriangle = 2;
 
 /// Refuses a mesh whose arrays disagree or whose indices leave `points`: no reader would take its file.
 void checkConsistent(const PartTetMesh& m) {
-  auto refuse = [](const std::string& why) { throw Error(ErrorCode::InvalidArgument, "cannot write the tet mesh: " + why); };
-  if (m.tetPart.size() != m.tets.size()) refuse("tetPart has " + std::to_string(m.tetPart.size()) + " entries for " +
-                                                std::to_string(m.tets.size()) + " tets");
+  auto refuse = [](const std::string& why) {
+    throw Error(ErrorCode::InvalidArgument, "cannot write the tet mesh: " + why);
+  };
+  if (m.tetPart.size() != m.tets.size())
+    refuse("tetPart has " + std::to_string(m.tetPart.size()) + " entries for " + std::to_string(m.tets.size()) +
+           " tets");
   if (m.boundaryPart.size() != m.boundary.size()) refuse("boundaryPart and boundary differ in size");
   const std::size_t n = m.points.size();
   for (const Tet& t : m.tets)
@@ -45,7 +48,6 @@ Index partCount(const PartTetMesh& m) {
   for (Index p : m.boundaryPart) parts = std::max(parts, p + 1);
   return parts;
 }
-
 
 template <class Cell>
 void appendIndices(std::string& out, const Cell& cell, std::uint64_t add) {
@@ -70,10 +72,11 @@ std::string encodeVtu(const PartTetMesh& m) {
   const std::size_t cells = m.tets.size() + m.boundary.size();
   std::string out;
   out.reserve(64 * m.points.size() + 40 * cells);
-  out += "<?xml version=\"1.0\"?>\n"
-         "<!-- sealdec: tets with their part, then the boundary triangles (cell data boundary = 1) -->\n"
-         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-         "<UnstructuredGrid>\n<Piece NumberOfPoints=\"";
+  out +=
+      "<?xml version=\"1.0\"?>\n"
+      "<!-- sealdec: tets with their part, then the boundary triangles (cell data boundary = 1) -->\n"
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      "<UnstructuredGrid>\n<Piece NumberOfPoints=\"";
   appendUint(out, m.points.size());
   out += "\" NumberOfCells=\"";
   appendUint(out, cells);
@@ -91,7 +94,9 @@ std::string encodeVtu(const PartTetMesh& m) {
   }
   out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (std::size_t c = 0; c < cells; ++c) out += c < m.tets.size() ? "10\n" : "5\n";
-  out += "</DataArray>\n</Cells>\n<CellData Scalars=\"part\">\n<DataArray type=\"Int32\" Name=\"part\" format=\"ascii\">\n";
+  out +=
+      "</DataArray>\n</Cells>\n<CellData Scalars=\"part\">\n<DataArray type=\"Int32\" Name=\"part\" "
+      "format=\"ascii\">\n";
   for (Index p : m.tetPart) appendUint(out, p), out += '\n';
   for (Index p : m.boundaryPart) appendUint(out, p), out += '\n';
   out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"boundary\" format=\"ascii\">\n";
@@ -140,7 +145,8 @@ void appendElementBlocks(std::string& out, const std::vector<Cell>& cells, const
   for (std::size_t c = 0; c < cells.size(); ++c) byPart[cellPart[c]].push_back(c);
   for (Index p = 0; p < parts; ++p) {
     if (byPart[p].empty()) continue;
-    appendCounts(out, {static_cast<std::uint64_t>(dimension), p + 1u, static_cast<std::uint64_t>(type), byPart[p].size()});
+    appendCounts(out,
+                 {static_cast<std::uint64_t>(dimension), p + 1u, static_cast<std::uint64_t>(type), byPart[p].size()});
     for (std::size_t c : byPart[p]) {
       appendUint(out, tag++);
       out += ' ';
@@ -164,9 +170,10 @@ std::string encodeGmsh(const PartTetMesh& m) {
   const Index parts = partCount(m);
   const std::vector<Box> boxes = partBoxes(m, parts);
   // Gmsh skips sections it does not know, such as $Comments.
-  std::string out = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Comments\nwritten by sealdec: a volume and a physical "
-                    "group part-NNN per part, the boundary triangles in the physical group boundary\n$EndComments\n"
-                    "$PhysicalNames\n";
+  std::string out =
+      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Comments\nwritten by sealdec: a volume and a physical "
+      "group part-NNN per part, the boundary triangles in the physical group boundary\n$EndComments\n"
+      "$PhysicalNames\n";
   out += std::to_string(parts + 1) + "\n2 1 \"boundary\"\n";
   char name[32];
   for (Index p = 0; p < parts; ++p) {
@@ -205,8 +212,7 @@ std::string encodeGmsh(const PartTetMesh& m) {
 
 void writeTetMesh(const std::filesystem::path& path, const PartTetMesh& mesh) {
   const std::optional<TetMeshFormat> format = tetMeshFormatFromPath(path);
-  if (!format)
-    throw Error(ErrorCode::InvalidArgument, path.string() + ": a tet mesh is written as .vtu or .msh");
+  if (!format) throw Error(ErrorCode::InvalidArgument, path.string() + ": a tet mesh is written as .vtu or .msh");
   writeFileBytes(path, *format == TetMeshFormat::Vtu ? encodeVtu(mesh) : encodeGmsh(mesh));
 }
 
@@ -269,7 +275,8 @@ PartTetMesh readVtu(std::string_view data, const std::string& name) {
     if (!((type == kVtkTetra && corners == 4) || (type == kVtkTriangle && corners == 3)))
       detail::fail(name, "cell " + std::to_string(c) + " is neither a tet nor a triangle");
     std::array<Index, 4> v{};
-    for (std::size_t k = 0; k < corners; ++k) v[k] = indexValue(connectivity[begin + k], m.points.size(), name, "a cell's point");
+    for (std::size_t k = 0; k < corners; ++k)
+      v[k] = indexValue(connectivity[begin + k], m.points.size(), name, "a cell's point");
     const Index p = indexValue(part[c], kInvalid, name, "a part");
     if (type == kVtkTetra) {
       m.tets.push_back(v);
@@ -368,7 +375,8 @@ PartTetMesh readGmsh(std::string_view data, const std::string& name) {
     const std::int64_t dim = in.integer("an entity dimension"), entity = in.integer("an entity tag");
     const std::int64_t type = in.integer("an element type");
     const std::uint64_t n = count(in, "an element count");
-    if (type != kGmshTetra && type != kGmshTriangle) in.fail("elements of type " + std::to_string(type) + " are not read");
+    if (type != kGmshTetra && type != kGmshTriangle)
+      in.fail("elements of type " + std::to_string(type) + " are not read");
     // The part: the volume's physical group "part-NNN" has tag NNN + 1; a boundary
     // triangle's surface entity has the tag of its part + 1.
     std::int64_t partTag = entity;

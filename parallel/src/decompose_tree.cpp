@@ -435,8 +435,7 @@ Decomposition decomposeWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const
 Decomposition repairThenDecompose(const TriMesh& input, const std::span<const std::int32_t>* regions,
                                   const VsaOptions* vsa, const DecomposeOptions& options, VsaResult& segmentation) {
   // Every decomposition is checked against the surface it was made from before it is returned.
-  auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels,
-                              const DecomposeOptions& o) {
+  auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels, const DecomposeOptions& o) {
     Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
     verifyParts(surface, d);
     return d;

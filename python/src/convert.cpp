@@ -130,8 +130,7 @@ TriMesh meshFromArrays(const py::object& verticesObject, const py::object& faces
   requireTable(faces, "faces", "an (m, 3) array of vertex indices");
   requireIntegers(faces, "faces", "integer vertex indices");
   const auto n = static_cast<std::size_t>(vertices.shape(0)), m = static_cast<std::size_t>(faces.shape(0));
-  if (n > kInvalid || m > kInvalid)
-    throw invalid("the mesh has more vertices or faces than 32-bit indices can number");
+  if (n > kInvalid || m > kInvalid) throw invalid("the mesh has more vertices or faces than 32-bit indices can number");
 
   const auto coordinates = contiguousAs<double>(vertices);
   TriMesh mesh;
@@ -172,7 +171,8 @@ std::vector<std::int32_t> labelsFromArray(const py::object& object, std::size_t 
 
 py::array_t<double> pointsCopy(const std::vector<Vec3>& points) {
   py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
-  if (!points.empty()) std::memcpy(a.mutable_data(), static_cast<const void*>(points.data()), points.size() * sizeof(Vec3));
+  if (!points.empty())
+    std::memcpy(a.mutable_data(), static_cast<const void*>(points.data()), points.size() * sizeof(Vec3));
   return a;
 }
 
@@ -199,7 +199,8 @@ py::array view(const T* data, std::size_t rows, py::ssize_t columns, const py::h
     strides = {static_cast<py::ssize_t>(columns * sizeof(T)), static_cast<py::ssize_t>(sizeof(T))};
   }
   // An empty vector has no storage to point at; NumPy then gets an array of its own.
-  py::array a = rows ? py::array(py::dtype::of<T>(), shape, strides, data, owner) : py::array(py::dtype::of<T>(), shape);
+  py::array a =
+      rows ? py::array(py::dtype::of<T>(), shape, strides, data, owner) : py::array(py::dtype::of<T>(), shape);
   a.attr("setflags")(py::arg("write") = false);
   return a;
 }

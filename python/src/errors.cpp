@@ -11,21 +11,36 @@ namespace py = pybind11;
 
 const char* codeName(ErrorCode code) {
   switch (code) {
-    case ErrorCode::InvalidArgument: return "InvalidArgument";
-    case ErrorCode::FileNotFound: return "FileNotFound";
-    case ErrorCode::ParseError: return "ParseError";
-    case ErrorCode::WriteFailed: return "WriteFailed";
-    case ErrorCode::OpenMesh: return "OpenMesh";
-    case ErrorCode::NonManifold: return "NonManifold";
-    case ErrorCode::BadOrientation: return "BadOrientation";
-    case ErrorCode::DegenerateFaces: return "DegenerateFaces";
-    case ErrorCode::SelfIntersecting: return "SelfIntersecting";
-    case ErrorCode::TetgenFailed: return "TetgenFailed";
-    case ErrorCode::BoundaryMismatch: return "BoundaryMismatch";
-    case ErrorCode::Cancelled: return "Cancelled";
-    case ErrorCode::ResourceLimit: return "ResourceLimit";
-    case ErrorCode::MissingComponent: return "MissingComponent";
-    case ErrorCode::Internal: return "Internal";
+    case ErrorCode::InvalidArgument:
+      return "InvalidArgument";
+    case ErrorCode::FileNotFound:
+      return "FileNotFound";
+    case ErrorCode::ParseError:
+      return "ParseError";
+    case ErrorCode::WriteFailed:
+      return "WriteFailed";
+    case ErrorCode::OpenMesh:
+      return "OpenMesh";
+    case ErrorCode::NonManifold:
+      return "NonManifold";
+    case ErrorCode::BadOrientation:
+      return "BadOrientation";
+    case ErrorCode::DegenerateFaces:
+      return "DegenerateFaces";
+    case ErrorCode::SelfIntersecting:
+      return "SelfIntersecting";
+    case ErrorCode::TetgenFailed:
+      return "TetgenFailed";
+    case ErrorCode::BoundaryMismatch:
+      return "BoundaryMismatch";
+    case ErrorCode::Cancelled:
+      return "Cancelled";
+    case ErrorCode::ResourceLimit:
+      return "ResourceLimit";
+    case ErrorCode::MissingComponent:
+      return "MissingComponent";
+    case ErrorCode::Internal:
+      return "Internal";
   }
   return "Internal";
 }

@@ -190,9 +190,9 @@ py::dict segmentArrays(const py::object& vertices, const py::object& faces, int 
 
 py::dict scoresDict(const SegmentationScores& s) {
   return py::dict(py::arg("rand_index") = s.randIndex, py::arg("gce") = s.gce, py::arg("lce") = s.lce,
-                  py::arg("gce_faces") = s.gceFaces, py::arg("lce_faces") = s.lceFaces,
-                  py::arg("hamming") = s.hamming, py::arg("hamming_rm") = s.hammingRm,
-                  py::arg("hamming_rf") = s.hammingRf, py::arg("cut_discrepancy") = s.cutDiscrepancy);
+                  py::arg("gce_faces") = s.gceFaces, py::arg("lce_faces") = s.lceFaces, py::arg("hamming") = s.hamming,
+                  py::arg("hamming_rm") = s.hammingRm, py::arg("hamming_rf") = s.hammingRf,
+                  py::arg("cut_discrepancy") = s.cutDiscrepancy);
 }
 
 py::dict evaluateArrays(const py::object& labels, const py::list& humans, const py::object& vertices,
@@ -323,48 +323,48 @@ void bindResult(py::module_& m) {
                                  parts.append(PartRef{r, i});
                                return parts;
                              })
-      .def_property_readonly("face_labels",
-                             [](const std::shared_ptr<Result>& r) {
-                               return indexView(r->decomposition.facePart, py::cast(r));
-                             })
+      .def_property_readonly(
+          "face_labels",
+          [](const std::shared_ptr<Result>& r) { return indexView(r->decomposition.facePart, py::cast(r)); })
       .def_property_readonly("surface",
                              [](const std::shared_ptr<Result>& r) -> py::object {
                                const TriMesh& s = r->decomposition.surface;
                                if (s.faces.empty()) return py::none();
-                               return py::make_tuple(pointsView(s.points, py::cast(r)), facesView(s.faces, py::cast(r)));
+                               return py::make_tuple(pointsView(s.points, py::cast(r)),
+                                                     facesView(s.faces, py::cast(r)));
                              })
-      .def_property_readonly("cuts",
-                             [](const Result& r) {
-                               py::list cuts;
-                               for (const CutRecord& c : r.decomposition.cuts)
-                                 cuts.append(py::dict(py::arg("region_a") = c.regionA, py::arg("region_b") = c.regionB,
-                                                      py::arg("alpha") = c.alpha, py::arg("cost") = c.cost,
-                                                      py::arg("tets") = c.tets, py::arg("depth") = c.depth,
-                                                      py::arg("banded") = c.banded, py::arg("rank") = c.rank,
-                                                      py::arg("score") = c.score, py::arg("node") = c.node,
-                                                      py::arg("children") = py::make_tuple(c.children[0], c.children[1])));
-                               return cuts;
-                             })
+      .def_property_readonly(
+          "cuts",
+          [](const Result& r) {
+            py::list cuts;
+            for (const CutRecord& c : r.decomposition.cuts)
+              cuts.append(py::dict(py::arg("region_a") = c.regionA, py::arg("region_b") = c.regionB,
+                                   py::arg("alpha") = c.alpha, py::arg("cost") = c.cost, py::arg("tets") = c.tets,
+                                   py::arg("depth") = c.depth, py::arg("banded") = c.banded, py::arg("rank") = c.rank,
+                                   py::arg("score") = c.score, py::arg("node") = c.node,
+                                   py::arg("children") = py::make_tuple(c.children[0], c.children[1])));
+            return cuts;
+          })
       .def_property_readonly("repair", [](const Result& r) { return repairDict(r.decomposition.repair); })
-      .def_property_readonly("report",
-                             [](const Result& r) {
-                               return jsonLoads(decompositionReport(r.decomposition, r.prepared.info, 0.0));
-                             })
+      .def_property_readonly(
+          "report",
+          [](const Result& r) { return jsonLoads(decompositionReport(r.decomposition, r.prepared.info, 0.0)); })
       .def_property_readonly("warnings", [](const Result& r) { return r.prepared.info.warnings; })
       .def_property_readonly("seconds", [](const Result& r) { return r.seconds; })
-      .def("write",
-           [](const Result& r, const fs::path& dir, bool force) {
-             const py::gil_scoped_release release;
-             cli::MeshRunSettings settings;  // the parts as OBJ files, as `sealdec decompose` writes them
-             settings.force = force;
-             cli::writeMeshOutput(dir, r.decomposition, r.prepared, settings);
-           },
-           py::arg("out_dir"), py::arg("force") = false)
+      .def(
+          "write",
+          [](const Result& r, const fs::path& dir, bool force) {
+            const py::gil_scoped_release release;
+            cli::MeshRunSettings settings;  // the parts as OBJ files, as `sealdec decompose` writes them
+            settings.force = force;
+            cli::writeMeshOutput(dir, r.decomposition, r.prepared, settings);
+          },
+          py::arg("out_dir"), py::arg("force") = false)
       .def("_verify", &verifyResult)
       .def("__repr__", [](const Result& r) {
         return "<sealdec.Decomposition: " + std::to_string(r.decomposition.parts.size()) + " parts, " +
-               std::to_string(r.decomposition.cuts.size()) + " cuts, repair " + toString(r.decomposition.repair.method) +
-               ">";
+               std::to_string(r.decomposition.cuts.size()) + " cuts, repair " +
+               toString(r.decomposition.repair.method) + ">";
       });
 }
 
@@ -378,7 +378,8 @@ PYBIND11_MODULE(_core, m) {
   registerErrorTranslation();
   bindResult(m);
   m.def("default_options", &defaultOptions);
-  m.def("check_options", [](const py::dict& options) { settingsFromOptions(options); }, py::arg("options"));
+  m.def(
+      "check_options", [](const py::dict& options) { settingsFromOptions(options); }, py::arg("options"));
   m.def("decompose", &decomposeArrays, py::arg("vertices"), py::arg("faces"), py::arg("labels"), py::arg("options"),
         py::arg("progress"), py::arg("cancel"));
   m.def("decompose_file", &decomposeFile, py::arg("path"), py::arg("seg"), py::arg("options"), py::arg("progress"),
@@ -399,23 +400,26 @@ PYBIND11_MODULE(_core, m) {
   m.def("shape_names", &shapeNames);
   m.def("over_segment", &overSegmentArrays, py::arg("vertices"), py::arg("faces"), py::arg("labels"),
         py::arg("patches"));
-  m.def("check_output_folder",
-        [](const std::filesystem::path& dir, const std::string& kind, const std::vector<std::filesystem::path>& inputs,
-           bool force) { checkOutputFolder(dir, outputKind(kind), inputs, force); },
-        py::arg("dir"), py::arg("kind"), py::arg("inputs"), py::arg("force"));
+  m.def(
+      "check_output_folder",
+      [](const std::filesystem::path& dir, const std::string& kind, const std::vector<std::filesystem::path>& inputs,
+         bool force) { checkOutputFolder(dir, outputKind(kind), inputs, force); },
+      py::arg("dir"), py::arg("kind"), py::arg("inputs"), py::arg("force"));
   m.def("helpers", [] {
     // Where the files the library runs or loads beside itself were found (loading the
     // OpenVDB module if it was not yet).
     return py::dict(py::arg("openvdb_module") = openVdbModulePath(), py::arg("tetgen_worker") = tetgenWorkerPath());
   });
-  m.def("read_seg", [](const std::filesystem::path& path) { return labelsCopy(readSeg(path)); }, py::arg("path"));
-  m.def("part_file_name", [](std::size_t part) { return partFileName(part); }, py::arg("index"));
+  m.def(
+      "read_seg", [](const std::filesystem::path& path) { return labelsCopy(readSeg(path)); }, py::arg("path"));
+  m.def(
+      "part_file_name", [](std::size_t part) { return partFileName(part); }, py::arg("index"));
   py::dict codes;
-  for (ErrorCode c : {ErrorCode::InvalidArgument, ErrorCode::FileNotFound, ErrorCode::ParseError,
-                      ErrorCode::WriteFailed, ErrorCode::OpenMesh, ErrorCode::NonManifold, ErrorCode::BadOrientation,
-                      ErrorCode::DegenerateFaces, ErrorCode::SelfIntersecting, ErrorCode::TetgenFailed,
-                      ErrorCode::BoundaryMismatch, ErrorCode::Cancelled, ErrorCode::ResourceLimit,
-                      ErrorCode::MissingComponent, ErrorCode::Internal})
+  for (ErrorCode c :
+       {ErrorCode::InvalidArgument, ErrorCode::FileNotFound, ErrorCode::ParseError, ErrorCode::WriteFailed,
+        ErrorCode::OpenMesh, ErrorCode::NonManifold, ErrorCode::BadOrientation, ErrorCode::DegenerateFaces,
+        ErrorCode::SelfIntersecting, ErrorCode::TetgenFailed, ErrorCode::BoundaryMismatch, ErrorCode::Cancelled,
+        ErrorCode::ResourceLimit, ErrorCode::MissingComponent, ErrorCode::Internal})
     codes[codeName(c)] = static_cast<int>(c);
   m.attr("ERROR_CODES") = codes;
   m.attr("__version__") = SEALDEC_VERSION;

@@ -94,7 +94,8 @@ auto runPolled(Work&& work, const py::object& progress, const py::object& cancel
     }
     delivered = reports;
     if (finished || raised) continue;
-    if (PyErr_CheckSignals() != 0) stop();
+    if (PyErr_CheckSignals() != 0)
+      stop();
     else if (!cancel.is_none()) {
       try {
         if (py::bool_(cancel.attr("is_set")())) context.cancel.store(true);

@@ -42,7 +42,8 @@ double number(const py::dict& options, const char* name) {
 
 double nonNegative(const py::dict& options, const char* name) {
   const double x = number(options, name);
-  if (!(x >= 0) || !std::isfinite(x)) throw invalid(std::string(name) + " must be a finite number >= 0; got " + std::to_string(x));
+  if (!(x >= 0) || !std::isfinite(x))
+    throw invalid(std::string(name) + " must be a finite number >= 0; got " + std::to_string(x));
   return x;
 }
 
@@ -70,14 +71,16 @@ long long whole(const py::object& value, const char* name, long long least) {
       ok = false;
     }
   if (!ok || n < least)
-    throw invalid(std::string(name) + " must be a whole number >= " + std::to_string(least) + "; got " + reprText(value));
+    throw invalid(std::string(name) + " must be a whole number >= " + std::to_string(least) + "; got " +
+                  reprText(value));
   return n;
 }
 
 /// --proxies as the CLI takes it: "auto" or a positive count.
 std::string proxiesText(const py::object& value) {
   if (py::isinstance<py::str>(value) && value.cast<std::string>() == "auto") return "auto";
-  if (py::isinstance<py::str>(value)) throw invalid("proxies must be a positive whole number or 'auto'; got " + reprText(value));
+  if (py::isinstance<py::str>(value))
+    throw invalid("proxies must be a positive whole number or 'auto'; got " + reprText(value));
   return std::to_string(whole(value, "proxies", 1));
 }
 
@@ -87,7 +90,8 @@ std::string memoryText(const py::object& value) {
   if (py::isinstance<py::str>(value)) {
     const std::string text = value.cast<std::string>();
     if (!cli::parseMemorySize(text))
-      throw invalid("max_memory must be a size like '512M' or '8G', a byte count, 'none' or None; got " + reprText(value));
+      throw invalid("max_memory must be a size like '512M' or '8G', a byte count, 'none' or None; got " +
+                    reprText(value));
     return text;
   }
   return std::to_string(whole(value, "max_memory", 0));
@@ -107,8 +111,8 @@ void describeArrays(cli::PreparedMesh& prepared, const cli::MeshRunSettings& set
 
 /// The options of one run: the settings', with the threads and the polled call's flag and
 /// progress; what the report says of them (the CLI's decompose does the same).
-DecomposeOptions runOptions(cli::PreparedMesh& prepared, const cli::MeshRunSettings& settings,
-                            const py::dict& options, PolledContext& context, bool reportProgress) {
+DecomposeOptions runOptions(cli::PreparedMesh& prepared, const cli::MeshRunSettings& settings, const py::dict& options,
+                            PolledContext& context, bool reportProgress) {
   DecomposeOptions o = settings.decompose;
   o.threads = static_cast<unsigned>(whole(option(options, "threads"), "threads", 0));
   o.cancel = &context.cancel;
@@ -147,7 +151,9 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const py::object noSmooth = option(options, "no_smooth");
   if (!py::isinstance<py::bool_>(noSmooth)) throw invalid("no_smooth must be True or False; got " + reprText(noSmooth));
   args.noSmooth = noSmooth.cast<bool>();
-  args.repair = choice(options, "repair", {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel, cli::RepairChoice::Always});
+  args.repair =
+      choice(options, "repair",
+             {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel, cli::RepairChoice::Always});
   args.maxMemory = memoryText(option(options, "max_memory"));
   whole(option(options, "threads"), "threads", 0);
   return cli::resolveMeshRun(args);
@@ -175,8 +181,7 @@ py::dict defaultOptions() {
 }
 
 std::shared_ptr<Result> decomposeArrays(const py::object& vertices, const py::object& faces, const py::object& labels,
-                                        const py::dict& options, const py::object& progress,
-                                        const py::object& cancel) {
+                                        const py::dict& options, const py::object& progress, const py::object& cancel) {
   const cli::MeshRunSettings settings = settingsFromOptions(options);
   auto result = std::make_shared<Result>();
   cli::PreparedMesh& prepared = result->prepared;

@@ -36,8 +36,7 @@ struct Result {
 /// sealdec.decompose: the mesh of the arrays (and labels, may be None), decomposed with the
 /// GIL released; `progress` and `cancel` as in polled_call.h.
 std::shared_ptr<Result> decomposeArrays(const py::object& vertices, const py::object& faces, const py::object& labels,
-                                        const py::dict& options, const py::object& progress,
-                                        const py::object& cancel);
+                                        const py::dict& options, const py::object& progress, const py::object& cancel);
 
 /// sealdec.decompose_file: a mesh file (and a .seg, may be empty) read and decomposed as
 /// `sealdec decompose MESH [--seg SEG]` does.

@@ -2,7 +2,6 @@
 #include "fuzz_targets.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  sealdec::fuzz::runReader(sealdec::MeshFormat::Obj,
-                           std::string_view(reinterpret_cast<const char*>(data), size));
+  sealdec::fuzz::runReader(sealdec::MeshFormat::Obj, std::string_view(reinterpret_cast<const char*>(data), size));
   return 0;
 }

@@ -46,9 +46,7 @@ inline void checkMesh(const TriMesh& m) {
     for (Index v : t) require(v < m.numVertices(), "a face index out of range was accepted");
 }
 
-inline bool sameMesh(const TriMesh& a, const TriMesh& b) {
-  return a.points == b.points && a.faces == b.faces;
-}
+inline bool sameMesh(const TriMesh& a, const TriMesh& b) { return a.points == b.points && a.faces == b.faces; }
 
 /// The mesh readers. A mesh read back from its own encoding must be the same mesh
 /// (exact for OFF, OBJ and PLY; STL welds and rounds, so only its re-read is checked).

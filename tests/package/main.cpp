@@ -24,8 +24,8 @@ void expect(bool ok, const std::string& what) {
 }
 
 void checkParts(const std::string& name, const sealdec::Decomposition& d, std::size_t primitives) {
-  expect(d.parts.size() == primitives, name + ": " + std::to_string(d.parts.size()) + " parts, expected " +
-                                           std::to_string(primitives));
+  expect(d.parts.size() == primitives,
+         name + ": " + std::to_string(d.parts.size()) + " parts, expected " + std::to_string(primitives));
   for (const sealdec::Part& part : d.parts)
     expect(sealdec::checkTopology(part.mesh).isClosedSolid(), name + ": a part is not a closed solid");
 }

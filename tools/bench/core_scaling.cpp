@@ -63,7 +63,9 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App app{"Throughput of two threads over one, for arithmetic and for random memory reads"};
   int runs = 3;
-  app.add_option("--runs", runs, "Runs of each measurement; the median counts")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--runs", runs, "Runs of each measurement; the median counts")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::vector<std::vector<std::uint32_t>> tables(2, std::vector<std::uint32_t>(std::size_t{64} << 20, 1));

@@ -99,10 +99,9 @@ BoostGraph toBoost(const CutGraph& graph) {
 double solveBoost(BoostGraph& g) {
   const std::size_t n = boost::num_vertices(g);
   return boost::boykov_kolmogorov_max_flow(g, boost::get(&BoostEdge::capacity, g), boost::get(&BoostEdge::residual, g),
-                                           boost::get(&BoostEdge::reverse, g),
-                                           boost::get(&BoostVertex::predecessor, g), boost::get(&BoostVertex::color, g),
-                                           boost::get(&BoostVertex::distance, g), boost::get(boost::vertex_index, g),
-                                           n - 2, n - 1);
+                                           boost::get(&BoostEdge::reverse, g), boost::get(&BoostVertex::predecessor, g),
+                                           boost::get(&BoostVertex::color, g), boost::get(&BoostVertex::distance, g),
+                                           boost::get(boost::vertex_index, g), n - 2, n - 1);
 }
 
 /// Ours on a copy of the graph (the copy is not timed); without hints when `hints` is false.
@@ -163,7 +162,8 @@ void measure(const std::string& name, std::size_t cut, const CutGraph& graph, do
   // The graph is the pipeline's own only if ours, as the pipeline runs it, gives the very
   // same value.
   if (valueHints != pipelineCost || !agree(valueHints, valueNoHints) || !agree(valueHints, valueBoost)) {
-    std::fprintf(stderr, "%s cut %zu (%u nodes): MISMATCH pipeline %.17g, ours %.17g, ours without hints %.17g, boost %.17g\n",
+    std::fprintf(stderr,
+                 "%s cut %zu (%u nodes): MISMATCH pipeline %.17g, ours %.17g, ours without hints %.17g, boost %.17g\n",
                  name.c_str(), cut, graph.nodes, pipelineCost, valueHints, valueNoHints, valueBoost);
     ++totals.mismatches;
   }
@@ -179,7 +179,8 @@ void measure(const std::string& name, std::size_t cut, const CutGraph& graph, do
 }
 
 void printPerCut(const std::string& name, const Totals& t) {
-  std::printf("\n%s, per cut:\n\n| cut | nodes | arcs | ours, hints s | ours, no hints s | Boost s | Boost / ours |\n", name.c_str());
+  std::printf("\n%s, per cut:\n\n| cut | nodes | arcs | ours, hints s | ours, no hints s | Boost s | Boost / ours |\n",
+              name.c_str());
   std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (std::size_t i = 0; i < t.perCut.size(); ++i) {
     const CutTimes& c = t.perCut[i];
@@ -230,11 +231,11 @@ void measureBanded(const std::string& name, std::size_t cut, const CutGraph& gra
     const double s = secondsSince(start);
     std::size_t d = 0;
     for (Index u = 0; u < graph.nodes; ++u) d += exact.sourceSide[u] != other.sourceSide[u];
-    std::printf("| %s, coarsest %u rounds %d hops %d extra %d clusterings %d finest hops %d | %zu | %u | | %.4f | %.6f | %zu |\n",
-                name.c_str(), v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, v.clusterings,
-                v.finestBandHops, cut,
-                graph.nodes, s,
-                other.cost / exact.cost, d);
+    std::printf(
+        "| %s, coarsest %u rounds %d hops %d extra %d clusterings %d finest hops %d | %zu | %u | | %.4f | %.6f | %zu "
+        "|\n",
+        name.c_str(), v.coarsestNodes, v.matchingRounds, v.bandHops, v.extraBandRounds, v.clusterings, v.finestBandHops,
+        cut, graph.nodes, s, other.cost / exact.cost, d);
   }
   std::fflush(stdout);
   ++totals.cuts;
@@ -372,7 +373,9 @@ int runBanded(const std::vector<Input>& list, Index exactCutTets, const BandedCu
     }
   }
   std::sort(all.ratios.begin(), all.ratios.end());
-  auto quantile = [&](double q) { return all.ratios.empty() ? 1.0 : all.ratios[std::size_t(q * (all.ratios.size() - 1))]; };
+  auto quantile = [&](double q) {
+    return all.ratios.empty() ? 1.0 : all.ratios[std::size_t(q * (all.ratios.size() - 1))];
+  };
   std::size_t within = 0;
   for (double r : all.ratios) within += r <= 1.01;
   std::printf("\n%zu cuts (%zu banded), %zu nodes, %zu on the other side; exact %.3f s, banded %.3f s\n", all.cuts,
@@ -420,15 +423,19 @@ int main(int argc, char** argv) {
   app.add_flag("--labels", labels, "--banded: also compare the final parts of whole decompositions");
   std::vector<std::string> variantTexts;
   app.add_option("--variants", variantTexts,
-                 "--banded: also solve every measured graph with these options, COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS[:FINEST_HOPS]] each");
+                 "--banded: also solve every measured graph with these options, "
+                 "COARSEST:ROUNDS:HOPS:EXTRA[:CLUSTERINGS[:FINEST_HOPS]] each");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Input> list;
   if (inputs.empty())
-    for (const char* id : kPaperModels) list.push_back({(fs::path(psb) / "off" / (std::string(id) + ".off")).string(), ""});
+    for (const char* id : kPaperModels)
+      list.push_back({(fs::path(psb) / "off" / (std::string(id) + ".off")).string(), ""});
   for (const std::string& arg : inputs) {
-    if (fs::path(arg).extension() == ".seg" && !list.empty() && list.back().seg.empty()) list.back().seg = arg;
-    else list.push_back({arg, ""});
+    if (fs::path(arg).extension() == ".seg" && !list.empty() && list.back().seg.empty())
+      list.back().seg = arg;
+    else
+      list.push_back({arg, ""});
   }
 
   std::vector<BandedCutOptions> variants;
@@ -442,11 +449,12 @@ int main(int argc, char** argv) {
     }
     variants.push_back(o);
   }
-  if (banded) return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), variants, runs,
-                                 labels);
+  if (banded)
+    return runBanded(list, exactCutTets, bandedCutOptions(exactCutTets, bandedOptions), variants, runs, labels);
 
-  std::printf("| mesh | cuts | nodes (sum, max) | arcs (sum) | ours, hints s | ours, no hints s | Boost s | Boost / ours | "
-              "Boost / ours without hints | Boost graph build s |\n");
+  std::printf(
+      "| mesh | cuts | nodes (sum, max) | arcs (sum) | ours, hints s | ours, no hints s | Boost s | Boost / ours | "
+      "Boost / ours without hints | Boost graph build s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   Totals all;
   std::vector<std::pair<std::string, Totals>> meshes;

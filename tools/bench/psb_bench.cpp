@@ -137,14 +137,15 @@ struct ProxyRule {
     if (r.kind == "log") {
       r.a = number(1);
       r.b = number(2);
-    }
-    else if (r.kind == "small") r.a = number(1);
+    } else if (r.kind == "small")
+      r.a = number(1);
     else if (r.kind == "curve") {
       r.a = number(1);
       if (parts.size() > 2) r.start = number(2);
       if (parts.size() > 3) r.growth = number(3);
       if (!(r.start >= 1 && r.growth > 1)) throw Error(ErrorCode::InvalidArgument, "the grid needs K0 >= 1 and G > 1");
-    } else if (r.kind == "mean" || r.kind == "gauss") r.a = number(1);
+    } else if (r.kind == "mean" || r.kind == "gauss")
+      r.a = number(1);
     else {
       std::size_t used = 0;
       r.kind = "count";
@@ -154,8 +155,9 @@ struct ProxyRule {
         used = 0;
       }
       if (used != text.size() || r.a < 1)
-        throw Error(ErrorCode::InvalidArgument, "expected a positive count, auto, log:K0:S, small:N0, curve:F[:K0[:G]], "
-                                                "mean:C or gauss:C");
+        throw Error(ErrorCode::InvalidArgument,
+                    "expected a positive count, auto, log:K0:S, small:N0, curve:F[:K0[:G]], "
+                    "mean:C or gauss:C");
     }
     return r;
   }
@@ -178,7 +180,8 @@ struct ProxyRule {
     const double e1 = segmentSurface(mesh, vsa).distortion;
     std::vector<int> grid;
     for (double k = start; k <= std::min(400.0, n); k *= growth)
-      if (grid.empty() || static_cast<int>(std::round(k)) > grid.back()) grid.push_back(static_cast<int>(std::round(k)));
+      if (grid.empty() || static_cast<int>(std::round(k)) > grid.back())
+        grid.push_back(static_cast<int>(std::round(k)));
     if (grid.size() < 2) return static_cast<int>(std::min(n, start));
     vsa.proxies = grid[0];
     double previous = segmentSurface(mesh, vsa).distortion;
@@ -233,8 +236,9 @@ int main(int argc, char** argv) {
   app.add_option("--seg", seg, "Regions: human (the first human segmentation) or vsa")
       ->check(CLI::IsMember({"human", "vsa"}))
       ->capture_default_str();
-  app.add_option("--proxies", proxies,
-                 "VSA proxies: a count, auto, or a candidate rule log:K0:S, small:N0, curve:F[:K0[:G]], mean:C, gauss:C")
+  app.add_option(
+         "--proxies", proxies,
+         "VSA proxies: a count, auto, or a candidate rule log:K0:S, small:N0, curve:F[:K0[:G]], mean:C, gauss:C")
       ->capture_default_str();
   app.add_option("--surface-boundary", surfaceBoundary, "free or regions")
       ->check(CLI::IsMember({"free", "regions"}))
@@ -247,7 +251,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--min-seed-area", options.cut.minSeedAreaFraction)->capture_default_str();
   app.add_option("--tet-quality", options.tet.quality)->capture_default_str();
-  app.add_option("--repair", repair, "never (refuse what TetGen cannot take) or auto (repair it: locally where that suffices, else as a voxel level set)")
+  app.add_option("--repair", repair,
+                 "never (refuse what TetGen cannot take) or auto (repair it: locally where that suffices, else as a "
+                 "voxel level set)")
       ->check(CLI::IsMember({"never", "auto"}))
       ->capture_default_str();
   app.add_option("--threads", threads, "Worker threads (0 = all)")->capture_default_str();
@@ -272,11 +278,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (label.empty()) {
-    label = (seg == "human" ? std::string("human regions") : "K=" + proxies) + " μ=" +
-            formatNumber(options.cut.surfaceEdgeWeight) + " c0=" + formatNumber(options.cut.surfaceEdgeSpread) +
+    label = (seg == "human" ? std::string("human regions") : "K=" + proxies) +
+            " μ=" + formatNumber(options.cut.surfaceEdgeWeight) + " c0=" + formatNumber(options.cut.surfaceEdgeSpread) +
             " ε=" + formatNumber(options.cut.surfaceEdgeFloor) + " C=" + formatNumber(options.cut.concavity) +
-            " seed=" + formatNumber(options.cut.minSeedAreaFraction) + " λ=" + formatNumber(options.cut.lambda) +
-            " " + surfaceBoundary;
+            " seed=" + formatNumber(options.cut.minSeedAreaFraction) + " λ=" + formatNumber(options.cut.lambda) + " " +
+            surfaceBoundary;
   }
 
   std::vector<Row> rows;
@@ -349,7 +355,8 @@ int main(int argc, char** argv) {
     }
     rows.push_back(row);
     const Row& r = rows.back();
-    if (!r.error.empty()) std::fprintf(stderr, "%s: %s\n", r.model.c_str(), r.error.c_str());
+    if (!r.error.empty())
+      std::fprintf(stderr, "%s: %s\n", r.model.c_str(), r.error.c_str());
     else
       std::fprintf(stderr, "%s%s: K %d (measure %.4g), %zu parts, %.2f s, 1-RI %.3f\n", r.model.c_str(),
                    r.repairMethod == "voxel" ? " (repaired)" : "", r.proxies, r.measure, r.parts, r.total,
@@ -388,8 +395,10 @@ int main(int argc, char** argv) {
   if (summary) {
     std::string sealed = unsealed == 0 && failed == 0 ? "yes" : "NO:";
     for (const Row& r : rows)
-      if (!r.error.empty()) sealed += " " + r.model + " failed";
-      else if (!r.sealed) sealed += " " + r.model + " not sealed";
+      if (!r.error.empty())
+        sealed += " " + r.model + " failed";
+      else if (!r.sealed)
+        sealed += " " + r.model + " not sealed";
     if (n == 0) {
       std::printf("| %s | — | — | — | — | — | — | %s |\n", label.c_str(), sealed.c_str());
     } else {
@@ -399,7 +408,9 @@ int main(int argc, char** argv) {
                   sumLce / n, sumParts / n, sumTime, sealed.c_str());
     }
   } else {
-    std::printf("| mesh | faces | tets | regions | cuts | parts | segment s | TetGen s | after TetGen s | total s | after/TetGen | sealed | 1−RI | GCE | LCE | CD |\n");
+    std::printf(
+        "| mesh | faces | tets | regions | cuts | parts | segment s | TetGen s | after TetGen s | total s | "
+        "after/TetGen | sealed | 1−RI | GCE | LCE | CD |\n");
     std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|---:|---:|---:|---:|\n");
     for (const Row& r : rows) {
       if (!r.error.empty()) {
@@ -407,29 +418,46 @@ int main(int argc, char** argv) {
         continue;
       }
       const std::string name = r.repairMethod == "voxel" ? r.model + " repaired" : r.model;
-      std::printf("| %s | %u | %u | %d | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %s | %.3f | %.3f | %.3f | %.3f |\n",
-                  name.c_str(), r.faces, r.tets, r.regions, r.cuts, r.parts, r.segment, r.tetgen, r.after, r.total,
-                  r.after / r.tetgen, r.sealed ? "yes" : "NO", r.scores.randIndex, r.scores.gce, r.scores.lce,
-                  r.scores.cutDiscrepancy);
+      std::printf(
+          "| %s | %u | %u | %d | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %s | %.3f | %.3f | %.3f | %.3f |\n",
+          name.c_str(), r.faces, r.tets, r.regions, r.cuts, r.parts, r.segment, r.tetgen, r.after, r.total,
+          r.after / r.tetgen, r.sealed ? "yes" : "NO", r.scores.randIndex, r.scores.gce, r.scores.lce,
+          r.scores.cutDiscrepancy);
     }
     if (n)
-      std::printf("| **mean** (%d) | | | | | %.1f | | | | %.3f | | | **%.3f** | %.3f | %.3f | %.3f |\n", n, sumParts / n,
-                  sumTime / n, sumRi / n, sumGce / n, sumLce / n, nCd ? sumCd / nCd : NAN);
-    if (n8 == 8 && n > 8) std::printf("\nMean 1−RI over the paper's eight: %.3f\n", sumRi8 / n8);
-    else if (n8 && n8 < n) std::printf("\nMean 1−RI over the paper's models (%d of the eight): %.3f\n", n8, sumRi8 / n8);
+      std::printf("| **mean** (%d) | | | | | %.1f | | | | %.3f | | | **%.3f** | %.3f | %.3f | %.3f |\n", n,
+                  sumParts / n, sumTime / n, sumRi / n, sumGce / n, sumLce / n, nCd ? sumCd / nCd : NAN);
+    if (n8 == 8 && n > 8)
+      std::printf("\nMean 1−RI over the paper's eight: %.3f\n", sumRi8 / n8);
+    else if (n8 && n8 < n)
+      std::printf("\nMean 1−RI over the paper's models (%d of the eight): %.3f\n", n8, sumRi8 / n8);
   }
 
   if (!jsonPath.empty()) {
     nlohmann::json j = nlohmann::json::array();
     for (const Row& r : rows)
-      j.push_back({{"model", r.model}, {"faces", r.faces}, {"tets", r.tets}, {"regions", r.regions},
-                   {"proxies", r.proxies}, {"proxy_measure", r.measure}, {"cuts", r.cuts}, {"parts", r.parts},
-                   {"repair", r.repairMethod}, {"repaired_faces", r.repairedFaces},
-                   {"repair_volume_change", r.repairVolumeChange}, {"repair_seconds", r.repair},
-                   {"segment_seconds", r.segment}, {"tetgen_seconds", r.tetgen},
-                   {"after_tetgen_seconds", r.after}, {"total_seconds", r.total}, {"sealed", r.sealed},
-                   {"rand_index", r.scores.randIndex}, {"gce", r.scores.gce}, {"lce", r.scores.lce},
-                   {"cut_discrepancy", std::isfinite(r.scores.cutDiscrepancy) ? nlohmann::json(r.scores.cutDiscrepancy) : nlohmann::json()},
+      j.push_back({{"model", r.model},
+                   {"faces", r.faces},
+                   {"tets", r.tets},
+                   {"regions", r.regions},
+                   {"proxies", r.proxies},
+                   {"proxy_measure", r.measure},
+                   {"cuts", r.cuts},
+                   {"parts", r.parts},
+                   {"repair", r.repairMethod},
+                   {"repaired_faces", r.repairedFaces},
+                   {"repair_volume_change", r.repairVolumeChange},
+                   {"repair_seconds", r.repair},
+                   {"segment_seconds", r.segment},
+                   {"tetgen_seconds", r.tetgen},
+                   {"after_tetgen_seconds", r.after},
+                   {"total_seconds", r.total},
+                   {"sealed", r.sealed},
+                   {"rand_index", r.scores.randIndex},
+                   {"gce", r.scores.gce},
+                   {"lce", r.scores.lce},
+                   {"cut_discrepancy", std::isfinite(r.scores.cutDiscrepancy) ? nlohmann::json(r.scores.cutDiscrepancy)
+                                                                              : nlohmann::json()},
                    {"error", r.error}});
     std::ofstream(jsonPath) << j.dump(2) << '\n';
   }

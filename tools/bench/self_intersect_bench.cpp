@@ -83,10 +83,19 @@ static TriMesh subdivide(const TriMesh& m) {
 int main(int argc, char** argv) {
   int subdivisions = 0, repeat = 3;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--subdivide")) { subdivisions = std::atoi(argv[++i]); continue; }
-    if (!std::strcmp(argv[i], "--repeat")) { repeat = std::atoi(argv[++i]); continue; }
+    if (!std::strcmp(argv[i], "--subdivide")) {
+      subdivisions = std::atoi(argv[++i]);
+      continue;
+    }
+    if (!std::strcmp(argv[i], "--repeat")) {
+      repeat = std::atoi(argv[++i]);
+      continue;
+    }
     TriMesh mesh;
-    if (!readOff(argv[i], mesh)) { std::fprintf(stderr, "cannot read %s\n", argv[i]); return 1; }
+    if (!readOff(argv[i], mesh)) {
+      std::fprintf(stderr, "cannot read %s\n", argv[i]);
+      return 1;
+    }
     for (int s = 0; s < subdivisions; ++s) mesh = subdivide(mesh);
     double best = 1e30, bestCpu = 1e30;
     SelfIntersectionReport r;
@@ -99,8 +108,8 @@ int main(int argc, char** argv) {
       bestCpu = std::min(bestCpu, 1000.0 * double(c1 - c0) / CLOCKS_PER_SEC);
       best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
     }
-    std::printf("%-40s faces %8u  pairs %6zu  faces-involved %6zu  degenerate %u  %.1f ms wall, %.1f ms cpu\n",
-                argv[i], mesh.numFaces(), r.numPairs, r.faces.size(), r.degenerateFaces, best, bestCpu);
+    std::printf("%-40s faces %8u  pairs %6zu  faces-involved %6zu  degenerate %u  %.1f ms wall, %.1f ms cpu\n", argv[i],
+                mesh.numFaces(), r.numPairs, r.faces.size(), r.degenerateFaces, best, bestCpu);
     for (std::size_t k = 0; k < r.pairs.size() && k < 8; ++k)
       std::printf("    pair %u %u\n", r.pairs[k][0], r.pairs[k][1]);
   }

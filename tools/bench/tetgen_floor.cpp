@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     const TriMesh surface = readMesh(path);
     // Debian's TetGen ends the process on input it rejects: check as decompose does.
     if (!checkTopology(surface).isClosedSolid()) throw Error(ErrorCode::OpenMesh, path + ": not a closed solid");
-    if (findSelfIntersections(surface).intersects()) throw Error(ErrorCode::SelfIntersecting, path + ": self-intersects");
+    if (findSelfIntersections(surface).intersects())
+      throw Error(ErrorCode::SelfIntersecting, path + ": self-intersects");
     const std::string switches = tetgenSwitches(tet);
     std::vector<double> seconds;
     long tets = 0;
@@ -71,8 +72,12 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_SELF, &usage);
     const double peakMb = static_cast<double>(usage.ru_maxrss) / 1024.0;
     if (json) {
-      std::printf("%s\n", nlohmann::json{{"mesh", path}, {"faces", surface.numFaces()}, {"tets", tets},
-                                         {"switches", switches}, {"seconds", median}, {"runs", runs},
+      std::printf("%s\n", nlohmann::json{{"mesh", path},
+                                         {"faces", surface.numFaces()},
+                                         {"tets", tets},
+                                         {"switches", switches},
+                                         {"seconds", median},
+                                         {"runs", runs},
                                          {"peak_mb", peakMb}}
                               .dump()
                               .c_str());

@@ -52,7 +52,8 @@ std::vector<fs::path> batchInputs(const fs::path& source) {
     if (ec) throw Error(ErrorCode::FileNotFound, source.string() + ": cannot list the folder: " + ec.message());
     std::sort(meshes.begin(), meshes.end());
     if (meshes.empty())
-      throw Error(ErrorCode::InvalidArgument, source.string() + ": no mesh files (.off, .obj, .ply, .stl) in the folder");
+      throw Error(ErrorCode::InvalidArgument,
+                  source.string() + ": no mesh files (.off, .obj, .ply, .stl) in the folder");
     return meshes;
   }
   if (meshFormatFromPath(source))
@@ -160,14 +161,10 @@ std::vector<MeshOutcome> runInThisProcess(const std::vector<fs::path>& meshes, c
 
 nlohmann::json toJson(const MeshOutcome& o) {
   const BatchResult& r = o.result;
-  return {{"ok", r.ok},
-          {"error", static_cast<int>(r.error)},
-          {"message", r.message},
-          {"out_of_memory", r.outOfMemory},
-          {"faces", r.faces},
-          {"parts", r.parts},
-          {"seconds", r.seconds},
-          {"warnings", o.warnings}};
+  return {{"ok", r.ok},           {"error", static_cast<int>(r.error)},
+          {"message", r.message}, {"out_of_memory", r.outOfMemory},
+          {"faces", r.faces},     {"parts", r.parts},
+          {"seconds", r.seconds}, {"warnings", o.warnings}};
 }
 
 MeshOutcome outcomeFromJson(const std::string& answer) {
@@ -215,7 +212,9 @@ nlohmann::json batchSummary(const std::string& source, const fs::path& outDir, c
     const BatchResult& r = outcomes[i].result;
     const bool cancelled = !r.ok && r.error == ErrorCode::Cancelled;
     nlohmann::json entry = {{"mesh", meshes[i].string()},
-                            {"status", r.ok ? "ok" : cancelled ? "cancelled" : "failed"},
+                            {"status", r.ok        ? "ok"
+                                       : cancelled ? "cancelled"
+                                                   : "failed"},
                             {"faces", r.faces},
                             {"parts", r.parts},
                             {"seconds", r.seconds}};
@@ -232,17 +231,10 @@ nlohmann::json batchSummary(const std::string& source, const fs::path& outDir, c
   }
   std::size_t succeeded = 0;
   for (const MeshOutcome& o : outcomes) succeeded += o.result.ok;
-  return {{"source", source},
-          {"output", outDir.string()},
-          {"workers", workers},
-          {"jobs", jobs},
-          {"threads", threads},
-          {"meshes", outcomes.size()},
-          {"succeeded", succeeded},
-          {"failed", failed},
-          {"cancelled", outcomes.size() - succeeded - failed},
-          {"seconds", wall},
-          {"results", std::move(list)}};
+  return {{"source", source},       {"output", outDir.string()}, {"workers", workers},
+          {"jobs", jobs},           {"threads", threads},        {"meshes", outcomes.size()},
+          {"succeeded", succeeded}, {"failed", failed},          {"cancelled", outcomes.size() - succeeded - failed},
+          {"seconds", wall},        {"results", std::move(list)}};
 }
 
 std::string namedOnce(const fs::path& mesh, const std::string& message) {

@@ -111,7 +111,8 @@ std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const
   tasks.reserve(meshes.size());
   for (const std::size_t i : order) tasks.push_back(pathToTask(meshes[i]));
   const std::vector<TaskOutcome> done = runInWorkerProcesses(
-      program, tasks, jobs, [&](std::size_t, const TaskOutcome&) {
+      program, tasks, jobs,
+      [&](std::size_t, const TaskOutcome&) {
         if (finishedOne) finishedOne();
       },
       &stop);
@@ -119,7 +120,6 @@ std::vector<MeshOutcome> runInWorkers(const std::vector<fs::path>& meshes, const
   for (std::size_t k = 0; k < order.size(); ++k) outcomes[order[k]] = fromWorker(done[k]);
   return outcomes;
 }
-
 
 /// --workers: where the meshes run.
 enum class Workers { Processes, Threads };
@@ -132,9 +132,11 @@ void printBatchTable(const std::vector<fs::path>& meshes, const std::vector<Mesh
   std::printf("%-*s %9s %6s %9s  %s\n", int(width), "mesh", "faces", "parts", "seconds", "status");
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const BatchResult& r = outcomes[i].result;
-    const std::string statusText = r.ok                               ? "ok"
-                                   : r.error == ErrorCode::Cancelled ? "cancelled"
-                                   : std::string("failed: ") + (r.outOfMemory ? "out_of_memory" : toString(r.error));
+    const std::string statusText =
+        r.ok ? "ok"
+        : r.error == ErrorCode::Cancelled
+            ? "cancelled"
+            : std::string("failed: ") + (r.outOfMemory ? "out_of_memory" : toString(r.error));
     std::printf("%-*s %9u %6zu %9.3f  %s\n", int(width), meshes[i].filename().string().c_str(), r.faces, r.parts,
                 r.seconds, statusText.c_str());
   }
@@ -180,8 +182,8 @@ void createFolder(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw Error(ErrorCode::WriteFailed, dir.string() + ": cannot create the folder" +
-                                            (ec ? ": " + ec.message() : std::string()));
+    throw Error(ErrorCode::WriteFailed,
+                dir.string() + ": cannot create the folder" + (ec ? ": " + ec.message() : std::string()));
 }
 
 /// Every mesh's warnings, and its error unless it was cancelled, on stderr.
@@ -220,23 +222,25 @@ void runBatch(const BatchArgs& args, const std::vector<std::string>& commandLine
   std::function<void()> finishedOne;
   if (progress != ProgressMode::Off)
     finishedOne = [&, showProgress] {
-      std::fprintf(stderr, showProgress ? "\rsealdec: %zu of %zu meshes done (%.1f s)" : "sealdec: %zu of %zu meshes done (%.1f s)\n",
-                   ++done, meshes.size(), secondsSince(begun));
+      std::fprintf(
+          stderr,
+          showProgress ? "\rsealdec: %zu of %zu meshes done (%.1f s)" : "sealdec: %zu of %zu meshes done (%.1f s)\n",
+          ++done, meshes.size(), secondsSince(begun));
       std::fflush(stderr);
     };
 
   const auto start = std::chrono::steady_clock::now();
   const std::vector<MeshOutcome> outcomes =
-      inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs),
-                               finishedOne, cancel)
+      inWorkers ? runInWorkers(meshes, commandLine, jobs, std::max(1u, (threads ? threads : cores) / jobs), finishedOne,
+                               cancel)
                 : runInThisProcess(meshes, outDir, settings, jobs, threads, finishedOne);
   const double wall = secondsSince(start);
   if (showProgress) std::fprintf(stderr, "\n");
 
   removeStaleOutputs(outDir, meshes, outcomes, replacing);
 
-  const nlohmann::json summary = batchSummary(args.source, outDir, toString(args.workers), jobs, threads ? threads : cores,
-                                              meshes, outcomes, wall);
+  const nlohmann::json summary = batchSummary(args.source, outDir, toString(args.workers), jobs,
+                                              threads ? threads : cores, meshes, outcomes, wall);
   writeTextAtomically(outDir / "batch.json", jsonText(summary, 2) + "\n");
 
   printOutcomeMessages(meshes, outcomes);
@@ -251,8 +255,9 @@ void runBatch(const BatchArgs& args, const std::vector<std::string>& commandLine
 }  // namespace
 
 void addBatchCommand(CLI::App& app, int& status, std::vector<std::string> commandLine) {
-  auto* cmd = app.add_subcommand("batch", "Decompose many meshes concurrently: one output folder per mesh, a summary "
-                                          "table and OUTDIR/batch.json; exits 1 if any mesh failed");
+  auto* cmd = app.add_subcommand("batch",
+                                 "Decompose many meshes concurrently: one output folder per mesh, a summary "
+                                 "table and OUTDIR/batch.json; exits 1 if any mesh failed");
   auto args = std::make_shared<BatchArgs>();
   cmd->add_option("list_or_dir", args->source,
                   "A folder of meshes (.off .obj .ply .stl) or a text file of mesh paths, one a line")

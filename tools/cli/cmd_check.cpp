@@ -55,8 +55,8 @@ long partNumber(const std::string& name, PartFormat& format) {
 /// What the folder holds: the part files present, and how many parts its report and
 /// label file say there are.
 struct FolderContents {
-  std::size_t expected = 0;   ///< parts the folder should hold
-  std::string expectedFrom;   ///< where that count came from, for messages
+  std::size_t expected = 0;  ///< parts the folder should hold
+  std::string expectedFrom;  ///< where that count came from, for messages
   std::vector<std::string> failures;
   std::vector<std::string> missingFiles;
   std::vector<std::string> names;  ///< of the parts read, in part order
@@ -145,8 +145,7 @@ FolderContents readFolder(const fs::path& dir, Index inputFaces) {
     const fs::path path = dir / name;
     if (!fs::exists(path)) {
       c.missingFiles.push_back(name);
-      c.failures.push_back(name + ": missing (" + c.expectedFrom + " counts " + std::to_string(c.expected) +
-                           " parts)");
+      c.failures.push_back(name + ": missing (" + c.expectedFrom + " counts " + std::to_string(c.expected) + " parts)");
       continue;
     }
     try {
@@ -194,9 +193,12 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
                         {"leaked_volume", p.leakedVolume},
                         {"voxel_volume_exact", confirmationJson(p.voxelVolumeExact)},
                         {"leak", confirmationJson(p.leakExact)},
-                        {"decided_by", {{"topology", "exact"}, {"closure", "exact"}, {"exact_volume", "exact"},
-                                        {"voxel_volume", p.voxelVolumeExact.decidedBy()},
-                                        {"leak", p.leakExact.decidedBy()}}},
+                        {"decided_by",
+                         {{"topology", "exact"},
+                          {"closure", "exact"},
+                          {"exact_volume", "exact"},
+                          {"voxel_volume", p.voxelVolumeExact.decidedBy()},
+                          {"leak", p.leakExact.decidedBy()}}},
                         {"ok", p.ok},
                         {"failures", p.failures}};
     if (p.topologyChecked) {
@@ -217,13 +219,19 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
     if (o.exact.ran) {
       overlapsDecidedBy = "exact";
       nlohmann::json j = confirmationJson(o.exact);
-      j.update({{"a", r.parts[o.a].name}, {"b", r.parts[o.b].name}, {"voxel_volume", o.volume},
-                {"tolerance", o.tolerance}, {"ok", o.ok}});
+      j.update({{"a", r.parts[o.a].name},
+                {"b", r.parts[o.b].name},
+                {"voxel_volume", o.volume},
+                {"tolerance", o.tolerance},
+                {"ok", o.ok}});
       flaggedPairs.push_back(j);
     }
     if (!o.ok) {
-      failedPairs.push_back({{"a", r.parts[o.a].name}, {"b", r.parts[o.b].name}, {"volume", o.exact.confirmedVolume},
-                             {"voxel_volume", o.volume}, {"tolerance", o.tolerance},
+      failedPairs.push_back({{"a", r.parts[o.a].name},
+                             {"b", r.parts[o.b].name},
+                             {"volume", o.exact.confirmedVolume},
+                             {"voxel_volume", o.volume},
+                             {"tolerance", o.tolerance},
                              {"decided_by", o.exact.decidedBy()}});
     }
   }
@@ -234,28 +242,45 @@ nlohmann::json toJson(const CheckArgs& args, const FolderContents& folder, const
           {"topology_checked", !args.noTopology},
           {"seconds", r.seconds},
           {"exact_seconds", r.exactSeconds},
-          {"files", {{"expected_parts", folder.expected}, {"missing", folder.missingFiles},
-                     {"ok", folder.failures.empty()}}},
+          {"files",
+           {{"expected_parts", folder.expected}, {"missing", folder.missingFiles}, {"ok", folder.failures.empty()}}},
           {"parts", parts},
-          {"volume_sum", {{"input", r.inputVolume}, {"parts", r.partsVolume}, {"relative_error", r.volumeSumError},
-                          {"ok", r.volumeSumOk}, {"decided_by", "exact"}}},
-          {"overlaps", {{"pairs_tested", r.overlaps.size()}, {"max_volume", worst}, {"flagged", flaggedPairs},
-                        {"failed", failedPairs}, {"ok", r.overlapsOk}, {"decided_by", overlapsDecidedBy}}},
-          {"missing_volume", {{"volume", r.missingVolume}, {"extra_volume", r.extraVolume},
-                              {"tolerance", r.missingTolerance}, {"missing_exact", confirmationJson(r.missingExact)},
-                              {"extra_exact", confirmationJson(r.extraExact)}, {"ok", r.missingOk},
-                              {"decided_by", decidedBy({&r.missingExact, &r.extraExact})}}},
-          {"faces", {{"input_faces", r.faces.inputFaces}, {"missing", r.faces.missing},
-                     {"duplicated", r.faces.duplicated}, {"reversed", r.faces.reversed},
-                     {"cut_faces", r.faces.cutFaces}, {"unmatched_cut_faces", r.faces.unmatchedCutFaces},
-                     {"ok", r.faces.ok}, {"decided_by", "exact"}}},
+          {"volume_sum",
+           {{"input", r.inputVolume},
+            {"parts", r.partsVolume},
+            {"relative_error", r.volumeSumError},
+            {"ok", r.volumeSumOk},
+            {"decided_by", "exact"}}},
+          {"overlaps",
+           {{"pairs_tested", r.overlaps.size()},
+            {"max_volume", worst},
+            {"flagged", flaggedPairs},
+            {"failed", failedPairs},
+            {"ok", r.overlapsOk},
+            {"decided_by", overlapsDecidedBy}}},
+          {"missing_volume",
+           {{"volume", r.missingVolume},
+            {"extra_volume", r.extraVolume},
+            {"tolerance", r.missingTolerance},
+            {"missing_exact", confirmationJson(r.missingExact)},
+            {"extra_exact", confirmationJson(r.extraExact)},
+            {"ok", r.missingOk},
+            {"decided_by", decidedBy({&r.missingExact, &r.extraExact})}}},
+          {"faces",
+           {{"input_faces", r.faces.inputFaces},
+            {"missing", r.faces.missing},
+            {"duplicated", r.faces.duplicated},
+            {"reversed", r.faces.reversed},
+            {"cut_faces", r.faces.cutFaces},
+            {"unmatched_cut_faces", r.faces.unmatchedCutFaces},
+            {"ok", r.faces.ok},
+            {"decided_by", "exact"}}},
           {"failures", failures}};
 }
 
 void printTable(const CheckArgs& args, const FolderContents& folder, const VerifyReport& r, bool ok,
                 const std::vector<std::string>& failures) {
-  std::printf("%s (input %s, voxel size %.6g)\n", args.dir.string().c_str(), args.input.string().c_str(),
-              r.voxelSize);
+  std::printf("%s (input %s, voxel size %.6g)\n", args.dir.string().c_str(), args.input.string().c_str(), r.voxelSize);
   std::printf("  %-14s %8s %6s %8s %8s %16s %16s  %s\n", "file", "faces", "closed", "manifold", "oriented",
               "exact volume", "voxel volume", "verdict");
   // One row per part the folder should hold, in part order; a file absent or unreadable
@@ -264,8 +289,8 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
   for (std::size_t i = 0; i < folder.expectedNames.size(); ++i) {
     const std::string& name = folder.expectedNames[i];
     if (next >= r.parts.size() || r.parts[next].name != name) {
-      const bool missing = std::find(folder.missingFiles.begin(), folder.missingFiles.end(), name) !=
-                           folder.missingFiles.end();
+      const bool missing =
+          std::find(folder.missingFiles.begin(), folder.missingFiles.end(), name) != folder.missingFiles.end();
       std::printf("  %-14s %8s %6s %8s %8s %16s %16s  %s\n", name.c_str(), "-", "-", "-", "-", "-", "-",
                   missing ? "MISSING" : "UNREADABLE");
       continue;
@@ -280,10 +305,11 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
   auto printConfirmation = [&](const std::string& what, const ExactConfirmation& c, double voxelMeasure,
                                double tolerance, bool ok) {
     if (!c.ran) return;
-    std::printf("    %s: voxel measure %.3g above tolerance %.3g; exact point location confirms %llu of %llu "
-                "voxels tested (volume %.3g, %.3f s)  %s (exact)\n",
-                what.c_str(), voxelMeasure, tolerance, static_cast<unsigned long long>(c.confirmedVoxels),
-                static_cast<unsigned long long>(c.flaggedVoxels), c.confirmedVolume, c.seconds, ok ? "ok" : "FAILED");
+    std::printf(
+        "    %s: voxel measure %.3g above tolerance %.3g; exact point location confirms %llu of %llu "
+        "voxels tested (volume %.3g, %.3f s)  %s (exact)\n",
+        what.c_str(), voxelMeasure, tolerance, static_cast<unsigned long long>(c.confirmedVoxels),
+        static_cast<unsigned long long>(c.flaggedVoxels), c.confirmedVolume, c.seconds, ok ? "ok" : "FAILED");
   };
   for (const PartVerdict& p : r.parts) {
     printConfirmation(p.name + " voxel volume", p.voxelVolumeExact, std::abs(p.voxelVolume - p.exactVolume),
@@ -297,8 +323,8 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
     worst = std::max(worst, o.volume);
     if (o.exact.ran) overlapsDecidedBy = "exact";
   }
-  std::printf("  volume sum      %.12g vs input %.12g, relative error %.2g  %s (exact)\n", r.partsVolume,
-              r.inputVolume, r.volumeSumError, r.volumeSumOk ? "ok" : "FAILED");
+  std::printf("  volume sum      %.12g vs input %.12g, relative error %.2g  %s (exact)\n", r.partsVolume, r.inputVolume,
+              r.volumeSumError, r.volumeSumOk ? "ok" : "FAILED");
   std::printf("  overlaps        %zu pairs tested, largest voxel volume %.3g  %s (%s)\n", r.overlaps.size(), worst,
               r.overlapsOk ? "ok" : "FAILED", overlapsDecidedBy);
   for (const OverlapVerdict& o : r.overlaps)
@@ -310,10 +336,11 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
                     r.missingExact.confirmedVolume <= r.missingTolerance);
   printConfirmation("extra", r.extraExact, r.extraVolume, r.missingTolerance,
                     r.extraExact.confirmedVolume <= r.missingTolerance);
-  std::printf("  faces           %u input faces: %u missing, %u duplicated, %u reversed; %u cut faces, %u "
-              "unmatched  %s (exact)\n",
-              r.faces.inputFaces, r.faces.missing, r.faces.duplicated, r.faces.reversed, r.faces.cutFaces,
-              r.faces.unmatchedCutFaces, r.faces.ok ? "ok" : "FAILED");
+  std::printf(
+      "  faces           %u input faces: %u missing, %u duplicated, %u reversed; %u cut faces, %u "
+      "unmatched  %s (exact)\n",
+      r.faces.inputFaces, r.faces.missing, r.faces.duplicated, r.faces.reversed, r.faces.cutFaces,
+      r.faces.unmatchedCutFaces, r.faces.ok ? "ok" : "FAILED");
   for (const std::string& f : failures) std::printf("  problem: %s\n", f.c_str());
   std::printf("%s: %s (%.2f s, of which exact confirmation %.2f s)\n", ok ? "PASSED" : "FAILED",
               ok ? "a sealed decomposition" : (std::to_string(failures.size()) + " problem(s)").c_str(), r.seconds,
@@ -323,19 +350,22 @@ void printTable(const CheckArgs& args, const FolderContents& folder, const Verif
 }  // namespace
 
 void addCheckCommand(CLI::App& app, int& status) {
-  auto* cmd = app.add_subcommand("check", "Independent check of a decomposition's output folder: every part "
-                                          "closed, volumes summing to the input's, no overlaps, nothing missing "
-                                          "(voxel tests, each voxel they flag confirmed by exact point location); "
-                                          "exits 1 when a check fails");
+  auto* cmd = app.add_subcommand("check",
+                                 "Independent check of a decomposition's output folder: every part "
+                                 "closed, volumes summing to the input's, no overlaps, nothing missing "
+                                 "(voxel tests, each voxel they flag confirmed by exact point location); "
+                                 "exits 1 when a check fails");
   auto args = std::make_shared<CheckArgs>();
   cmd->add_option("dir", args->dir, "Output folder of sealdec decompose")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--input", args->input, "The mesh that was decomposed")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--voxel-size", args->voxelSize, "Voxel size of the level sets (default: bounding-box "
-                                                    "diagonal / 256)")
+  cmd->add_option("--voxel-size", args->voxelSize,
+                  "Voxel size of the level sets (default: bounding-box "
+                  "diagonal / 256)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", args->json, "Print one JSON object instead of the table");
-  cmd->add_flag("--no-topology", args->noTopology, "Skip the topology test (the closure and voxel tests "
-                                                    "still run)");
+  cmd->add_flag("--no-topology", args->noTopology,
+                "Skip the topology test (the closure and voxel tests "
+                "still run)");
   cmd->callback([&status, args] {
     // After a voxel repair the parts are of the rebuilt surface the decomposition wrote
     // beside them; faces.seg still speaks of the input's faces.
@@ -344,10 +374,12 @@ void addCheckCommand(CLI::App& app, int& status) {
     const bool wasRebuilt = fs::exists(rebuilt);
     TriMesh input = wasRebuilt ? readMesh(rebuilt) : original;
     if (wasRebuilt && !args->json)
-      std::printf("the input was rebuilt before decomposing: checking the parts against %s\n", rebuilt.string().c_str());
+      std::printf("the input was rebuilt before decomposing: checking the parts against %s\n",
+                  rebuilt.string().c_str());
     FolderContents folder = readFolder(args->dir, original.numFaces());
     if (folder.floatCoordinates)
-      for (Vec3& p : input.points) p = {double{static_cast<float>(p.x)}, double{static_cast<float>(p.y)}, double{static_cast<float>(p.z)}};
+      for (Vec3& p : input.points)
+        p = {double{static_cast<float>(p.x)}, double{static_cast<float>(p.y)}, double{static_cast<float>(p.z)}};
     VerifyOptions options;
     options.voxelSize = args->voxelSize;
     options.topology = !args->noTopology;

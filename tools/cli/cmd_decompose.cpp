@@ -83,18 +83,21 @@ void addDecomposeCommand(CLI::App& app, int& /*status*/) {
       std::printf("  %s  volume %.6g  area %.6g  cut area %.6g  faces %u", name.c_str(), d.parts[p].volume,
                   d.parts[p].area, d.parts[p].cutArea, d.parts[p].mesh.numFaces());
       if (!hulls.empty())
-        std::printf("  hull: %u vertices, convexity %.3f", hulls[p].mesh.numVertices(), convexity(d.parts[p], hulls[p]));
+        std::printf("  hull: %u vertices, convexity %.3f", hulls[p].mesh.numVertices(),
+                    convexity(d.parts[p], hulls[p]));
       std::printf("\n");
     }
     if (!hulls.empty()) {
       double volume = 0;
       for (const ConvexHull& h : hulls) volume += h.volume;
-      std::printf("  hulls: %zu, their volume %.4g times the input's\n", hulls.size(), volume / prepared.info.inputVolume);
+      std::printf("  hulls: %zu, their volume %.4g times the input's\n", hulls.size(),
+                  volume / prepared.info.inputVolume);
     }
-    std::printf("  seconds: read %.3f, segment %.3f, check %.3f, tetrahedralize %.3f, decompose %.3f, repair %.3f, "
-                "smooth %.3f, extract %.3f\n",
-                info.readSeconds, info.segmentationSeconds, s.check, s.tetrahedralize, s.decompose, s.repair, s.smooth,
-                s.extract);
+    std::printf(
+        "  seconds: read %.3f, segment %.3f, check %.3f, tetrahedralize %.3f, decompose %.3f, repair %.3f, "
+        "smooth %.3f, extract %.3f\n",
+        info.readSeconds, info.segmentationSeconds, s.check, s.tetrahedralize, s.decompose, s.repair, s.smooth,
+        s.extract);
   });
 }
 

@@ -114,7 +114,8 @@ std::vector<std::pair<std::string, fs::path>> batchCandidates(const fs::path& di
   std::vector<std::pair<std::string, fs::path>> found;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const fs::path p = entry.path();
-    if (entry.is_regular_file() && p.extension() == ".seg") found.emplace_back(p.stem().string(), p);
+    if (entry.is_regular_file() && p.extension() == ".seg")
+      found.emplace_back(p.stem().string(), p);
     else if (entry.is_directory() && fs::is_regular_file(p / "faces.seg"))
       found.emplace_back(p.filename().string(), p / "faces.seg");
   }
@@ -122,8 +123,7 @@ std::vector<std::pair<std::string, fs::path>> batchCandidates(const fs::path& di
   for (std::size_t i = 1; i < found.size(); ++i)
     if (found[i].first == found[i - 1].first)
       throw Error(ErrorCode::InvalidArgument, "two candidates for mesh " + found[i].first + ": " +
-                                                  found[i - 1].second.string() + " and " +
-                                                  found[i].second.string());
+                                                  found[i - 1].second.string() + " and " + found[i].second.string());
   if (found.empty())
     throw Error(ErrorCode::FileNotFound, dir.string() + ": no N.seg or N/faces.seg candidates in this folder");
   return found;
@@ -133,7 +133,7 @@ fs::path psbMesh(const fs::path& psb, const std::string& id) {
   const fs::path mesh = psb / "off" / (id + ".off");
   if (!fs::is_regular_file(mesh))
     throw Error(ErrorCode::FileNotFound, mesh.string() + ": no benchmark mesh for candidate " + id +
-                                           " (name candidates N.seg or N/faces.seg, or give --mesh and --human)");
+                                             " (name candidates N.seg or N/faces.seg, or give --mesh and --human)");
   return mesh;
 }
 
@@ -147,10 +147,14 @@ fs::path psbHumans(const fs::path& psb, const std::string& id) {
 nlohmann::json number(double x) { return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x); }
 
 nlohmann::json scoresJson(const SegmentationScores& s) {
-  return {{"rand_index", number(s.randIndex)}, {"gce", number(s.gce)},
-          {"lce", number(s.lce)},              {"gce_faces", number(s.gceFaces)},
-          {"lce_faces", number(s.lceFaces)},   {"hamming", number(s.hamming)},
-          {"hamming_rm", number(s.hammingRm)}, {"hamming_rf", number(s.hammingRf)},
+  return {{"rand_index", number(s.randIndex)},
+          {"gce", number(s.gce)},
+          {"lce", number(s.lce)},
+          {"gce_faces", number(s.gceFaces)},
+          {"lce_faces", number(s.lceFaces)},
+          {"hamming", number(s.hamming)},
+          {"hamming_rm", number(s.hammingRm)},
+          {"hamming_rf", number(s.hammingRf)},
           {"cut_discrepancy", number(s.cutDiscrepancy)}};
 }
 
@@ -181,10 +185,9 @@ void printSingle(const MeshResult& r) {
   row("Cut discrepancy", s.cutDiscrepancy, r.cutDiscrepancyDefined);
 }
 
-void printBatch(const std::vector<MeshResult>& results, const SegmentationScores& mean,
-                std::size_t cdMeshes) {
-  std::printf("%-8s %6s %8s %8s %8s %8s %8s %8s %8s\n", "mesh", "humans", "1-RI", "GCE", "LCE", "Hamming",
-              "Rm", "Rf", "CD");
+void printBatch(const std::vector<MeshResult>& results, const SegmentationScores& mean, std::size_t cdMeshes) {
+  std::printf("%-8s %6s %8s %8s %8s %8s %8s %8s %8s\n", "mesh", "humans", "1-RI", "GCE", "LCE", "Hamming", "Rm", "Rf",
+              "CD");
   auto line = [](const std::string& id, const std::string& humans, const SegmentationScores& s) {
     std::printf("%-8s %6s %8s %8s %8s %8s %8s %8s %8s\n", id.c_str(), humans.c_str(), fixed(s.randIndex).c_str(),
                 fixed(s.gce).c_str(), fixed(s.lce).c_str(), fixed(s.hamming).c_str(), fixed(s.hammingRm).c_str(),
@@ -247,10 +250,10 @@ void runEval(const EvalArgs& a) {
 
 void addEvalCommand(CLI::App& app, int& /*status*/) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "eval",
-      "Score a segmentation against human ones with the Princeton Segmentation Benchmark's metrics "
-      "(1 - Rand Index, GCE, LCE, Hamming with missing/false-alarm rates, cut discrepancy)");
+  CLI::App* cmd =
+      app.add_subcommand("eval",
+                         "Score a segmentation against human ones with the Princeton Segmentation Benchmark's metrics "
+                         "(1 - Rand Index, GCE, LCE, Hamming with missing/false-alarm rates, cut discrepancy)");
   cmd->footer(
       "Examples:\n"
       "  sealdec eval out/faces.seg --mesh 91.off --human psb/seg/91\n"
@@ -258,10 +261,10 @@ void addEvalCommand(CLI::App& app, int& /*status*/) {
       "  sealdec eval --batch results --psb psb   (every results/N.seg or results/N/faces.seg)\n"
       "Each score is the mean over the human segmentations; a batch's mean is over its meshes.\n"
       "The cut discrepancy is undefined (n/a, null in JSON) when a segmentation has no cut.");
-  auto* candidate = cmd->add_option("candidate", args->candidate, "Segmentation to score (.seg)")
-                        ->check(CLI::ExistingFile);
-  auto* mesh = cmd->add_option("--mesh", args->mesh, "Mesh the labels refer to (OFF, OBJ, PLY, STL)")
-                   ->check(CLI::ExistingFile);
+  auto* candidate =
+      cmd->add_option("candidate", args->candidate, "Segmentation to score (.seg)")->check(CLI::ExistingFile);
+  auto* mesh =
+      cmd->add_option("--mesh", args->mesh, "Mesh the labels refer to (OFF, OBJ, PLY, STL)")->check(CLI::ExistingFile);
   auto* human = cmd->add_option("--human", args->humans, "Human segmentations: .seg files or folders of them")
                     ->check(CLI::ExistingPath);
   auto* psb = cmd->add_option("--psb", args->psb,

@@ -14,9 +14,10 @@
 namespace sealdec::cli {
 
 void addInfoCommand(CLI::App& app, int& status) {
-  auto* cmd = app.add_subcommand("info", "Counts, size, volume, genus and every topology problem of a mesh; "
-                                         "exits 0 only for a closed, oriented, manifold mesh that encloses a "
-                                         "positive volume (and, with --self-intersections, has no crossing faces)");
+  auto* cmd = app.add_subcommand("info",
+                                 "Counts, size, volume, genus and every topology problem of a mesh; "
+                                 "exits 0 only for a closed, oriented, manifold mesh that encloses a "
+                                 "positive volume (and, with --self-intersections, has no crossing faces)");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   auto selfIntersections = std::make_shared<bool>(false);

@@ -79,8 +79,7 @@ void addSegmentCommand(CLI::App& app, int& /*status*/) {
       "segment", "Segment a mesh's surface into regions (Variational Shape Approximation), as a .seg file");
   cmd->add_option("mesh", args->mesh, "Mesh to segment (OFF, OBJ, PLY, STL)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "Output .seg file (one region label per face)")->required();
-  cmd->add_option("--proxies", args->proxies,
-                  "Number of regions K, or 'auto' (50 for 4k-50k faces, see segment.h)")
+  cmd->add_option("--proxies", args->proxies, "Number of regions K, or 'auto' (50 for 4k-50k faces, see segment.h)")
       ->capture_default_str();
   addEnumOption(*cmd, "--metric", args->metric, {VsaMetric::L21, VsaMetric::L2},
                 "Error metric: l21 (normals) or l2 (distance to planes)");

@@ -41,9 +41,9 @@ void addShapeCommand(CLI::App& app, int& /*status*/) {
     writeMesh(args->out, shape.mesh);
     if (!args->labels.empty()) writeSeg(args->labels, shape.labels);
     if (!args->regions.empty()) writeSeg(args->regions, overSegment(shape, args->patches));
-    std::cout << shape.name << ": " << shape.mesh.numVertices() << " vertices, " << shape.mesh.numFaces()
-              << " faces, " << shape.primitives.size() << " primitives, volume " << signedVolume(shape.mesh)
-              << " (analytic " << shape.analyticVolume << ")\n";
+    std::cout << shape.name << ": " << shape.mesh.numVertices() << " vertices, " << shape.mesh.numFaces() << " faces, "
+              << shape.primitives.size() << " primitives, volume " << signedVolume(shape.mesh) << " (analytic "
+              << shape.analyticVolume << ")\n";
   });
 }
 

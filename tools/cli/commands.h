@@ -29,7 +29,7 @@ enum ExitStatus : int {
   kExitBoundaryMismatch = 16,
   kExitCancelled = 20,
   kExitOutOfMemory = 21,
-  kExitResourceLimit = 22,   ///< refused up front: the estimated memory is above --max-memory
+  kExitResourceLimit = 22,     ///< refused up front: the estimated memory is above --max-memory
   kExitMissingComponent = 23,  ///< a part of the installation (the OpenVDB module) cannot be loaded
   kExitInternal = 70,
 };

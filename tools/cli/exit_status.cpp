@@ -7,21 +7,36 @@ namespace sealdec::cli {
 
 int exitStatusFor(ErrorCode code) {
   switch (code) {
-    case ErrorCode::InvalidArgument: return kExitUsage;
-    case ErrorCode::FileNotFound: return kExitFileNotFound;
-    case ErrorCode::ParseError: return kExitParseError;
-    case ErrorCode::WriteFailed: return kExitWriteFailed;
-    case ErrorCode::OpenMesh: return kExitOpenMesh;
-    case ErrorCode::NonManifold: return kExitNonManifold;
-    case ErrorCode::BadOrientation: return kExitBadOrientation;
-    case ErrorCode::DegenerateFaces: return kExitDegenerateFaces;
-    case ErrorCode::SelfIntersecting: return kExitSelfIntersecting;
-    case ErrorCode::TetgenFailed: return kExitTetgenFailed;
-    case ErrorCode::BoundaryMismatch: return kExitBoundaryMismatch;
-    case ErrorCode::Cancelled: return kExitCancelled;
-    case ErrorCode::ResourceLimit: return kExitResourceLimit;
-    case ErrorCode::MissingComponent: return kExitMissingComponent;
-    case ErrorCode::Internal: return kExitInternal;
+    case ErrorCode::InvalidArgument:
+      return kExitUsage;
+    case ErrorCode::FileNotFound:
+      return kExitFileNotFound;
+    case ErrorCode::ParseError:
+      return kExitParseError;
+    case ErrorCode::WriteFailed:
+      return kExitWriteFailed;
+    case ErrorCode::OpenMesh:
+      return kExitOpenMesh;
+    case ErrorCode::NonManifold:
+      return kExitNonManifold;
+    case ErrorCode::BadOrientation:
+      return kExitBadOrientation;
+    case ErrorCode::DegenerateFaces:
+      return kExitDegenerateFaces;
+    case ErrorCode::SelfIntersecting:
+      return kExitSelfIntersecting;
+    case ErrorCode::TetgenFailed:
+      return kExitTetgenFailed;
+    case ErrorCode::BoundaryMismatch:
+      return kExitBoundaryMismatch;
+    case ErrorCode::Cancelled:
+      return kExitCancelled;
+    case ErrorCode::ResourceLimit:
+      return kExitResourceLimit;
+    case ErrorCode::MissingComponent:
+      return kExitMissingComponent;
+    case ErrorCode::Internal:
+      return kExitInternal;
   }
   return kExitInternal;
 }

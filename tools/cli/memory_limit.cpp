@@ -92,14 +92,21 @@ std::optional<std::uint64_t> parseMemorySize(const std::string& text) {
   const auto [end, error] = std::from_chars(s.data(), s.data() + digits, value);
   if (error != std::errc() || end != s.data() + digits || !(value >= 0)) return std::nullopt;
   std::string suffix = s.substr(digits);
-  if (suffix.size() > 1 && suffix.ends_with("ib")) suffix.resize(suffix.size() - 2);
-  else if (suffix.size() > 1 && suffix.back() == 'b') suffix.pop_back();
+  if (suffix.size() > 1 && suffix.ends_with("ib"))
+    suffix.resize(suffix.size() - 2);
+  else if (suffix.size() > 1 && suffix.back() == 'b')
+    suffix.pop_back();
   double unit = 1;
-  if (suffix == "k") unit = 1024.0;
-  else if (suffix == "m") unit = 1024.0 * 1024;
-  else if (suffix == "g") unit = 1024.0 * 1024 * 1024;
-  else if (suffix == "t") unit = 1024.0 * 1024 * 1024 * 1024;
-  else if (!suffix.empty() && suffix != "b") return std::nullopt;
+  if (suffix == "k")
+    unit = 1024.0;
+  else if (suffix == "m")
+    unit = 1024.0 * 1024;
+  else if (suffix == "g")
+    unit = 1024.0 * 1024 * 1024;
+  else if (suffix == "t")
+    unit = 1024.0 * 1024 * 1024 * 1024;
+  else if (!suffix.empty() && suffix != "b")
+    return std::nullopt;
   // A byte count has no fraction; 1.5G is fine, 1.5 bytes is not.
   if (unit == 1 && value != std::floor(value)) return std::nullopt;
   const double bytes = std::floor(value * unit);

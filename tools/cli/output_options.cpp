@@ -41,7 +41,8 @@ FolderOutputSettings resolveFolderOutputs(const FolderOutputArgs& args) {
   s.parts.format = partFormatFromName(args.format).value();
   s.parts.singleFile = args.singleFile;
   if (s.parts.singleFile && s.parts.format != PartFormat::Obj && s.parts.format != PartFormat::Glb)
-    throw Error(ErrorCode::InvalidArgument, "--single-file writes OBJ or glb; --format " + args.format + " has no single file");
+    throw Error(ErrorCode::InvalidArgument,
+                "--single-file writes OBJ or glb; --format " + args.format + " has no single file");
   s.hulls = args.hulls;
   s.hullOptions.maxVertices = args.hullVertices;
   return s;
@@ -81,7 +82,8 @@ void checkFileOutputs(const FileOutputArgs& args, const fs::path& dir, const std
     checkOutputFile(file, kind, inputs, force);
     if (inside(file, dir))
       throw Error(ErrorCode::InvalidArgument, std::string(option) + " " + file + " lies in the output folder " +
-                                                  dir.string() + ", which is replaced as a whole; name a file outside it");
+                                                  dir.string() +
+                                                  ", which is replaced as a whole; name a file outside it");
   };
   check(args.labelsPly, "--labels-ply", OutputFileKind::LabelsPly);
   check(args.tets, "--tets", OutputFileKind::TetMesh);

@@ -46,11 +46,15 @@ std::optional<double> parseThickness(const std::string& text) {
 
 RepairMode repairModeOf(RepairChoice choice) {
   switch (choice) {
-    case RepairChoice::Never: return RepairMode::Never;
+    case RepairChoice::Never:
+      return RepairMode::Never;
     case RepairChoice::Auto:
-    case RepairChoice::Voxel: return RepairMode::Auto;
-    case RepairChoice::Always: return RepairMode::Always;
-    case RepairChoice::Thicken: return RepairMode::Thicken;
+    case RepairChoice::Voxel:
+      return RepairMode::Auto;
+    case RepairChoice::Always:
+      return RepairMode::Always;
+    case RepairChoice::Thicken:
+      return RepairMode::Thicken;
   }
   return RepairMode::Auto;
 }
@@ -59,11 +63,16 @@ RepairMode repairModeOf(RepairChoice choice) {
 
 const char* toString(RepairChoice choice) {
   switch (choice) {
-    case RepairChoice::Never: return "never";
-    case RepairChoice::Auto: return "auto";
-    case RepairChoice::Voxel: return "voxel";
-    case RepairChoice::Always: return "always";
-    case RepairChoice::Thicken: return "thicken";
+    case RepairChoice::Never:
+      return "never";
+    case RepairChoice::Auto:
+      return "auto";
+    case RepairChoice::Voxel:
+      return "voxel";
+    case RepairChoice::Always:
+      return "always";
+    case RepairChoice::Thicken:
+      return "thicken";
   }
   return "auto";
 }
@@ -83,7 +92,8 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
                  "No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)")
       ->check(CLI::Range(0.0, 0.4999999))
       ->capture_default_str();
-  cmd.add_option("--min-score", o.parts.minScore, "The default stopping rule: cut while a candidate's score reaches this")
+  cmd.add_option("--min-score", o.parts.minScore,
+                 "The default stopping rule: cut while a candidate's score reaches this")
       ->capture_default_str()
       ->group("Expert");
   cmd.add_option("--proxies", args.proxies, "VSA proxies for the regions of a mesh without --seg: a count or 'auto'")
@@ -120,15 +130,15 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
     text = "thicken";
     return std::string();
   };
-  addEnumOption(cmd, "--repair", args.repair,
-                {RepairChoice::Never, RepairChoice::Auto, RepairChoice::Voxel, RepairChoice::Always,
-                 RepairChoice::Thicken},
-                 "Repair a surface TetGen cannot take (open, non-manifold, self-intersecting): never (refuse "
-                 "with the reason), auto (only when needed: locally around the offending faces where that "
-                 "suffices, else as a voxel level set), voxel (as auto, but always the voxel rebuild), always "
-                 "(rebuild every mesh as a voxel level set), thicken[=T] (rebuild an open or double-sided surface "
-                 "as a shell T thick, default 2% of the bounding box's diagonal). Open sheets and double-sided "
-                 "surfaces are refused unless thickened")
+  addEnumOption(
+      cmd, "--repair", args.repair,
+      {RepairChoice::Never, RepairChoice::Auto, RepairChoice::Voxel, RepairChoice::Always, RepairChoice::Thicken},
+      "Repair a surface TetGen cannot take (open, non-manifold, self-intersecting): never (refuse "
+      "with the reason), auto (only when needed: locally around the offending faces where that "
+      "suffices, else as a voxel level set), voxel (as auto, but always the voxel rebuild), always "
+      "(rebuild every mesh as a voxel level set), thicken[=T] (rebuild an open or double-sided surface "
+      "as a shell T thick, default 2% of the bounding box's diagonal). Open sheets and double-sided "
+      "surfaces are refused unless thickened")
       ->transform(CLI::Validator(thickness, "", "thicken=T"))  // inserted first: runs before the enum's
       ->type_name("MODE");
   cmd.add_option("--max-memory", args.maxMemory,

@@ -36,7 +36,7 @@ struct MeshRunArgs {
   std::string maxMemory;
   bool noSmooth = false;
   bool exactCuts = false;  ///< --exact-cuts: every cut the exact min cut (CutOptions::exactCutTets = 0)
-  bool force = false;  ///< --force: write into a folder that holds files sealdec did not write
+  bool force = false;      ///< --force: write into a folder that holds files sealdec did not write
   /// The options registered directly (λ, concavity, TetGen's switches).
   DecomposeOptions options;
   FolderOutputArgs output;  ///< --format, --single-file, --hulls, --hull-vertices
@@ -52,7 +52,7 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args);
 struct MeshRunSettings {
   /// With smoothing, the surface rule, the repair and the memory limit set.
   DecomposeOptions decompose;
-  VsaOptions vsa;              ///< used when a mesh has no --seg
+  VsaOptions vsa;                  ///< used when a mesh has no --seg
   std::string segmentationSource;  ///< how VSA was run, for the report
   bool force = false;
   FolderOutputSettings output;
@@ -84,7 +84,8 @@ void prepareMesh(const std::filesystem::path& meshPath, const std::string& segPa
 /// in the report's repair and segmentation figures and the repair's warning, and makes
 /// facePart label the faces of the input file (a polygon takes the part holding most of
 /// its area).
-Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings, const DecomposeOptions& options);
+Decomposition decomposePrepared(PreparedMesh& prepared, const MeshRunSettings& settings,
+                                const DecomposeOptions& options);
 
 /// The account of a finished decomposition in `prepared.info`: repair (with its warning)
 /// and segmentation. decomposePrepared calls it; a batch's store stage calls it on the
@@ -107,6 +108,6 @@ void printWarnings(const std::vector<std::string>& warnings);
 /// for them (which it returns; none otherwise); the surface decomposed is saved beside the
 /// parts when the repair rebuilt it.
 std::vector<ConvexHull> writeMeshOutput(const std::filesystem::path& dir, const Decomposition& decomposition,
-                     const PreparedMesh& prepared, const MeshRunSettings& settings);
+                                        const PreparedMesh& prepared, const MeshRunSettings& settings);
 
 }  // namespace sealdec::cli

@@ -145,8 +145,7 @@ std::vector<TaskOutcome> runInWorkerProcesses(const std::vector<std::string>& pr
   workers = std::max<std::size_t>(workers, 1);
   std::vector<TaskOutcome> outcomes(tasks.size());
   auto end = [&](std::size_t task, const Worker* worker) {
-    if (worker)
-      outcomes[task].seconds = secondsSince(worker->taskStart);
+    if (worker) outcomes[task].seconds = secondsSince(worker->taskStart);
     if (finished) finished(task, outcomes[task]);
   };
   std::vector<Worker> pool;

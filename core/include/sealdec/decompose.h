@@ -163,12 +163,12 @@ struct DecomposeOptions {
 
 /// One closed part of the decomposition.
 struct Part {
-  TriMesh mesh;                    ///< closed, outward, manifold; input faces keep their coordinates
-  std::vector<Index> inputFaces;   ///< the input faces it holds, ascending
+  TriMesh mesh;                   ///< closed, outward, manifold; input faces keep their coordinates
+  std::vector<Index> inputFaces;  ///< the input faces it holds, ascending
   Index tets = 0;
-  double volume = 0;               ///< of its tets
-  double area = 0;                 ///< of its whole boundary
-  double cutArea = 0;              ///< of its boundary inside the input solid
+  double volume = 0;   ///< of its tets
+  double area = 0;     ///< of its whole boundary
+  double cutArea = 0;  ///< of its boundary inside the input solid
   /// The node of the cut hierarchy it is (CutRecord): the leaf holding most of its tets.
   Index node = 0;
 };
@@ -204,18 +204,19 @@ struct StageSeconds {
 
 struct DecomposeStats {
   Index inputFaces = 0;
-  Index tetgenTets = 0;      ///< as TetGen made them
-  Index splitTets = 0;       ///< tets split 1-to-4 for holding several input faces
-  Index tets = 0;            ///< after the splits
-  Index regions = 0;         ///< connected input regions, after merging small ones
-  Index mergedRegions = 0;   ///< regions below CutOptions::minSeedAreaFraction merged into a neighbour
+  Index tetgenTets = 0;     ///< as TetGen made them
+  Index splitTets = 0;      ///< tets split 1-to-4 for holding several input faces
+  Index tets = 0;           ///< after the splits
+  Index regions = 0;        ///< connected input regions, after merging small ones
+  Index mergedRegions = 0;  ///< regions below CutOptions::minSeedAreaFraction merged into a neighbour
   /// VSA's proxy count, when decompose() segmented the surface itself (VsaResult::proxies); 0 otherwise.
   Index vsaProxies = 0;
-  Index repairMoves = 0;     ///< tets moved to make every part a solid
-  Index repairRounds = 0;    ///< passes of the repair (1 when nothing was wrong); after the first, each looks only around the tets moved since
-  Index repairMerges = 0;    ///< parts merged whole because moves did not make them solids
+  Index repairMoves = 0;   ///< tets moved to make every part a solid
+  Index repairRounds = 0;  ///< passes of the repair (1 when nothing was wrong); after the first, each looks only around
+                           ///< the tets moved since
+  Index repairMerges = 0;  ///< parts merged whole because moves did not make them solids
   Index smoothIterations = 0;
-  Index invertedTets = 0;    ///< after smoothing: always 0
+  Index invertedTets = 0;  ///< after smoothing: always 0
   /// Whether decompose() checked its input (its own check, or the repair's diagnosis, which
   /// is the same); false when DecomposeOptions::checked vouched for the mesh.
   bool surfaceChecked = true;
@@ -225,18 +226,18 @@ struct DecomposeStats {
 /// What the repair before the decomposition did (DecomposeOptions::repair).
 struct RepairReport {
   RepairMethod method = RepairMethod::None;
-  std::size_t inputFaces = 0;      ///< of the mesh given to decompose()
-  std::size_t facesTouched = 0;    ///< RepairedSurface::facesTouched
+  std::size_t inputFaces = 0;    ///< of the mesh given to decompose()
+  std::size_t facesTouched = 0;  ///< RepairedSurface::facesTouched
   std::size_t facesAdded = 0;
   std::size_t holesFilled = 0;
   std::size_t verticesMerged = 0;
-  double volumeChange = 0;         ///< relative, RepairedSurface::volumeChange
-  double thickness = 0;            ///< for RepairMethod::Thickened: the shell's thickness
-  double surfaceVolume = 0;        ///< of the surface decomposed, when the repair rebuilt it
-  std::string inputProblems;       ///< why the input was repaired (empty when it was valid)
-  std::string localFailure;        ///< why the local repair was not taken, when it was tried
-  double seconds = 0;              ///< the repair, its diagnosis included
-  double checkSeconds = 0;         ///< the diagnosis of the input alone
+  double volumeChange = 0;    ///< relative, RepairedSurface::volumeChange
+  double thickness = 0;       ///< for RepairMethod::Thickened: the shell's thickness
+  double surfaceVolume = 0;   ///< of the surface decomposed, when the repair rebuilt it
+  std::string inputProblems;  ///< why the input was repaired (empty when it was valid)
+  std::string localFailure;   ///< why the local repair was not taken, when it was tried
+  double seconds = 0;         ///< the repair, its diagnosis included
+  double checkSeconds = 0;    ///< the diagnosis of the input alone
 };
 
 /// The one-line account of a repair a person reads as a warning ("the surface was repaired
@@ -244,7 +245,7 @@ struct RepairReport {
 std::string describeRepair(const RepairReport& repair);
 
 struct Decomposition {
-  std::vector<Part> parts;          ///< numbered by the smallest input face each holds
+  std::vector<Part> parts;  ///< numbered by the smallest input face each holds
   /// Per face of the mesh given to decompose() (also when the repair rebuilt it: each input
   /// face then takes the part of the face standing for it, see RepairedSurface::inputToSurface).
   std::vector<Index> facePart;

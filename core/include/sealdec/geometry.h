@@ -28,9 +28,7 @@ Box boundingBox(std::span<const Vec3> points);
 
 /// Signed volume of the tetrahedron (a, b, c, d): positive when d lies on the side of
 /// (b − a) × (c − a), i.e. when a, b, c are clockwise seen from d.
-inline double tetVolume(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-  return dot(cross(b - a, c - a), d - a) / 6.0;
-}
+inline double tetVolume(Vec3 a, Vec3 b, Vec3 c, Vec3 d) { return dot(cross(b - a, c - a), d - a) / 6.0; }
 
 /// The point of the closed triangle abc nearest to p (Ericson, Real-Time Collision
 /// Detection, 5.1.5: the Voronoi regions of the corners, then of the edges, then the

@@ -13,10 +13,10 @@
 /// 2. Dropped: degenerate faces (a repeated corner or zero area); duplicate faces (same three
 ///    corners; all copies when they disagree in orientation, otherwise all but the first); the
 ///    faces of every pair findSelfIntersections reports, crossing or closer than TetGen's
-///    tolerance, with intersectionRings rings of neighbours (faces sharing a vertex). Then, until nothing changes: every face on an
-///    edge with three or more faces, both faces of an edge they run the same way, and every
-///    face around a vertex whose faces form more than one fan. What remains is an oriented
-///    manifold with holes, whose boundary half-edges form simple directed loops.
+///    tolerance, with intersectionRings rings of neighbours (faces sharing a vertex). Then, until nothing changes:
+///    every face on an edge with three or more faces, both faces of an edge they run the same way, and every face
+///    around a vertex whose faces form more than one fan. What remains is an oriented manifold with holes, whose
+///    boundary half-edges form simple directed loops.
 /// 3. Each loop is filled with triangles on its own vertices that run its edges the other
 ///    way, so orientation carries over. Loops up to maxDynamicLoop edges are triangulated by
 ///    Liepa's dynamic programme (O(k³)) minimising area plus a small term on the squared
@@ -59,8 +59,8 @@ struct LocalRepairOptions {
 };
 
 struct LocalRepair {
-  bool ok = false;         ///< false: mesh is not valid, see failure
-  std::string failure;     ///< why the local repair gave up (empty when ok)
+  bool ok = false;      ///< false: mesh is not valid, see failure
+  std::string failure;  ///< why the local repair gave up (empty when ok)
   /// Closed, manifold, oriented, non-self-intersecting (when ok): the kept input faces in input
   /// order, then the fill faces; the points are the input's that the faces use, in input order.
   TriMesh mesh;
@@ -72,12 +72,12 @@ struct LocalRepair {
   /// choose the same triangle (a fill face on a dropped face's corners, the same way round,
   /// is that face, with its corner order and its entry in both maps).
   std::size_t facesTouched = 0;
-  std::size_t facesAdded = 0;    ///< fill faces, restored ones not counted
-  std::size_t holesFilled = 0;   ///< loops filled (after the last round)
+  std::size_t facesAdded = 0;   ///< fill faces, restored ones not counted
+  std::size_t holesFilled = 0;  ///< loops filled (after the last round)
   /// Vertices merged into another at different coordinates (step 1; identical ones not
   /// counted).
   std::size_t verticesMerged = 0;
-  int rounds = 0;                ///< fill-and-verify rounds run
+  int rounds = 0;  ///< fill-and-verify rounds run
 };
 
 /// Repairs `input` locally (see the file comment). Never throws for a bad mesh: failure says

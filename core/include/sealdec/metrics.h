@@ -70,8 +70,7 @@ class SegmentationEvaluator {
 
   /// @param candidate, reference  one label per face.
   /// @throw Error(InvalidArgument) when a label array's size is not the face count.
-  SegmentationScores compare(std::span<const std::int32_t> candidate,
-                             std::span<const std::int32_t> reference) const;
+  SegmentationScores compare(std::span<const std::int32_t> candidate, std::span<const std::int32_t> reference) const;
 
   Index numFaces() const { return static_cast<Index>(faceArea_.size()); }
   double averageRadius() const { return averageRadius_; }
@@ -102,7 +101,6 @@ SegmentationScores averageScores(const TriMesh& mesh, std::span<const std::int32
 
 /// The mean of several scores, cut discrepancy over the defined ones (NaN if none); what
 /// averageScores and the batch evaluation use. An empty list gives all-NaN scores.
-SegmentationScores meanScores(std::span<const SegmentationScores> scores,
-                              std::size_t* cutDiscrepancyCount = nullptr);
+SegmentationScores meanScores(std::span<const SegmentationScores> scores, std::size_t* cutDiscrepancyCount = nullptr);
 
 }  // namespace sealdec

@@ -15,8 +15,8 @@ namespace sealdec {
 /// to Part::volume, and their outer faces are its mesh).
 struct PartTetMesh {
   std::vector<Vec3> points;
-  std::vector<Tet> tets;          ///< positively oriented (tetVolume > 0)
-  std::vector<Index> tetPart;     ///< per tet: its index in Decomposition::parts
+  std::vector<Tet> tets;       ///< positively oriented (tetVolume > 0)
+  std::vector<Index> tetPart;  ///< per tet: its index in Decomposition::parts
   /// The boundary of the solid: the faces of the surface decomposed (Decomposition::surface
   /// when the repair changed the input, else the input), in its face order, oriented
   /// outwards, as indices into `points`.

@@ -77,10 +77,10 @@ struct VsaResult {
   /// One label per face, 0..proxies−1, numbered in order of each region's smallest face
   /// index. Every region is non-empty and connected across manifold edges.
   std::vector<std::int32_t> labels;
-  int proxies = 0;          ///< K actually used
-  double distortion = 0;    ///< total: sum over faces of the error against the final proxies
-  int iterations = 0;       ///< Lloyd iterations after the last insertion
-  bool converged = false;   ///< the labels stopped changing before maxIterations
+  int proxies = 0;         ///< K actually used
+  double distortion = 0;   ///< total: sum over faces of the error against the final proxies
+  int iterations = 0;      ///< Lloyd iterations after the last insertion
+  bool converged = false;  ///< the labels stopped changing before maxIterations
 };
 
 /// The proxy count `VsaOptions::proxies = 0` uses: 50 for 4k–50k faces (the count a

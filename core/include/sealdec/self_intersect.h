@@ -70,7 +70,6 @@ struct SelfIntersectionReport {
 ///
 /// @param[in] mesh  any triangle mesh; it need not be closed or manifold
 /// @throw Error(ErrorCode::InvalidArgument) when a face refers to a missing vertex
-SelfIntersectionReport findSelfIntersections(const TriMesh& mesh,
-                                             const SelfIntersectOptions& options = {});
+SelfIntersectionReport findSelfIntersections(const TriMesh& mesh, const SelfIntersectOptions& options = {});
 
 }  // namespace sealdec

@@ -39,10 +39,10 @@ const char* toString(PrimitiveKind kind);  ///< "sphere", "box", "cylinder", "ca
 struct ShapePrimitive {
   std::string name;  ///< unique within the shape, e.g. "leg_front_left"
   PrimitiveKind kind = PrimitiveKind::Sphere;
-  Vec3 a, b;            ///< see PrimitiveKind
-  double radius = 0;    ///< unused for a box
-  double volume = 0;    ///< exact volume of the primitive alone
-  double tube = 0;      ///< a torus's minor radius
+  Vec3 a, b;          ///< see PrimitiveKind
+  double radius = 0;  ///< unused for a box
+  double volume = 0;  ///< exact volume of the primitive alone
+  double tube = 0;    ///< a torus's minor radius
 };
 
 /// Exact signed distance to a primitive: negative inside, positive outside.
@@ -60,8 +60,8 @@ struct ShapeOptions {
 
 struct Shape {
   std::string name;
-  TriMesh mesh;                            ///< closed, manifold, CCW outward
-  std::vector<std::int32_t> labels;        ///< per face: index into primitives
+  TriMesh mesh;                      ///< closed, manifold, CCW outward
+  std::vector<std::int32_t> labels;  ///< per face: index into primitives
   std::vector<ShapePrimitive> primitives;
   /// Voids carved out of the union (the cup's inside): the shape is the union of
   /// `primitives` minus the union of these. A face on a void's surface is labelled with

@@ -83,8 +83,9 @@ struct RepairOptions {
   /// code), never passed on. For an input that intersects itself, whose signed volume counts
   /// an overlap as often as it is covered and an inverted lobe negatively, the rebuilt union
   /// may lie on either side of it: such a rebuild (and one where a fan closing a hole crosses
-  /// the input) is refused only when the volume changes by more than a factor of 2. Default 0.01: the local repairs of the built-in shapes and the Princeton meshes
-  /// with holes move it by at most 0.9%, their voxel rebuilds by at most 0.72%.
+  /// the input) is refused only when the volume changes by more than a factor of 2. Default 0.01: the local repairs of
+  /// the built-in shapes and the Princeton meshes with holes move it by at most 0.9%, their voxel rebuilds by at most
+  /// 0.72%.
   double maxVolumeChange = 0.01;
   int maxRefinements = 2;
   /// The most of the closed surface's area that the closing of holes may add
@@ -113,10 +114,10 @@ struct RepairOptions {
 
 /// What repairSurface did to its input.
 enum class RepairMethod {
-  None,     ///< nothing: the input passes every check
-  Flipped,  ///< every face reversed (same points, same face order)
-  Local,    ///< the input's faces but the offending ones, in input order, then hole fills
-  Voxel,    ///< rebuilt from a level set
+  None,       ///< nothing: the input passes every check
+  Flipped,    ///< every face reversed (same points, same face order)
+  Local,      ///< the input's faces but the offending ones, in input order, then hole fills
+  Voxel,      ///< rebuilt from a level set
   Thickened,  ///< RepairMode::Thicken: rebuilt from the unsigned distance less half the thickness
 };
 const char* toString(RepairMethod method);  ///< "none", "flipped", "local", "voxel", "thickened"
@@ -125,13 +126,13 @@ struct RepairedSurface {
   /// Closed, manifold, outward, without degenerate or duplicate faces or self-intersections:
   /// it passes every check decompose() makes before TetGen.
   TriMesh mesh;
-  bool rebuilt = false;          ///< false: mesh is the input, unchanged
+  bool rebuilt = false;  ///< false: mesh is the input, unchanged
   RepairMethod method = RepairMethod::None;
   /// Input faces not kept exactly in the output: all of them for "voxel" and "flipped", the
   /// dropped ones for "local", 0 for "none".
   std::size_t facesTouched = 0;
-  std::size_t facesAdded = 0;  ///< "local": faces filling holes; "voxel": every output face
-  std::size_t holesFilled = 0; ///< "local": boundary loops filled
+  std::size_t facesAdded = 0;      ///< "local": faces filling holes; "voxel": every output face
+  std::size_t holesFilled = 0;     ///< "local": boundary loops filled
   std::size_t verticesMerged = 0;  ///< "local": LocalRepair::verticesMerged
   /// For "local", "voxel" and "thickened", per input face, the output face that stands for it: a kept face's
   /// own output index, otherwise the output face whose centroid is nearest (mapFacesToNearest).
@@ -148,11 +149,11 @@ struct RepairedSurface {
   /// "local". For "thickened", V_in is the surface's area (each side of a double-sided
   /// surface once) times the thickness.
   double volumeChange = 0;
-  double inputVolume = 0;        ///< V_in as above (0 for "none")
-  double seconds = 0;            ///< wall time of the repair (0 for "none")
-  double voxelSize = 0;          ///< of the final rebuild; 0 if not rebuilt
-  double thickness = 0;          ///< "thickened": the shell's thickness
-  int attempts = 0;              ///< level sets built (shifts and refinements)
+  double inputVolume = 0;  ///< V_in as above (0 for "none")
+  double seconds = 0;      ///< wall time of the repair (0 for "none")
+  double voxelSize = 0;    ///< of the final rebuild; 0 if not rebuilt
+  double thickness = 0;    ///< "thickened": the shell's thickness
+  int attempts = 0;        ///< level sets built (shifts and refinements)
   /// Why the input was rebuilt: the problems found, one line (empty when it was valid).
   std::string inputProblems;
   std::size_t inputIntersectingPairs = 0;  ///< crossing face pairs found in the input
@@ -165,8 +166,8 @@ struct RepairedSurface {
 };
 
 /// Checks `input` as decompose() would and, by options.mode, returns it unchanged, refuses it,
-/// or repairs it, locally or by the voxel rebuild (see the file comment). No printing, no global state besides OpenVDB's
-/// one-time initialisation; may use oneTBB threads (OpenVDB's conversions are parallel).
+/// or repairs it, locally or by the voxel rebuild (see the file comment). No printing, no global state besides
+/// OpenVDB's one-time initialisation; may use oneTBB threads (OpenVDB's conversions are parallel).
 /// @throw Error(InvalidArgument) for non-finite coordinates, a face with a missing vertex or
 ///        bad options; Error(OpenMesh) for a mesh without faces, one that encloses no volume
 ///        or an open sheet (maxHoleAreaFraction); Error(DegenerateFaces) for a double-sided

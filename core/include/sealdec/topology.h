@@ -36,14 +36,14 @@ std::vector<Index> vertexFanCounts(const TriMesh& mesh, const EdgeTable& edges);
 /// Everything wrong with a mesh as the boundary of a solid, found in one pass.
 struct TopologyReport {
   Index vertices = 0, faces = 0, edges = 0;
-  Index boundaryEdges = 0;         ///< edges with one face
-  Index nonManifoldEdges = 0;      ///< edges with three or more faces
-  Index nonManifoldVertices = 0;   ///< vertices whose faces form more than one fan
-  Index misorientedEdges = 0;      ///< two-face edges traversed the same way by both
-  Index degenerateFaces = 0;       ///< repeated vertex or zero area
-  Index duplicateFaces = 0;        ///< faces on the same three vertices as an earlier one
-  Index unreferencedVertices = 0;  ///< vertices no face uses (harmless, reported)
-  Index components = 0;            ///< face-connected components
+  Index boundaryEdges = 0;               ///< edges with one face
+  Index nonManifoldEdges = 0;            ///< edges with three or more faces
+  Index nonManifoldVertices = 0;         ///< vertices whose faces form more than one fan
+  Index misorientedEdges = 0;            ///< two-face edges traversed the same way by both
+  Index degenerateFaces = 0;             ///< repeated vertex or zero area
+  Index duplicateFaces = 0;              ///< faces on the same three vertices as an earlier one
+  Index unreferencedVertices = 0;        ///< vertices no face uses (harmless, reported)
+  Index components = 0;                  ///< face-connected components
   std::int64_t eulerCharacteristic = 0;  ///< V − E + F over referenced vertices
 
   bool closed() const { return boundaryEdges == 0 && faces > 0; }

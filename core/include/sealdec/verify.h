@@ -120,12 +120,12 @@ struct PartVerdict {
   Index faces = 0;
   bool topologyChecked = false;
   bool closed = false, manifold = false, oriented = false;  ///< valid when topologyChecked
-  std::string topologyProblems;   ///< TopologyReport::problems(), empty when none
+  std::string topologyProblems;                             ///< TopologyReport::problems(), empty when none
   double area = 0;
-  double closure = 0;             ///< |Σ vector area| / area
-  double exactVolume = 0;         ///< signed, divergence theorem
-  double voxelVolume = 0;         ///< levelSetVolume of the part's level set
-  double voxelTolerance = 0;      ///< kVoxelVolumeFactor × area × h
+  double closure = 0;         ///< |Σ vector area| / area
+  double exactVolume = 0;     ///< signed, divergence theorem
+  double voxelVolume = 0;     ///< levelSetVolume of the part's level set
+  double voxelTolerance = 0;  ///< kVoxelVolumeFactor × area × h
   /// h³ × the voxels a flood fill from outside reaches inside the level set (see the
   /// file comment); −1 when the part's box was too large to fill (10⁸·5 voxels).
   double leakedVolume = 0;
@@ -133,15 +133,15 @@ struct PartVerdict {
   /// Lattice lines through the part's box whose signed crossings do not cancel: each
   /// proves a hole (counted by voxelVolumeExact, when it ran).
   std::uint64_t openLines = 0;
-  ExactConfirmation leakExact;         ///< of the leaked voxels
+  ExactConfirmation leakExact;  ///< of the leaked voxels
   bool topologyOk = true, closureOk = false, volumeOk = false, voxelOk = false;
   bool ok = false;
   std::vector<std::string> failures;  ///< one line each, naming the part
 };
 
 struct OverlapVerdict {
-  Index a = 0, b = 0;   ///< part indices, a < b
-  double volume = 0;    ///< of the voxel intersection
+  Index a = 0, b = 0;  ///< part indices, a < b
+  double volume = 0;   ///< of the voxel intersection
   double tolerance = 0;
   ExactConfirmation exact;
   bool ok = true;
@@ -149,11 +149,11 @@ struct OverlapVerdict {
 
 struct FaceVerdict {
   Index inputFaces = 0;
-  Index missing = 0;          ///< input faces in no part
-  Index duplicated = 0;       ///< input faces in more than one part
-  Index reversed = 0;         ///< input faces a part holds with the opposite orientation
-  Index cutFaces = 0;         ///< part faces that are not input faces
-  Index unmatchedCutFaces = 0;///< cut faces not matched by exactly one reversed face elsewhere
+  Index missing = 0;            ///< input faces in no part
+  Index duplicated = 0;         ///< input faces in more than one part
+  Index reversed = 0;           ///< input faces a part holds with the opposite orientation
+  Index cutFaces = 0;           ///< part faces that are not input faces
+  Index unmatchedCutFaces = 0;  ///< cut faces not matched by exactly one reversed face elsewhere
   bool ok = false;
 };
 
@@ -204,7 +204,7 @@ struct PartsVerdict {
   double volumeError = 0;  ///< |Σ parts − surface|
   double tolerance = 0;
   bool ok = false;
-  std::string failure;     ///< the first failure, naming the part (empty when ok)
+  std::string failure;  ///< the first failure, naming the part (empty when ok)
 };
 PartsVerdict checkParts(const TriMesh& surface, const Decomposition& d);
 

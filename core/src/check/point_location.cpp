@@ -77,7 +77,8 @@ PointLocator::PointLocator(const TriMesh& mesh) : mesh_(mesh), box_(boundingBox(
   for (size_t c = 0; c < numCells; ++c) cellStart_[c + 1] += cellStart_[c];
   cellFaces_.resize(cellStart_[numCells]);
   std::vector<Index> fill(cellStart_.begin(), cellStart_.end() - 1);
-  for (Index f = 0; f < mesh.numFaces(); ++f) forCells(mesh.faces[f], [&](size_t cell) { cellFaces_[fill[cell]++] = f; });
+  for (Index f = 0; f < mesh.numFaces(); ++f)
+    forCells(mesh.faces[f], [&](size_t cell) { cellFaces_[fill[cell]++] = f; });
 }
 
 // Monotone in the coordinate (a rounded difference, product and floor all are), so a

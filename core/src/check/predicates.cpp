@@ -138,8 +138,8 @@ inline int sign(double v) { return (v > 0) - (v < 0); }
 inline int expansionSign(int n, const double* e) { return sign(e[n - 1]); }
 
 /// Exact p·q − r·s for two-component-or-shorter expansions p, q, r, s (<= 16 components).
-int crossTerm(int pn, const double* p, int qn, const double* q, int rn, const double* r, int sn,
-              const double* s, double* h) {
+int crossTerm(int pn, const double* p, int qn, const double* q, int rn, const double* r, int sn, const double* s,
+              double* h) {
   double left[8], right[8];
   const int ln = multiplyExpansions(pn, p, qn, q, left);
   const int rtn = multiplyExpansions(rn, r, sn, s, right);

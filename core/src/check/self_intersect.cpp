@@ -35,9 +35,7 @@ struct Pt2 {
 
 inline Pt2 project(const Vec3& p, int drop) { return {p[(drop + 1) % 3], p[(drop + 2) % 3]}; }
 
-inline int o2(const Pt2& a, const Pt2& b, const Pt2& c) {
-  return orient2d(a.x, a.y, b.x, b.y, c.x, c.y);
-}
+inline int o2(const Pt2& a, const Pt2& b, const Pt2& c) { return orient2d(a.x, a.y, b.x, b.y, c.x, c.y); }
 
 /// x lies in the bounding box of segment pq (x is known to be collinear with p, q).
 inline bool inSegmentBox(const Pt2& p, const Pt2& q, const Pt2& x) {
@@ -56,23 +54,19 @@ bool segmentsIntersect2d(const Pt2& p, const Pt2& q, const Pt2& r, const Pt2& s)
 
 /// Closed segment pq meets closed triangle abc, all in one plane; `drop` is an axis in
 /// whose projection abc is not degenerate.
-bool coplanarSegmentTriangle(const Vec3& p3, const Vec3& q3, const Vec3& a3, const Vec3& b3,
-                             const Vec3& c3, int drop) {
+bool coplanarSegmentTriangle(const Vec3& p3, const Vec3& q3, const Vec3& a3, const Vec3& b3, const Vec3& c3, int drop) {
   const Pt2 p = project(p3, drop), q = project(q3, drop);
   const Pt2 a = project(a3, drop), b = project(b3, drop), c = project(c3, drop);
   const int s = o2(a, b, c);  // nonzero
-  auto inside = [&](const Pt2& x) {
-    return o2(a, b, x) != -s && o2(b, c, x) != -s && o2(c, a, x) != -s;
-  };
+  auto inside = [&](const Pt2& x) { return o2(a, b, x) != -s && o2(b, c, x) != -s && o2(c, a, x) != -s; };
   if (inside(p) || inside(q)) return true;
-  return segmentsIntersect2d(p, q, a, b) || segmentsIntersect2d(p, q, b, c) ||
-         segmentsIntersect2d(p, q, c, a);
+  return segmentsIntersect2d(p, q, a, b) || segmentsIntersect2d(p, q, b, c) || segmentsIntersect2d(p, q, c, a);
 }
 
 /// Closed segment pq meets the closed, non-degenerate triangle abc. sp, sq are the
 /// orientations of p and q against the triangle's plane (orient3d(a, b, c, ·)).
-bool segmentTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Vec3& a, const Vec3& b,
-                     const Vec3& c, int drop) {
+bool segmentTriangle(const Vec3& p, const Vec3& q, int sp, int sq, const Vec3& a, const Vec3& b, const Vec3& c,
+                     int drop) {
   if (sp == sq && sp != 0) return false;  // strictly on one side
   if (sp == 0 && sq == 0) return coplanarSegmentTriangle(p, q, a, b, c, drop);
   // pq crosses or touches the plane at one point; it is in the triangle iff the line pq
@@ -95,8 +89,7 @@ bool entersCorner(const Vec3& v, const Vec3& c, const Vec3& d, const Vec3& x, in
 inline bool certainlyOneSide(const Vec3* p, const Vec3* q) {
   const int s0 = detail::orient3dFilter(p[0], p[1], p[2], q[0]);
   if (s0 == 0 || s0 == detail::kUncertain) return false;
-  return detail::orient3dFilter(p[0], p[1], p[2], q[1]) == s0 &&
-         detail::orient3dFilter(p[0], p[1], p[2], q[2]) == s0;
+  return detail::orient3dFilter(p[0], p[1], p[2], q[1]) == s0 && detail::orient3dFilter(p[0], p[1], p[2], q[2]) == s0;
 }
 
 /// The line through p[i], p[j] has p's third corner on one side and all of q strictly
@@ -156,8 +149,8 @@ bool disjointFacesIntersect(const Vec3* p, int dropP, const Vec3* q, int dropQ) 
 /// In the projection without `drop`, where (v, a, b) is a proper triangle: the corners
 /// of (v, a, b) and (v, c, d) at v overlap beyond v. False when (v, c, d) projects to a
 /// segment (no conclusion is drawn from it then).
-bool cornersOverlap2d(const Vec3& v3, const Vec3& a3, const Vec3& b3, const Vec3& c3,
-                      const Vec3& d3, int drop, bool& decided) {
+bool cornersOverlap2d(const Vec3& v3, const Vec3& a3, const Vec3& b3, const Vec3& c3, const Vec3& d3, int drop,
+                      bool& decided) {
   const Pt2 v = project(v3, drop), a = project(a3, drop), b = project(b3, drop);
   const Pt2 c = project(c3, drop), d = project(d3, drop);
   const int s1 = o2(v, a, b), s2 = o2(v, c, d);
@@ -168,13 +161,12 @@ bool cornersOverlap2d(const Vec3& v3, const Vec3& a3, const Vec3& b3, const Vec3
   auto rayIn = [](const Pt2& apex, const Pt2& from, const Pt2& to, int s, const Pt2& x) {
     return o2(apex, from, x) != -s && o2(apex, x, to) != -s;
   };
-  return rayIn(v, a, b, s1, c) || rayIn(v, a, b, s1, d) || rayIn(v, c, d, s2, a) ||
-         rayIn(v, c, d, s2, b);
+  return rayIn(v, a, b, s1, c) || rayIn(v, a, b, s1, d) || rayIn(v, c, d, s2, a) || rayIn(v, c, d, s2, b);
 }
 
 /// Non-degenerate triangles (v, a, b) and (v, c, d) sharing the vertex v meet elsewhere.
-bool sharedVertexIntersect(const Vec3& v, const Vec3& a, const Vec3& b, int drop1, const Vec3& c,
-                           const Vec3& d, int drop2) {
+bool sharedVertexIntersect(const Vec3& v, const Vec3& a, const Vec3& b, int drop1, const Vec3& c, const Vec3& d,
+                           int drop2) {
   // Cheap certificates first: one face minus v strictly on one side of the other's plane
   // (filtered), or corners at v disjoint in the projection where face 1 is proper (two
   // triangles whose projections meet only at v's image meet only at v).
@@ -248,8 +240,7 @@ double squaredSegmentDistance(const Vec3& p, const Vec3& q, const Vec3& r, const
       if (t2 < 0) {
         t2 = 0;
         t1 = std::clamp(-c / a, 0.0, 1.0);
-      }
-      else if (t2 > 1) {
+      } else if (t2 > 1) {
         t2 = 1;
         t1 = std::clamp((b - c) / a, 0.0, 1.0);
       }
@@ -294,8 +285,8 @@ inline float roundUp(double x) {
 }
 
 inline bool overlaps(const Aabb& a, const Aabb& b) {
-  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
-         a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
+  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] && a.lo[2] <= b.hi[2] &&
+         b.lo[2] <= a.hi[2];
 }
 
 inline void merge(Aabb& a, const Aabb& b) {
@@ -321,8 +312,7 @@ struct Node {
 
 class Detector {
  public:
-  Detector(const TriMesh& mesh, const SelfIntersectOptions& options)
-      : mesh_(mesh), options_(options) {}
+  Detector(const TriMesh& mesh, const SelfIntersectOptions& options) : mesh_(mesh), options_(options) {}
 
   SelfIntersectionReport run() {
     const Index n = mesh_.numFaces();
@@ -337,9 +327,8 @@ class Detector {
       const Triangle& t = mesh_.faces[f];
       for (Index v : t) {
         if (v >= nv) {
-          throw Error(ErrorCode::InvalidArgument,
-                      "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
-                          " of " + std::to_string(nv));
+          throw Error(ErrorCode::InvalidArgument, "face " + std::to_string(f) + " refers to vertex " +
+                                                      std::to_string(v) + " of " + std::to_string(nv));
         }
       }
       const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
@@ -412,9 +401,8 @@ class Detector {
       // The first slot whose code has the top differing bit set.
       const int bit = 63 - std::countl_zero(first ^ last);
       const std::uint64_t prefix = (last >> bit) << bit;
-      mid = static_cast<Index>(
-          std::lower_bound(keys_.begin() + begin, keys_.begin() + end, prefix << 32) -
-          keys_.begin());
+      mid = static_cast<Index>(std::lower_bound(keys_.begin() + begin, keys_.begin() + end, prefix << 32) -
+                               keys_.begin());
     }
     const Index left = build(begin, mid);
     const Index right = build(mid, end);
@@ -589,8 +577,8 @@ class Detector {
   std::vector<Triangle> slotFaces_;
   std::vector<Aabb> slotBoxes_;
   std::vector<signed char> slotDrops_;
-  std::vector<Index> slotPiece_;  ///< with a contact tolerance: the face's vertex-connected piece
-  std::vector<unsigned char> involved_;  ///< by face
+  std::vector<Index> slotPiece_;                    ///< with a contact tolerance: the face's vertex-connected piece
+  std::vector<unsigned char> involved_;             ///< by face
   std::priority_queue<std::array<Index, 2>> kept_;  ///< the smallest pairs, largest on top
   std::size_t numPairs_ = 0, nearPairs_ = 0;
   bool done_ = false;
@@ -598,8 +586,7 @@ class Detector {
 
 }  // namespace
 
-SelfIntersectionReport findSelfIntersections(const TriMesh& mesh,
-                                             const SelfIntersectOptions& options) {
+SelfIntersectionReport findSelfIntersections(const TriMesh& mesh, const SelfIntersectOptions& options) {
   return Detector(mesh, options).run();
 }
 

@@ -20,8 +20,8 @@ namespace sealdec {
 namespace {
 
 bool boxInside(const Box& inner, const Box& outer) {
-  return inner.lo.x >= outer.lo.x && inner.lo.y >= outer.lo.y && inner.lo.z >= outer.lo.z &&
-         inner.hi.x <= outer.hi.x && inner.hi.y <= outer.hi.y && inner.hi.z <= outer.hi.z;
+  return inner.lo.x >= outer.lo.x && inner.lo.y >= outer.lo.y && inner.lo.z >= outer.lo.z && inner.hi.x <= outer.hi.x &&
+         inner.hi.y <= outer.hi.y && inner.hi.z <= outer.hi.z;
 }
 
 }  // namespace

@@ -53,8 +53,9 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh, bool stopAtFailure) {
   if (size.tooLarge()) {
     std::ostringstream msg;
     msg << "bounding-box diagonal " << size.diagonal;
-    fail(ErrorCode::DegenerateFaces, "the mesh is too large for double precision: " + msg.str() +
-                                         " (its volume and intersection tests need a diagonal below 1e75; scale it down)");
+    fail(ErrorCode::DegenerateFaces,
+         "the mesh is too large for double precision: " + msg.str() +
+             " (its volume and intersection tests need a diagonal below 1e75; scale it down)");
     note(msg.str());
     d.onlyInsideOut = false;
   } else if (size.tooSmall()) {
@@ -77,9 +78,11 @@ SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh, bool stopAtFailure) {
     if (crossing) msg << crossing << " pairs of faces cross, ";
     if (si.nearPairs) msg << si.nearPairs << " pairs of faces closer than TetGen's tolerance, ";
     msg << si.faces.size() << " faces involved";
-    if (crossing) fail(ErrorCode::SelfIntersecting, "the mesh intersects itself: " + msg.str());
-    else fail(ErrorCode::DegenerateFaces, "the mesh has faces too close for its size: " + msg.str() +
-                                              " (TetGen takes them for touching)");
+    if (crossing)
+      fail(ErrorCode::SelfIntersecting, "the mesh intersects itself: " + msg.str());
+    else
+      fail(ErrorCode::DegenerateFaces,
+           "the mesh has faces too close for its size: " + msg.str() + " (TetGen takes them for touching)");
     note(msg.str());
     d.onlyInsideOut = false;
   }
@@ -102,7 +105,9 @@ std::uint64_t surfaceFingerprint(const TriMesh& surface) {
 
 }  // namespace detail
 
-bool CheckedSurface::matches(const TriMesh& surface) const { return detail::surfaceFingerprint(surface) == fingerprint_; }
+bool CheckedSurface::matches(const TriMesh& surface) const {
+  return detail::surfaceFingerprint(surface) == fingerprint_;
+}
 
 CheckedSurface checkSurface(const TriMesh& surface) {
   for (const Vec3& p : surface.points)

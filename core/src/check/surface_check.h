@@ -46,10 +46,10 @@ double contactTolerance(double diagonal);
 struct SurfaceDiagnosis {
   bool valid = true;
   ErrorCode code = ErrorCode::Internal;
-  std::string message;   ///< the Error checkSurface() throws
-  std::string problems;  ///< every problem found, one line (empty when valid)
+  std::string message;                ///< the Error checkSurface() throws
+  std::string problems;               ///< every problem found, one line (empty when valid)
   std::size_t intersectingPairs = 0;  ///< crossing pairs (near contacts not counted)
-  bool onlyInsideOut = false;  ///< a valid closed solid but for its faces pointing inwards
+  bool onlyInsideOut = false;         ///< a valid closed solid but for its faces pointing inwards
 };
 SurfaceDiagnosis diagnoseSurface(const TriMesh& mesh, bool stopAtFailure = false);
 

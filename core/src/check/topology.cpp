@@ -9,9 +9,7 @@
 #include "util/disjoint_sets.h"
 
 namespace sealdec {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 EdgeTable buildEdgeTable(const TriMesh& mesh) {
   const Index nv = mesh.numVertices();
@@ -148,8 +146,7 @@ TopologyReport checkTopology(const TriMesh& mesh) {
   std::vector<Triangle> sortedFaces(mesh.faces);
   for (Index f = 0; f < nf; ++f) {
     const Triangle& t = mesh.faces[f];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || squaredNorm(faceCross(mesh, f)) == 0)
-      ++report.degenerateFaces;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || squaredNorm(faceCross(mesh, f)) == 0) ++report.degenerateFaces;
     std::sort(sortedFaces[f].begin(), sortedFaces[f].end());
   }
   std::sort(sortedFaces.begin(), sortedFaces.end());

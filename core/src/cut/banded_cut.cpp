@@ -68,8 +68,10 @@ double infiniteCapacity(const CutGraph& g) {
 std::vector<std::uint8_t> seedSides(const CutGraph& g, double infinite) {
   std::vector<std::uint8_t> seed(g.nodes, 0);
   for (Index u = 0; u < g.nodes; ++u) {
-    if (g.terminals[u][0] >= infinite) seed[u] = 1;
-    else if (g.terminals[u][1] >= infinite) seed[u] = 2;
+    if (g.terminals[u][0] >= infinite)
+      seed[u] = 1;
+    else if (g.terminals[u][1] >= infinite)
+      seed[u] = 2;
   }
   return seed;
 }
@@ -311,8 +313,10 @@ double cutCost(const CutGraph& graph, const std::vector<std::uint8_t>& sourceSid
   double cost = 0;
   for (Index u = 0; u < graph.nodes; ++u) cost += sourceSide[u] ? graph.terminals[u][1] : graph.terminals[u][0];
   for (const FlowEdge& e : graph.arcs) {
-    if (sourceSide[e.u] && !sourceSide[e.v]) cost += e.forward;
-    else if (!sourceSide[e.u] && sourceSide[e.v]) cost += e.backward;
+    if (sourceSide[e.u] && !sourceSide[e.v])
+      cost += e.forward;
+    else if (!sourceSide[e.u] && sourceSide[e.v])
+      cost += e.backward;
   }
   return cost;
 }

@@ -111,8 +111,10 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
     const Index u = local(T.faceTet[f]), v = local(T.faceTet[g]);
     const Index pf = sub.facePiece[s], pg = sub.facePiece[gs];
     bool tie;
-    if (!free) tie = p.faceRegion[f] == p.faceRegion[g];
-    else tie = pf == pg && (pf == choice.pieceA || pf == choice.pieceB);
+    if (!free)
+      tie = p.faceRegion[f] == p.faceRegion[g];
+    else
+      tie = pf == pg && (pf == choice.pieceA || pf == choice.pieceB);
     if (tie) {
       infinite.push_back({u, v});
     } else if (free && p.cut.surfaceEdgeWeight > 0) {
@@ -125,17 +127,23 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
   for (Index u = 0; u < n; ++u) {
     if (seed[u]) continue;
     const double a = field0.distance[u], b = field1.distance[u];
-    if (std::isinf(a) && std::isinf(b)) graph.terminals[u] = {0.5, 0.5};
-    else if (std::isinf(a)) graph.terminals[u] = {0, 1};
-    else if (std::isinf(b)) graph.terminals[u] = {1, 0};
-    else graph.terminals[u] = {b / (a + b), a / (a + b)};
+    if (std::isinf(a) && std::isinf(b))
+      graph.terminals[u] = {0.5, 0.5};
+    else if (std::isinf(a))
+      graph.terminals[u] = {0, 1};
+    else if (std::isinf(b))
+      graph.terminals[u] = {1, 0};
+    else
+      graph.terminals[u] = {b / (a + b), a / (a + b)};
     finiteSum += 1;
   }
   const double inf = 2 * finiteSum + 1;
   for (const auto& [u, v] : infinite) arcs.push_back({u, v, inf, inf});
   for (Index u = 0; u < n; ++u) {
-    if (seed[u] == 1) graph.terminals[u] = {inf, 0};
-    else if (seed[u] == 2) graph.terminals[u] = {0, inf};
+    if (seed[u] == 1)
+      graph.terminals[u] = {inf, 0};
+    else if (seed[u] == 2)
+      graph.terminals[u] = {0, inf};
   }
   graph.towardSink = std::move(field1.distance);
   graph.towardSource = std::move(field0.distance);

@@ -18,8 +18,10 @@ void MaxFlow::addEdge(Index u, Index v, double forward, double backward) {
 void MaxFlow::addEdges(std::vector<FlowEdge> edges) {
   // Self-loops carry no flow; addEdge drops them too.
   std::erase_if(edges, [](const FlowEdge& e) { return e.u == e.v; });
-  if (pending_.empty()) pending_ = std::move(edges);
-  else pending_.insert(pending_.end(), edges.begin(), edges.end());
+  if (pending_.empty())
+    pending_ = std::move(edges);
+  else
+    pending_.insert(pending_.end(), edges.begin(), edges.end());
 }
 
 void MaxFlow::addTerminal(Index u, double fromSource, double toSink) {
@@ -106,8 +108,10 @@ void MaxFlow::prePush() {
 
 void MaxFlow::setActive(Index i) {
   if (nodes_[i].next != kNone) return;
-  if (queueLast_ != kNone) nodes_[queueLast_].next = i;
-  else queueFirst_ = i;
+  if (queueLast_ != kNone)
+    nodes_[queueLast_].next = i;
+  else
+    queueFirst_ = i;
   queueLast_ = i;
   nodes_[i].next = i;
 }
@@ -117,8 +121,10 @@ Index MaxFlow::nextActive() {
     const Index i = queueFirst_;
     if (i == kNone) return kNone;
     Node& node = nodes_[i];
-    if (node.next == i) queueFirst_ = queueLast_ = kNone;
-    else queueFirst_ = node.next;
+    if (node.next == i)
+      queueFirst_ = queueLast_ = kNone;
+    else
+      queueFirst_ = node.next;
     node.next = kNone;
     if (node.parent != kNone) return i;
   }

@@ -63,9 +63,9 @@ class MaxFlow {
   std::size_t numArcs() const { return arcs_.size(); }
 
  private:
-  static constexpr Index kNone = kInvalid;           // not in a tree
-  static constexpr Index kTerminal = kInvalid - 1;   // parent is the terminal
-  static constexpr Index kOrphan = kInvalid - 2;     // lost its parent, being adopted
+  static constexpr Index kNone = kInvalid;          // not in a tree
+  static constexpr Index kTerminal = kInvalid - 1;  // parent is the terminal
+  static constexpr Index kOrphan = kInvalid - 2;    // lost its parent, being adopted
 
   // Arrays of structs, not of fields: the search touches a node's or an arc's fields
   // together, and on graphs of millions of nodes each separate array costs its own cache
@@ -76,12 +76,12 @@ class MaxFlow {
     double residual;  ///< residual capacity
   };
   struct Node {
-    double terminal = 0;    ///< residual t-link: > 0 from the source, < 0 to the sink
-    Index firstArc = 0;     ///< the node's arcs are [firstArc, next node's firstArc)
-    Index parent = kNone;   ///< arc to the parent, or kNone / kTerminal / kOrphan
-    Index next = kNone;     ///< active queue link (self at the tail), kNone if inactive
+    double terminal = 0;   ///< residual t-link: > 0 from the source, < 0 to the sink
+    Index firstArc = 0;    ///< the node's arcs are [firstArc, next node's firstArc)
+    Index parent = kNone;  ///< arc to the parent, or kNone / kTerminal / kOrphan
+    Index next = kNone;    ///< active queue link (self at the tail), kNone if inactive
     Index timestamp = 0, distance = 0;
-    bool sink = false;      ///< in the sink's tree (when parent != kNone)
+    bool sink = false;  ///< in the sink's tree (when parent != kNone)
   };
 
   void buildArcs();

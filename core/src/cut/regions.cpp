@@ -198,12 +198,12 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     const Index e = p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k];
     samples.push_back({std::min(a, b), std::max(a, b), p.edgeAngle[e] * p.edgeLength[e], p.edgeLength[e]});
   });
-  std::sort(samples.begin(), samples.end(), [](const Sample& x, const Sample& y) {
-    return x.a != y.a ? x.a < y.a : x.b < y.b;
-  });
+  std::sort(samples.begin(), samples.end(),
+            [](const Sample& x, const Sample& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
   const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
   auto mayseed = [&](Index piece) {
-    return sub.pieces[piece].area >= p.cut.minSeedAreaFraction * p.totalArea && !p.regionOnCavity[sub.pieces[piece].region];
+    return sub.pieces[piece].area >= p.cut.minSeedAreaFraction * p.totalArea &&
+           !p.regionOnCavity[sub.pieces[piece].region];
   };
   auto listed = [](const std::vector<std::array<Index, 2>>& pairs, Index ra, Index rb) {
     const std::array<Index, 2> key{std::min(ra, rb), std::max(ra, rb)};

@@ -10,14 +10,15 @@
 
 namespace sealdec {
 
-CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice, const RunBoth& runBoth) {
+CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
+                     const RunBoth& runBoth) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
   CutGraph graph = buildCutGraph(p, sub, choice, runBoth);  // claims sub: local() below
   auto local = [&](Index t) { return p.tetLocal[t]; };
   const bool banded = p.cut.exactCutTets > 0 && n > p.cut.exactCutTets;
-  const CutSolution cut = banded ? solveBandedCut(graph, bandedCutOptions(p.cut.exactCutTets))
-                                 : solveExactCut(std::move(graph));
+  const CutSolution cut =
+      banded ? solveBandedCut(graph, bandedCutOptions(p.cut.exactCutTets)) : solveExactCut(std::move(graph));
   auto sourceSide = [&](Index u) { return cut.sourceSide[u] != 0; };
 
   CutResult result;

@@ -30,7 +30,8 @@ struct Loaded {
 
 Loaded load() {
   std::vector<std::string> candidates;
-  for (const std::string& folder : detail::helperFolders()) candidates.push_back(folder + "/" + SEALDEC_OPENVDB_MODULE_NAME);
+  for (const std::string& folder : detail::helperFolders())
+    candidates.push_back(folder + "/" + SEALDEC_OPENVDB_MODULE_NAME);
   std::string failures;
   for (const std::string& candidate : candidates) {
     // Never closed: OpenVDB keeps registries of grid and metadata types for the process.

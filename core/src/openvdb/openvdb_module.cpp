@@ -114,7 +114,9 @@ Grid* levelSet(const TriMesh& mesh, const Vec3& origin, double voxel, float half
 
 void release(Grid* grid) { delete grid; }
 Grid* copy(const Grid& grid) { return new Grid{grid.grid->deepCopy()}; }
-Grid* intersection(const Grid& a, const Grid& b) { return new Grid{openvdb::tools::csgIntersectionCopy(*a.grid, *b.grid)}; }
+Grid* intersection(const Grid& a, const Grid& b) {
+  return new Grid{openvdb::tools::csgIntersectionCopy(*a.grid, *b.grid)};
+}
 Grid* unite(const Grid& a, const Grid& b) { return new Grid{openvdb::tools::csgUnionCopy(*a.grid, *b.grid)}; }
 Grid* difference(const Grid& a, const Grid& b) { return new Grid{openvdb::tools::csgDifferenceCopy(*a.grid, *b.grid)}; }
 
@@ -142,12 +144,10 @@ void forEachBelow(const Grid& grid, float threshold, void (*visit)(void* context
   }
 }
 
-constexpr Api kApi{kApiVersion,        sizeof(Api), meshSampledLevelSet, rebuildLevelSet, levelSet, release, copy,
-                   intersection,       unite,       difference,          voxelsBelow,     volume,   forEachBelow};
+constexpr Api kApi{kApiVersion,  sizeof(Api), meshSampledLevelSet, rebuildLevelSet, levelSet, release,     copy,
+                   intersection, unite,       difference,          voxelsBelow,     volume,   forEachBelow};
 
 }  // namespace
 }  // namespace sealdec::openvdb_module
 
-extern "C" const sealdec::openvdb_module::Api* sealdec_openvdb_api() {
-  return &sealdec::openvdb_module::kApi;
-}
+extern "C" const sealdec::openvdb_module::Api* sealdec_openvdb_api() { return &sealdec::openvdb_module::kApi; }

@@ -62,9 +62,7 @@ Decomposition assembleParts(DecompositionProblem& problem, std::span<const SubMe
   });
   Decomposition result;
   result.parts.resize(numParts);
-  forEach(numParts, [&](Index p) {
-    result.parts[p] = extractPart(mesh, surface, tetPart, partTets.of(p), p);
-  });
+  forEach(numParts, [&](Index p) { result.parts[p] = extractPart(mesh, surface, tetPart, partTets.of(p), p); });
   result.facePart.resize(surface.faces.size());
   for (Index f = 0; f < surface.numFaces(); ++f) result.facePart[f] = tetPart[mesh.faceTet[f]];
   stats.seconds.extract = secondsSince(start);

@@ -225,7 +225,8 @@ void inflateToContain(TriMesh& mesh, std::span<const Vec3> points, Vec3 centre) 
 
 ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) {
   if (options.maxVertices != 0 && options.maxVertices < 4)
-    throw Error(ErrorCode::InvalidArgument, "a convex hull has at least 4 vertices: maxVertices must be 0 or at least 4");
+    throw Error(ErrorCode::InvalidArgument,
+                "a convex hull has at least 4 vertices: maxVertices must be 0 or at least 4");
   const QhullHull exact = runQhull(points);
   Vec3 centre{};
   for (Index v : exact.vertices) centre += points[v];

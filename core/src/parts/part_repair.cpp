@@ -66,8 +66,10 @@ void pinchesAt(const TetMesh& mesh, const Csr& vertexTets, const std::vector<Ind
     for (std::size_t i = 0; i < ends.size();) {
       std::size_t j = i;
       while (j < ends.size() && ends[j].first == ends[i].first) ++j;
-      if (j - i > 2) out.push_back({part, std::min(v, ends[i].first), std::max(v, ends[i].first)});
-      else if (j - i == 2) fans.unite(ends[i].second, ends[i + 1].second);
+      if (j - i > 2)
+        out.push_back({part, std::min(v, ends[i].first), std::max(v, ends[i].first)});
+      else if (j - i == 2)
+        fans.unite(ends[i].second, ends[i + 1].second);
       i = j;
     }
     Index roots = 0;
@@ -103,8 +105,8 @@ Index mostSharedNeighbour(const TetMesh& mesh, const std::vector<Index>& tetPart
 /// pinches were last looked for and which parts changed.
 struct Moves {
   std::vector<Index>& tetPart;
-  std::vector<Index> since;              ///< tets moved since the last look
-  std::vector<std::uint8_t> changed;     ///< per part: gained or lost tets since the last look
+  std::vector<Index> since;           ///< tets moved since the last look
+  std::vector<std::uint8_t> changed;  ///< per part: gained or lost tets since the last look
   Index total = 0;
 
   /// `counted`: whether it counts in `total` (moves that merge a whole part do not).
@@ -155,7 +157,8 @@ void mergeIslands(const TetMesh& mesh, Moves& moves, Index& numParts) {
   for (Index i = 0; i < tets.size(); ++i) {
     if (sets.find(i) != i) continue;
     Index& k = keep[tetPart[tets[i]]];
-    if (k == kInvalid || surfaceFaces[i] > surfaceFaces[k] || (surfaceFaces[i] == surfaceFaces[k] && size[i] > size[k])) k = i;
+    if (k == kInvalid || surfaceFaces[i] > surfaceFaces[k] || (surfaceFaces[i] == surfaceFaces[k] && size[i] > size[k]))
+      k = i;
   }
   // Islands move in order of their root; each goes where most of its outer area is.
   std::vector<std::vector<Index>> members;
@@ -199,7 +202,8 @@ void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, In
       for (int k = 0; k < 4; ++k) {
         const Index n = mesh.neighbour(tets[i], k);
         const auto it = std::lower_bound(tets.begin(), tets.end(), n);
-        if (n != kInvalid && it != tets.end() && *it == n) groups.unite(static_cast<Index>(i), static_cast<Index>(it - tets.begin()));
+        if (n != kInvalid && it != tets.end() && *it == n)
+          groups.unite(static_cast<Index>(i), static_cast<Index>(it - tets.begin()));
       }
     for (Index i = 0; i < tets.size(); ++i) groups.find(i);
     return groups.parent;
@@ -266,8 +270,10 @@ void resolvePinches(const TetMesh& mesh, const Csr& vertexTets, Moves& moves, In
     std::vector<Index> outTets;
     for (const auto& [t, target] : out) outTets.push_back(t);
     bool fillIn = !outPossible || others.size() <= out.size();
-    if (fillIn && tabu(others) && outPossible && !tabu(outTets)) fillIn = false;
-    else if (!fillIn && tabu(outTets) && !tabu(others)) fillIn = true;
+    if (fillIn && tabu(others) && outPossible && !tabu(outTets))
+      fillIn = false;
+    else if (!fillIn && tabu(outTets) && !tabu(others))
+      fillIn = true;
     if (fillIn) {
       for (Index t : others) {
         moves.move(t, part);
@@ -332,7 +338,8 @@ std::vector<Pinch> findPinches(const TetMesh& mesh, const Csr& vertexTets, const
   std::vector<std::vector<Pinch>> found(chunks);
   forEach(chunks, [&](Index c) {
     const std::size_t end = std::min(vertices.size(), std::size_t{c + 1} * kChunk);
-    for (std::size_t i = std::size_t{c} * kChunk; i < end; ++i) pinchesAt(mesh, vertexTets, tetPart, vertices[i], found[c]);
+    for (std::size_t i = std::size_t{c} * kChunk; i < end; ++i)
+      pinchesAt(mesh, vertexTets, tetPart, vertices[i], found[c]);
   });
   std::vector<Pinch> all;
   for (const auto& f : found) all.insert(all.end(), f.begin(), f.end());
@@ -381,15 +388,18 @@ void repairParts(const TetMesh& mesh, std::vector<Index>& tetPart, Index& numPar
             (smallest == kInvalid || volume[part] < volume[smallest]))
           smallest = part;
       if (smallest == kInvalid) break;
-      if (mergeIntoNeighbour(mesh, moves, smallest)) ++stats.repairMerges;
-      else keptSmall[smallest] = 1;
+      if (mergeIntoNeighbour(mesh, moves, smallest))
+        ++stats.repairMerges;
+      else
+        keptSmall[smallest] = 1;
       continue;
     }
     if (round < kRounds) {
       for (std::size_t begin = 0; begin < pinches.size();) {
         std::size_t end = begin;
         while (end < pinches.size() && pinches[end].part == pinches[begin].part) ++end;
-        resolvePinches(mesh, vertexTets, moves, pinches[begin].part, {pinches.data() + begin, end - begin}, movedBefore);
+        resolvePinches(mesh, vertexTets, moves, pinches[begin].part, {pinches.data() + begin, end - begin},
+                       movedBefore);
         begin = end;
       }
     } else if (mergeIntoNeighbour(mesh, moves, pinches.front().part)) {

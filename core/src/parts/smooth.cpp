@@ -63,8 +63,10 @@ Index smoothCuts(TetMesh& mesh, const std::vector<Index>& tetPart, const SmoothO
   std::vector<std::uint8_t> fixed(movable.size(), 0);
   for (Index s = 0; s < movable.size(); ++s)
     if (!junctionNbrs[s].empty()) {
-      if (junctionNbrs[s].size() == 2) surfaceNbrs[s] = junctionNbrs[s];
-      else fixed[s] = 1;
+      if (junctionNbrs[s].size() == 2)
+        surfaceNbrs[s] = junctionNbrs[s];
+      else
+        fixed[s] = 1;
     }
 
   auto positiveAround = [&](Index v) {

@@ -246,7 +246,7 @@ class LoopFiller {
 
   const std::vector<Vec3>& points_;
   const std::unordered_set<std::uint64_t>& edges_;  ///< the kept faces' edges
-  std::unordered_set<std::uint64_t> chords_;         ///< chords of split loops, so far
+  std::unordered_set<std::uint64_t> chords_;        ///< chords of split loops, so far
   Index maxDynamic_;
 };
 
@@ -279,8 +279,8 @@ bool boundaryLoops(Index nv, const std::vector<Triangle>& tris, const std::vecto
       seen[v] = 1;
       loop.push_back(v);
     }
-    if (v != start) return false;  // the walk ran into another loop
-    std::reverse(loop.begin(), loop.end());   // fill order: against the boundary half-edges
+    if (v != start) return false;            // the walk ran into another loop
+    std::reverse(loop.begin(), loop.end());  // fill order: against the boundary half-edges
     loops.push_back(std::move(loop));
   }
   return true;

@@ -10,11 +10,16 @@ namespace sealdec {
 
 const char* toString(Stage stage) {
   switch (stage) {
-    case Stage::Repair: return "repair";
-    case Stage::Check: return "check";
-    case Stage::Tetrahedralize: return "tetrahedralize";
-    case Stage::Cut: return "cut";
-    case Stage::Assemble: return "assemble";
+    case Stage::Repair:
+      return "repair";
+    case Stage::Check:
+      return "check";
+    case Stage::Tetrahedralize:
+      return "tetrahedralize";
+    case Stage::Cut:
+      return "cut";
+    case Stage::Assemble:
+      return "assemble";
   }
   return "?";
 }
@@ -22,8 +27,10 @@ const char* toString(Stage stage) {
 std::string describeRepair(const RepairReport& r) {
   char line[768];
   switch (r.method) {
-    case RepairMethod::None: return {};
-    case RepairMethod::Flipped: return "the mesh was inside out (negative volume): its faces were flipped";
+    case RepairMethod::None:
+      return {};
+    case RepairMethod::Flipped:
+      return "the mesh was inside out (negative volume): its faces were flipped";
     case RepairMethod::Local: {
       char merged[128] = "";
       if (r.verticesMerged)

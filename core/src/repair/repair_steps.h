@@ -26,8 +26,8 @@ TriMesh closeHoles(const TriMesh& mesh);
 /// `mesh` with exact duplicate faces dropped (the same corners, welded by coordinates, in
 /// the same cyclic order; the first is kept) and every face-connected piece (across edges
 /// of two faces) oriented consistently, the way most of its faces already face (a piece
-/// that already is, an inward cavity's included, is left as it is). Neither changes the solid the faces bound; both make the signed volume of
-/// the closed result that solid's volume, the reference a rebuild is held to.
+/// that already is, an inward cavity's included, is left as it is). Neither changes the solid the faces bound; both
+/// make the signed volume of the closed result that solid's volume, the reference a rebuild is held to.
 TriMesh withoutDuplicatesOriented(const TriMesh& mesh);
 
 /// A meshed isosurface as a closed outward mesh: bubbles and unused points dropped.

@@ -73,21 +73,30 @@ bool volumeOutOfLimits(double change, bool volumeIsReference, const RepairOption
 
 const char* toString(RepairMode mode) {
   switch (mode) {
-    case RepairMode::Never: return "never";
-    case RepairMode::Auto: return "auto";
-    case RepairMode::Always: return "always";
-    case RepairMode::Thicken: return "thicken";
+    case RepairMode::Never:
+      return "never";
+    case RepairMode::Auto:
+      return "auto";
+    case RepairMode::Always:
+      return "always";
+    case RepairMode::Thicken:
+      return "thicken";
   }
   return "?";
 }
 
 const char* toString(RepairMethod method) {
   switch (method) {
-    case RepairMethod::None: return "none";
-    case RepairMethod::Flipped: return "flipped";
-    case RepairMethod::Local: return "local";
-    case RepairMethod::Voxel: return "voxel";
-    case RepairMethod::Thickened: return "thickened";
+    case RepairMethod::None:
+      return "none";
+    case RepairMethod::Flipped:
+      return "flipped";
+    case RepairMethod::Local:
+      return "local";
+    case RepairMethod::Voxel:
+      return "voxel";
+    case RepairMethod::Thickened:
+      return "thickened";
   }
   return "?";
 }
@@ -102,7 +111,8 @@ void checkRepairOptions(const RepairOptions& options) {
   if (!(options.thickness >= 0) || !std::isfinite(options.thickness))
     throw Error(ErrorCode::InvalidArgument, "repair: the thickness must be positive (or 0 to choose it)");
   if (options.minVoxelsAcross < 1 || options.maxRefinements < 0 || !(options.maxVolumeChange >= 0))
-    throw Error(ErrorCode::InvalidArgument, "repair: minVoxelsAcross must be ≥ 1, maxRefinements and maxVolumeChange ≥ 0");
+    throw Error(ErrorCode::InvalidArgument,
+                "repair: minVoxelsAcross must be ≥ 1, maxRefinements and maxVolumeChange ≥ 0");
 }
 
 /// The local repair (RepairMode::Auto), into `result` when it gives a solid within the
@@ -130,8 +140,8 @@ bool tryLocalRepair(const TriMesh& input, const RepairOptions& options, Repaired
       return true;
     }
     std::ostringstream msg;
-    msg << "the volume would change by " << 100 * change << "%, above the limit of "
-        << 100 * options.maxVolumeChange << "%";
+    msg << "the volume would change by " << 100 * change << "%, above the limit of " << 100 * options.maxVolumeChange
+        << "%";
     local.failure = msg.str();
   }
   result.localFailure = std::move(local.failure);
@@ -207,7 +217,8 @@ RepairedSurface repairSurface(const TriMesh& input, const RepairOptions& options
 std::vector<Index> mapFacesToNearest(const TriMesh& input, const TriMesh& rebuilt) {
   validateIndices(input, "the input mesh");
   validateIndices(rebuilt, "the rebuilt mesh");
-  if (rebuilt.faces.empty()) throw Error(ErrorCode::InvalidArgument, "mapFacesToNearest: the rebuilt mesh has no faces");
+  if (rebuilt.faces.empty())
+    throw Error(ErrorCode::InvalidArgument, "mapFacesToNearest: the rebuilt mesh has no faces");
   std::vector<Index> map(input.numFaces(), kInvalid);
   fillNearest(input, rebuilt, map);
   return map;

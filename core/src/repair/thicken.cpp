@@ -83,8 +83,9 @@ void thicken(const TriMesh& input, const detail::SurfaceDiagnosis& diagnosis, co
     found = isValidSolid(result.mesh) && !selfIntersects(result.mesh);
   }
   if (!found)
-    throw Error(diagnosis.code, diagnosis.message + "; it cannot be thickened: no lattice gave a closed, manifold, "
-                                                    "non-self-intersecting surface (" +
+    throw Error(diagnosis.code, diagnosis.message +
+                                    "; it cannot be thickened: no lattice gave a closed, manifold, "
+                                    "non-self-intersecting surface (" +
                                     std::to_string(result.attempts) + " attempts)");
   // The reference: the surface's area (each side of a double-sided surface counted once)
   // times the thickness, which the shell's rims and folds move by a fraction only.

@@ -53,14 +53,11 @@ std::vector<int> clusterNormals(std::span<const Vec3> normals, std::span<const d
 
 }  // namespace
 
-std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::int32_t> labels,
-                                      int patchesPerLabel) {
+std::vector<std::int32_t> overSegment(const TriMesh& mesh, std::span<const std::int32_t> labels, int patchesPerLabel) {
   if (labels.size() != mesh.faces.size())
-    throw Error(ErrorCode::InvalidArgument, "overSegment: " + std::to_string(labels.size()) +
-                                                " labels for " + std::to_string(mesh.faces.size()) +
-                                                " faces");
-  if (patchesPerLabel < 1)
-    throw Error(ErrorCode::InvalidArgument, "overSegment: patchesPerLabel must be at least 1");
+    throw Error(ErrorCode::InvalidArgument, "overSegment: " + std::to_string(labels.size()) + " labels for " +
+                                                std::to_string(mesh.faces.size()) + " faces");
+  if (patchesPerLabel < 1) throw Error(ErrorCode::InvalidArgument, "overSegment: patchesPerLabel must be at least 1");
   std::int32_t numLabels = 0;
   for (std::int32_t l : labels) {
     if (l < 0) throw Error(ErrorCode::InvalidArgument, "overSegment: negative label");

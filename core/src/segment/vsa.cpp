@@ -23,8 +23,10 @@ namespace sealdec {
 
 const char* toString(VsaMetric metric) {
   switch (metric) {
-    case VsaMetric::L21: return "l21";
-    case VsaMetric::L2: return "l2";
+    case VsaMetric::L21:
+      return "l21";
+    case VsaMetric::L2:
+      return "l2";
   }
   return "unknown";
 }
@@ -33,8 +35,10 @@ int autoProxyCount(Index faceCount) {
   if (faceCount == 0) return 0;
   const double n = faceCount;
   double k = 50;
-  if (n < 4000) k = std::max(8.0, 50.0 * std::sqrt(n / 4000.0));
-  else if (n > 50000) k = 50.0 + 10.0 * std::log2(n / 50000.0);
+  if (n < 4000)
+    k = std::max(8.0, 50.0 * std::sqrt(n / 4000.0));
+  else if (n > 50000)
+    k = 50.0 + 10.0 * std::log2(n / 50000.0);
   return static_cast<int>(std::min<double>(std::round(k), n));
 }
 
@@ -131,9 +135,8 @@ class Vsa {
     for (const Triangle& t : mesh.faces)
       for (Index v : t)
         if (v >= mesh.numVertices())
-          throw Error(ErrorCode::InvalidArgument,
-                      "segmentSurface: a face references vertex " + std::to_string(v) + " of " +
-                          std::to_string(mesh.numVertices()));
+          throw Error(ErrorCode::InvalidArgument, "segmentSurface: a face references vertex " + std::to_string(v) +
+                                                      " of " + std::to_string(mesh.numVertices()));
     // Coordinates relative to the bounding-box centre of the referenced vertices, so that
     // meshes far from the origin keep their precision; the box is independent of the
     // face order.
@@ -199,7 +202,8 @@ class Vsa {
     centroid_.resize(n);
     for (Index i = 0; i < n; ++i) {
       const Index f = order_[i];
-      const Vec3 c = cross(points_[faces_[i][1]] - points_[faces_[i][0]], points_[faces_[i][2]] - points_[faces_[i][0]]);
+      const Vec3 c =
+          cross(points_[faces_[i][1]] - points_[faces_[i][0]], points_[faces_[i][2]] - points_[faces_[i][0]]);
       area_[i] = 0.5 * norm(c);
       normal_[i] = normalized(c);
       centroid_[i] = centroid[f];
@@ -369,8 +373,7 @@ class Vsa {
         const Index g = neighbours_[3 * static_cast<std::size_t>(f) + k];
         if (g == kInvalid || label[g] != kInvalid) continue;
         const double e = error(g, proxy);
-        if (pendingProxy_[g] != kInvalid &&
-            (e > pendingError_[g] || (e == pendingError_[g] && p >= pendingProxy_[g])))
+        if (pendingProxy_[g] != kInvalid && (e > pendingError_[g] || (e == pendingError_[g] && p >= pendingProxy_[g])))
           continue;
         pendingError_[g] = e;
         pendingProxy_[g] = p;
@@ -470,9 +473,9 @@ class Vsa {
   }
 
   VsaMetric metric_;
-  std::vector<Vec3> points_;       // by vertex, relative to the box centre
-  std::vector<Index> order_;       // internal face -> input face
-  std::vector<Triangle> faces_;    // by internal face
+  std::vector<Vec3> points_;     // by vertex, relative to the box centre
+  std::vector<Index> order_;     // internal face -> input face
+  std::vector<Triangle> faces_;  // by internal face
   std::vector<Vec3> normal_, centroid_;
   std::vector<double> area_;
   std::vector<Index> neighbours_;  // 3 per internal face, internal indices
@@ -490,8 +493,8 @@ class Vsa {
 VsaResult segmentSurface(const TriMesh& mesh, const VsaOptions& options) {
   if (mesh.faces.empty()) throw Error(ErrorCode::InvalidArgument, "segmentSurface: the mesh has no faces");
   if (options.proxies < 0)
-    throw Error(ErrorCode::InvalidArgument, "segmentSurface: proxies must be >= 0 (0 = auto), got " +
-                                                std::to_string(options.proxies));
+    throw Error(ErrorCode::InvalidArgument,
+                "segmentSurface: proxies must be >= 0 (0 = auto), got " + std::to_string(options.proxies));
   if (options.maxIterations < 0 || options.iterationsPerInsertion < 0)
     throw Error(ErrorCode::InvalidArgument, "segmentSurface: iteration counts must be >= 0");
   if (!(options.insertionGrowth >= 0))
@@ -500,15 +503,14 @@ VsaResult segmentSurface(const TriMesh& mesh, const VsaOptions& options) {
   Vsa vsa(mesh, options.metric);
   const Index n = vsa.numFaces();
   const Index components = vsa.initialise();
-  const Index requested = options.proxies == 0 ? static_cast<Index>(autoProxyCount(n))
-                                               : static_cast<Index>(options.proxies);
+  const Index requested =
+      options.proxies == 0 ? static_cast<Index>(autoProxyCount(n)) : static_cast<Index>(options.proxies);
   const Index target = std::min(std::max(requested, components), n);
 
   while (vsa.numProxies() < target) {
     const Index k = vsa.numProxies();
     Index batch = 1;
-    if (options.insertionGrowth > 0)
-      batch = static_cast<Index>(std::max(1.0, std::floor(options.insertionGrowth * k)));
+    if (options.insertionGrowth > 0) batch = static_cast<Index>(std::max(1.0, std::floor(options.insertionGrowth * k)));
     batch = std::min(batch, target - k);
     if (vsa.insert(batch, options.localInsertion) == 0) break;  // every region is a single face
     for (int i = 0; i < options.iterationsPerInsertion; ++i)

@@ -74,9 +74,8 @@ void mapSurfaceFaces(const TriMesh& surface, TetMesh& mesh) {
   }
   if (unmatchedSurface || unmatchedInput || misoriented) {
     std::ostringstream msg;
-    msg << "the tet mesh's surface is not the input surface: " << unmatchedInput
-        << " input faces missing, " << unmatchedSurface << " extra surface faces, " << misoriented
-        << " faces reversed";
+    msg << "the tet mesh's surface is not the input surface: " << unmatchedInput << " input faces missing, "
+        << unmatchedSurface << " extra surface faces, " << misoriented << " faces reversed";
     throw Error(ErrorCode::BoundaryMismatch, msg.str());
   }
 }

@@ -22,7 +22,9 @@ struct TetGenOutput {
   std::vector<int> tets;        ///< `corners` per tet
   std::vector<int> neighbours;  ///< 4 per tet, −1 for none
   int corners = 4;
-  Index numTets() const { return corners > 0 ? static_cast<Index>(tets.size() / static_cast<std::size_t>(corners)) : 0; }
+  Index numTets() const {
+    return corners > 0 ? static_cast<Index>(tets.size() / static_cast<std::size_t>(corners)) : 0;
+  }
 };
 
 /// Throws TetgenFailed for TetGen's error code (the int TetGen throws, or the worker's status).

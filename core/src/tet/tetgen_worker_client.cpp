@@ -182,7 +182,8 @@ std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriM
                                            const std::atomic<bool>* cancel, std::string& crash) {
   auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
   int pair[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) fail(std::string("no socket: ") + std::strerror(errno));
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0)
+    fail(std::string("no socket: ") + std::strerror(errno));
   FileDescriptor ours(pair[0]), theirs(pair[1]);
   FileDescriptor errors(::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC));
   if (errors.fd < 0) fail(std::string("no file for its messages: ") + std::strerror(errno));

@@ -37,13 +37,20 @@ std::mutex& tetgenMutex() {
 
 const char* tetgenErrorText(int code) {
   switch (code) {
-    case 1: return "out of memory";
-    case 2: return "internal error";
-    case 3: return "the surface self-intersects";
-    case 4: return "a feature is too small for TetGen's tolerance";
-    case 5: return "two facets are too close to each other";
-    case 10: return "input error";
-    default: return "unknown error";
+    case 1:
+      return "out of memory";
+    case 2:
+      return "internal error";
+    case 3:
+      return "the surface self-intersects";
+    case 4:
+      return "a feature is too small for TetGen's tolerance";
+    case 5:
+      return "two facets are too close to each other";
+    case 10:
+      return "input error";
+    default:
+      return "unknown error";
   }
 }
 
@@ -95,8 +102,7 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options, const 
   mesh.inputPoints = surface.numVertices();
   mesh.points = std::move(out.points);
   for (Index i = 0; i < mesh.inputPoints; ++i)
-    if (!(mesh.points[i] == surface.points[i]))
-      throw Error(ErrorCode::BoundaryMismatch, "TetGen moved an input point");
+    if (!(mesh.points[i] == surface.points[i])) throw Error(ErrorCode::BoundaryMismatch, "TetGen moved an input point");
 
   const std::size_t nt = out.numTets();
   mesh.tets.resize(nt);
@@ -116,11 +122,12 @@ TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options, const 
       const Tet& other = mesh.tets[static_cast<std::size_t>(n)];
       int opposite = -1, shared = 0;
       for (int k = 0; k < 4; ++k) {
-        if (std::find(other.begin(), other.end(), tet[k]) != other.end()) ++shared;
-        else opposite = k;
+        if (std::find(other.begin(), other.end(), tet[k]) != other.end())
+          ++shared;
+        else
+          opposite = k;
       }
-      if (shared != 3 || opposite < 0)
-        throw Error(ErrorCode::Internal, "TetGen's neighbour list is inconsistent");
+      if (shared != 3 || opposite < 0) throw Error(ErrorCode::Internal, "TetGen's neighbour list is inconsistent");
       mesh.neighbours[4 * t + opposite] = static_cast<Index>(n);
     }
   }

@@ -36,7 +36,9 @@ TriMesh compactMesh(std::span<const Vec3> points, std::span<const Triangle> face
   used.erase(std::unique(used.begin(), used.end()), used.end());
   mesh.points.reserve(used.size());
   for (Index v : used) mesh.points.push_back(points[v]);
-  auto local = [&](Index v) { return static_cast<Index>(std::lower_bound(used.begin(), used.end(), v) - used.begin()); };
+  auto local = [&](Index v) {
+    return static_cast<Index>(std::lower_bound(used.begin(), used.end(), v) - used.begin());
+  };
   for (const Triangle& t : faces) mesh.faces.push_back({local(t[0]), local(t[1]), local(t[2])});
   return mesh;
 }

@@ -27,7 +27,8 @@ std::vector<std::string> helperFolders() {
             static_cast<Dl_serinfo*>(std::malloc(size.dls_size)), &std::free);
         if (paths) {
           *paths = size;
-          if (dlinfo(handle, RTLD_DI_SERINFOSIZE, paths.get()) == 0 && dlinfo(handle, RTLD_DI_SERINFO, paths.get()) == 0)
+          if (dlinfo(handle, RTLD_DI_SERINFOSIZE, paths.get()) == 0 &&
+              dlinfo(handle, RTLD_DI_SERINFO, paths.get()) == 0)
             for (unsigned i = 0; i < paths->dls_cnt; ++i) {
               const std::string folder = paths->dls_serpath[i].dls_name;
               folders.push_back(folder.empty() ? std::string(".") : folder);

@@ -31,8 +31,7 @@ DenseLabels densify(std::span<const std::int32_t> labels) {
   out.count = static_cast<Index>(values.size());
   out.id.resize(labels.size());
   for (std::size_t f = 0; f < labels.size(); ++f)
-    out.id[f] = static_cast<Index>(std::lower_bound(values.begin(), values.end(), labels[f]) -
-                                   values.begin());
+    out.id[f] = static_cast<Index>(std::lower_bound(values.begin(), values.end(), labels[f]) - values.begin());
   return out;
 }
 
@@ -46,8 +45,7 @@ struct Cell {
 
 /// The non-empty cells, grouped by a, in O(n + k1 + k2) time and O(n) memory: a dense
 /// k1 × k2 table would be quadratic for a one-segment-per-face segmentation.
-std::vector<Cell> contingencyCells(const DenseLabels& s1, const DenseLabels& s2,
-                                   const std::vector<double>& faceArea) {
+std::vector<Cell> contingencyCells(const DenseLabels& s1, const DenseLabels& s2, const std::vector<double>& faceArea) {
   const std::size_t n = s1.id.size();
   std::vector<Index> start(static_cast<std::size_t>(s1.count) + 1, 0);
   for (Index a : s1.id) ++start[a + 1];
@@ -80,13 +78,10 @@ std::vector<Cell> contingencyCells(const DenseLabels& s1, const DenseLabels& s2,
 
 std::uint64_t pairs(std::uint64_t k) { return k * (k - (k > 0 ? 1 : 0)) / 2; }
 
-
 void checkSize(std::span<const std::int32_t> labels, Index faces, const char* what) {
   if (labels.size() != faces)
-    throw Error(ErrorCode::InvalidArgument, std::string(what) + " segmentation has " +
-                                                std::to_string(labels.size()) +
-                                                " labels but the mesh has " +
-                                                std::to_string(faces) + " faces");
+    throw Error(ErrorCode::InvalidArgument, std::string(what) + " segmentation has " + std::to_string(labels.size()) +
+                                                " labels but the mesh has " + std::to_string(faces) + " faces");
 }
 
 }  // namespace
@@ -210,7 +205,8 @@ std::vector<Index> cutVertices(const EdgeTable& edges, Index nv, const DenseLabe
   for (Index e = 0; e < edges.numEdges(); ++e) {
     const Index first = edges.faceOffsets[e], last = edges.faceOffsets[e + 1];
     bool cut = false;
-    for (Index k = first + 1; k < last && !cut; ++k) cut = labels.id[edges.edgeFaces[k]] != labels.id[edges.edgeFaces[first]];
+    for (Index k = first + 1; k < last && !cut; ++k)
+      cut = labels.id[edges.edgeFaces[k]] != labels.id[edges.edgeFaces[first]];
     if (cut) onCut[edges.vertices[e][0]] = onCut[edges.vertices[e][1]] = 1;
   }
   std::vector<Index> list;
@@ -221,9 +217,8 @@ std::vector<Index> cutVertices(const EdgeTable& edges, Index nv, const DenseLabe
 
 /// The mean distance along the edges from each boundary vertex of one side to the nearest
 /// of the other's (both ways), over the average radius; NaN when a side has no boundary.
-double cutDiscrepancy(const std::vector<Index>& cut1, const std::vector<Index>& cut2,
-                      const std::vector<Index>& offsets, const std::vector<Index>& neighbours,
-                      const std::vector<double>& lengths, double averageRadius) {
+double cutDiscrepancy(const std::vector<Index>& cut1, const std::vector<Index>& cut2, const std::vector<Index>& offsets,
+                      const std::vector<Index>& neighbours, const std::vector<double>& lengths, double averageRadius) {
   if (cut1.empty() || cut2.empty() || !(averageRadius > 0)) return std::numeric_limits<double>::quiet_NaN();
   const std::vector<double> to1 = distanceField(offsets, neighbours, lengths, cut1).distance;
   const std::vector<double> to2 = distanceField(offsets, neighbours, lengths, cut2).distance;
@@ -260,8 +255,8 @@ SegmentationScores SegmentationEvaluator::compare(std::span<const std::int32_t> 
   if (!trivial) consistencyErrors(cells, sizes, n, s);
   hammingDistances(cells, s1.count, s2.count, sizes.totalArea, s);
   const Index nv = static_cast<Index>(adjOffsets_.size() - 1);
-  s.cutDiscrepancy = cutDiscrepancy(cutVertices(edges_, nv, s1), cutVertices(edges_, nv, s2), adjOffsets_,
-                                    adjVertices_, adjLengths_, averageRadius_);
+  s.cutDiscrepancy = cutDiscrepancy(cutVertices(edges_, nv, s1), cutVertices(edges_, nv, s2), adjOffsets_, adjVertices_,
+                                    adjLengths_, averageRadius_);
   return s;
 }
 

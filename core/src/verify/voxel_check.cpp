@@ -427,9 +427,10 @@ void checkVoxelVolume(Locators& locators, size_t part, const Box& box, Vec3 orig
   });
   v.voxelOk = v.openLines == 0 && v.voxelVolumeExact.confirmedVolume <= v.voxelTolerance;
   if (v.voxelOk) return;
-  v.failures.push_back(v.name + format(": voxel volume %.9g differs from exact volume %.9g by %.3g "
-                                        "(tolerance %.3g); ",
-                                        v.voxelVolume, v.exactVolume, error, v.voxelTolerance) +
+  v.failures.push_back(v.name +
+                       format(": voxel volume %.9g differs from exact volume %.9g by %.3g "
+                              "(tolerance %.3g); ",
+                              v.voxelVolume, v.exactVolume, error, v.voxelTolerance) +
                        format("exact point location finds %.0f lattice lines through a hole, and %.0f of %.0f "
                               "lattice points of the part's box on those or where the winding number is neither "
                               "0 nor 1",
@@ -457,16 +458,16 @@ void checkLeak(const TriMesh& mesh, Locators& locators, size_t part, const Box& 
   if (v.leakExact.confirmedVolume > v.voxelTolerance) {
     v.voxelOk = false;
     v.failures.push_back(v.name + format(": a flood fill from outside reaches %.6g of the level set's inside, "
-                                          "%.0f of %.0f voxels confirmed inside the part by exact point location "
-                                          "(a hole wider than about a voxel; tolerance %.3g)",
-                                          v.leakExact.confirmedVolume, static_cast<double>(v.leakExact.confirmedVoxels),
-                                          static_cast<double>(v.leakExact.flaggedVoxels), v.voxelTolerance));
+                                         "%.0f of %.0f voxels confirmed inside the part by exact point location "
+                                         "(a hole wider than about a voxel; tolerance %.3g)",
+                                         v.leakExact.confirmedVolume, static_cast<double>(v.leakExact.confirmedVoxels),
+                                         static_cast<double>(v.leakExact.flaggedVoxels), v.voxelTolerance));
   }
 }
 
 /// The per-part tests (verify.h) of `mesh`, its level set made into `grid`.
-PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const VerifyOptions& options, Vec3 origin,
-                      double h, Locators& locators, size_t part, const Box& box, GridHandle* grid) {
+PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const VerifyOptions& options, Vec3 origin, double h,
+                      Locators& locators, size_t part, const Box& box, GridHandle* grid) {
   PartVerdict v;
   v.name = name;
   v.faces = mesh.numFaces();
@@ -491,8 +492,8 @@ PartVerdict checkPart(const TriMesh& mesh, const std::string& name, const Verify
   v.closureOk = v.closure <= kClosureTolerance;
   if (!v.closureOk) {
     v.failures.push_back(v.name + format(": not closed: vector area %.3g × its area %.6g "
-                                          "(a hole or flipped faces)",
-                                          v.closure, v.area));
+                                         "(a hole or flipped faces)",
+                                         v.closure, v.area));
   }
   v.exactVolume = signedVolume(mesh);
   v.volumeOk = v.exactVolume > 0;
@@ -545,10 +546,10 @@ void checkOverlaps(const std::vector<GridHandle>& grids, const std::vector<Box>&
       o.ok = (o.exact.ran ? o.exact.confirmedVolume : o.volume) <= o.tolerance;
       if (!o.ok) {
         report.overlapsOk = false;
-        report.failures.push_back("overlap: " + report.parts[a].name + " and " + report.parts[b].name +
-                                  format(" share a volume of %.6g (tolerance %.3g): ", o.exact.confirmedVolume,
-                                         o.tolerance) +
-                                  confirmedText(o.exact));
+        report.failures.push_back(
+            "overlap: " + report.parts[a].name + " and " + report.parts[b].name +
+            format(" share a volume of %.6g (tolerance %.3g): ", o.exact.confirmedVolume, o.tolerance) +
+            confirmedText(o.exact));
       }
       report.overlaps.push_back(o);
     }
@@ -596,13 +597,15 @@ void checkMissing(const TriMesh& input, const std::vector<GridHandle>& grids, co
     return count;
   };
   if (report.missingVolume > report.missingTolerance) {
-    report.missingExact = confirm(runsBelow(missing, kInside), origin, h,
-                                  [&](double y, double z, std::span<const double> xs) { return confirmRow(true, y, z, xs); });
+    report.missingExact =
+        confirm(runsBelow(missing, kInside), origin, h,
+                [&](double y, double z, std::span<const double> xs) { return confirmRow(true, y, z, xs); });
     report.exactSeconds += report.missingExact.seconds;
   }
   if (report.extraVolume > report.missingTolerance) {
-    report.extraExact = confirm(runsBelow(extra, kInside), origin, h,
-                                [&](double y, double z, std::span<const double> xs) { return confirmRow(false, y, z, xs); });
+    report.extraExact =
+        confirm(runsBelow(extra, kInside), origin, h,
+                [&](double y, double z, std::span<const double> xs) { return confirmRow(false, y, z, xs); });
     report.exactSeconds += report.extraExact.seconds;
   }
   const double missingVolume = report.missingExact.ran ? report.missingExact.confirmedVolume : report.missingVolume;
@@ -671,10 +674,10 @@ VerifyReport verifyDecomposition(const TriMesh& input, const std::vector<TriMesh
   report.volumeSumError = std::abs(report.partsVolume - report.inputVolume) / std::abs(report.inputVolume);
   report.volumeSumOk = report.volumeSumError <= options.volumeTolerance;
   if (!report.volumeSumOk) {
-    report.failures.push_back(format("volume sum: the parts hold %.12g, the input %.12g: relative error %.3g "
-                                     "(tolerance %.3g)",
-                                     report.partsVolume, report.inputVolume, report.volumeSumError,
-                                     options.volumeTolerance));
+    report.failures.push_back(
+        format("volume sum: the parts hold %.12g, the input %.12g: relative error %.3g "
+               "(tolerance %.3g)",
+               report.partsVolume, report.inputVolume, report.volumeSumError, options.volumeTolerance));
   }
 
   checkOverlaps(grids, boxes, origin, h, locators, report);

@@ -15,22 +15,22 @@ namespace sealdec {
 
 /// What the report says about the run beyond the decomposition itself.
 struct RunInfo {
-  std::string input;              ///< the input mesh's path
+  std::string input;  ///< the input mesh's path
   Index inputVertices = 0;
   double inputVolume = 0;
   double inputArea = 0;
-  std::string segmentation;       ///< "file" or "vsa"
-  std::string segmentationSource; ///< the .seg path, or the VSA settings
-  int proxies = 0;                ///< regions of the segmentation (VSA: K)
+  std::string segmentation;        ///< "file" or "vsa"
+  std::string segmentationSource;  ///< the .seg path, or the VSA settings
+  int proxies = 0;                 ///< regions of the segmentation (VSA: K)
   double segmentationSeconds = 0;
   double readSeconds = 0;
   /// The caller's own check of the input (checkSurface) before deciding on a repair; the
   /// report's "check" is this plus decompose()'s.
   double checkSeconds = 0;
   DecomposeOptions options;
-  std::string repair = "none";     ///< "none", "flipped" or "voxel" (the surface was rebuilt)
+  std::string repair = "none";  ///< "none", "flipped" or "voxel" (the surface was rebuilt)
   std::size_t repairFacesTouched = 0;
-  double repairVolumeChange = 0;   ///< relative
+  double repairVolumeChange = 0;  ///< relative
   std::vector<std::string> warnings;
   /// The surface decomposed, when it is not the input (a voxel repair rebuilt it): written
   /// as DIR/surface.obj, so that `sealdec check` can verify the parts against it.

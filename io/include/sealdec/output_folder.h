@@ -34,11 +34,11 @@ enum class OutputKind {
 
 /// What a target folder holds, seen before writing into it.
 enum class FolderState {
-  Missing,         ///< nothing there yet
-  Empty,           ///< an empty folder
-  SealdecOutput,   ///< an earlier output of the kind asked for: replaced as a whole
-  Foreign,         ///< it holds something sealdec did not write (see `foreignEntry`)
-  NotAFolder,      ///< a file or something else that is not a folder
+  Missing,        ///< nothing there yet
+  Empty,          ///< an empty folder
+  SealdecOutput,  ///< an earlier output of the kind asked for: replaced as a whole
+  Foreign,        ///< it holds something sealdec did not write (see `foreignEntry`)
+  NotAFolder,     ///< a file or something else that is not a folder
 };
 
 struct FolderInspection {
@@ -65,12 +65,12 @@ void checkOutputFolder(const std::filesystem::path& dir, OutputKind kind,
 
 /// The kinds of single files sealdec writes.
 enum class OutputFileKind {
-  Png,       ///< render -o, --preview
-  Html,      ///< view -o: a page sealdec wrote
-  Labels,    ///< .seg files: one integer a line
-  Mesh,      ///< shape -o: a mesh file in a format sealdec reads
-  TetMesh,   ///< decompose --tets: a .vtu or .msh tet mesh sealdec wrote
-  LabelsPly, ///< decompose --labels-ply: a .ply of faces coloured by part that sealdec wrote
+  Png,        ///< render -o, --preview
+  Html,       ///< view -o: a page sealdec wrote
+  Labels,     ///< .seg files: one integer a line
+  Mesh,       ///< shape -o: a mesh file in a format sealdec reads
+  TetMesh,    ///< decompose --tets: a .vtu or .msh tet mesh sealdec wrote
+  LabelsPly,  ///< decompose --labels-ply: a .ply of faces coloured by part that sealdec wrote
 };
 
 /// The checks before any work on a single-file target: the extension must name the kind

@@ -33,7 +33,8 @@ struct Image {
   std::vector<std::uint8_t> rgb;  ///< 3 × width × height
 
   Rgb at(int x, int y) const {
-    const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+    const std::size_t i =
+        3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
     return {rgb[i], rgb[i + 1], rgb[i + 2]};
   }
 };
@@ -51,7 +52,7 @@ enum class Shading {
 const char* toString(Shading shading);  ///< "flat", "smooth"
 
 struct RenderOptions {
-  int width = 1200, height = 900;  ///< of the whole image, in pixels (each in [16, 8192])
+  int width = 1200, height = 900;                  ///< of the whole image, in pixels (each in [16, 8192])
   std::vector<RenderView> views{RenderView::Iso};  ///< tiled in a near-square grid, row by row
   /// Each part is moved by (part centroid − input centroid) × explode; 0 = assembled.
   double explode = 0.5;

@@ -36,8 +36,8 @@ struct NamedMesh {
 /// A mesh read back.
 struct ReadNamedMesh {
   std::string name;
-  TriMesh mesh;        ///< its own vertices only, numbered from 0
-  Rgb colour;          ///< from its material (black when it has none)
+  TriMesh mesh;  ///< its own vertices only, numbered from 0
+  Rgb colour;    ///< from its material (black when it has none)
 };
 
 /// The GLB bytes.

@@ -30,8 +30,7 @@ void pngWarning(png_structp, png_const_charp) {}
 }  // namespace
 
 std::string encodePng(const Image& image) {
-  if (image.width <= 0 || image.height <= 0)
-    throw Error(ErrorCode::InvalidArgument, "cannot encode an empty image");
+  if (image.width <= 0 || image.height <= 0) throw Error(ErrorCode::InvalidArgument, "cannot encode an empty image");
   if (image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
     throw Error(ErrorCode::InvalidArgument, "image buffer size does not match its width and height");
   std::string out, message;
@@ -44,8 +43,8 @@ std::string encodePng(const Image& image) {
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
   for (int y = 0; y < image.height; ++y)
-    rows[static_cast<std::size_t>(y)] =
-        const_cast<png_bytep>(image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width));
+    rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(
+        image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width));
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     throw Error(ErrorCode::Internal, "libpng: " + message);

@@ -20,10 +20,14 @@ namespace sealdec {
 
 const char* toString(RenderView view) {
   switch (view) {
-    case RenderView::Iso: return "iso";
-    case RenderView::Front: return "front";
-    case RenderView::Top: return "top";
-    case RenderView::Side: return "side";
+    case RenderView::Iso:
+      return "iso";
+    case RenderView::Front:
+      return "front";
+    case RenderView::Top:
+      return "top";
+    case RenderView::Side:
+      return "side";
   }
   return "iso";
 }
@@ -36,13 +40,17 @@ std::vector<RenderView> parseRenderViews(std::string_view list) {
   while (start <= list.size()) {
     const std::size_t end = std::min(list.find(',', start), list.size());
     const std::string_view name = list.substr(start, end - start);
-    if (name == "iso") views.push_back(RenderView::Iso);
-    else if (name == "front") views.push_back(RenderView::Front);
-    else if (name == "top") views.push_back(RenderView::Top);
-    else if (name == "side") views.push_back(RenderView::Side);
+    if (name == "iso")
+      views.push_back(RenderView::Iso);
+    else if (name == "front")
+      views.push_back(RenderView::Front);
+    else if (name == "top")
+      views.push_back(RenderView::Top);
+    else if (name == "side")
+      views.push_back(RenderView::Side);
     else
-      throw Error(ErrorCode::InvalidArgument,
-                  "unknown view '" + std::string(name) + "' (expected a comma-separated list of iso, front, top, side)");
+      throw Error(ErrorCode::InvalidArgument, "unknown view '" + std::string(name) +
+                                                  "' (expected a comma-separated list of iso, front, top, side)");
     start = end + 1;
   }
   return views;
@@ -56,12 +64,30 @@ Rgb hsv(double hueDegrees, double s, double v) {
   const double x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1));
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = c; g = x; break;
-    case 1: r = x; g = c; break;
-    case 2: g = c; b = x; break;
-    case 3: g = x; b = c; break;
-    case 4: r = x; b = c; break;
-    default: r = c; b = x; break;
+    case 0:
+      r = c;
+      g = x;
+      break;
+    case 1:
+      r = x;
+      g = c;
+      break;
+    case 2:
+      g = c;
+      b = x;
+      break;
+    case 3:
+      g = x;
+      b = c;
+      break;
+    case 4:
+      r = x;
+      b = c;
+      break;
+    default:
+      r = c;
+      b = x;
+      break;
   }
   const double m = v - c;
   auto byte = [](double t) { return static_cast<std::uint8_t>(std::lround(std::clamp(t, 0.0, 1.0) * 255)); };
@@ -116,10 +142,19 @@ struct Frame {
 Frame frameOf(RenderView view) {
   Vec3 w, up0{0, 0, 1};
   switch (view) {
-    case RenderView::Iso: w = normalized(Vec3{1, -1, 1}); break;
-    case RenderView::Front: w = {0, -1, 0}; break;
-    case RenderView::Side: w = {1, 0, 0}; break;
-    case RenderView::Top: w = {0, 0, 1}; up0 = {0, 1, 0}; break;
+    case RenderView::Iso:
+      w = normalized(Vec3{1, -1, 1});
+      break;
+    case RenderView::Front:
+      w = {0, -1, 0};
+      break;
+    case RenderView::Side:
+      w = {1, 0, 0};
+      break;
+    case RenderView::Top:
+      w = {0, 0, 1};
+      up0 = {0, 1, 0};
+      break;
   }
   const Vec3 r = normalized(cross(up0, w));
   return {r, cross(w, r), w};
@@ -128,8 +163,10 @@ Frame frameOf(RenderView view) {
 class Canvas {
  public:
   Canvas(int width, int height, Rgb background)
-      : width_(width), height_(height), depth_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
-                                               -std::numeric_limits<double>::infinity()) {
+      : width_(width),
+        height_(height),
+        depth_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
+               -std::numeric_limits<double>::infinity()) {
     result.image.width = width;
     result.image.height = height;
     result.image.rgb.resize(3 * depth_.size());
@@ -179,10 +216,10 @@ class Canvas {
 
 /// Per-part data that does not depend on the view.
 struct PartData {
-  std::vector<Vec3> faceNormal;                 ///< unit
+  std::vector<Vec3> faceNormal;                   ///< unit
   std::vector<std::array<Vec3, 3>> cornerNormal;  ///< unit, smooth shading
-  std::vector<std::array<Index, 2>> seams;      ///< vertex pairs of edges drawn as lines
-  Vec3 offset;                                  ///< explode translation
+  std::vector<std::array<Index, 2>> seams;        ///< vertex pairs of edges drawn as lines
+  Vec3 offset;                                    ///< explode translation
 };
 
 std::vector<std::array<Vec3, 3>> smoothCornerNormals(const TriMesh& mesh, const std::vector<Vec3>& faceNormal) {
@@ -224,7 +261,8 @@ std::vector<std::vector<std::array<Index, 2>>> seamEdges(std::span<const TriMesh
   for (Index p = 0; p < parts.size(); ++p)
     for (Index f = 0; f < parts[p].numFaces(); ++f) {
       std::array<Index, 3> key{};
-      for (int k = 0; k < 3; ++k) key[static_cast<std::size_t>(k)] = ids[p][parts[p].faces[f][static_cast<std::size_t>(k)]];
+      for (int k = 0; k < 3; ++k)
+        key[static_cast<std::size_t>(k)] = ids[p][parts[p].faces[f][static_cast<std::size_t>(k)]];
       std::sort(key.begin(), key.end());
       faces.push_back({key, p, f});
     }
@@ -313,10 +351,10 @@ std::vector<int> partColourIndices(std::span<const TriMesh> parts) {
       for (Index q : adjacency[p])
         if (colour[q] >= 0 && std::fabs(std::remainder(hue[c] - hue[static_cast<std::size_t>(colour[q])], 360.0)) < 60)
           far = false;
-      const bool better = c > 0 && (usedNearby[c] < usedNearby[best] ||
-                                    (usedNearby[c] == usedNearby[best] &&
-                                     (usedAnywhere[c] < usedAnywhere[best] ||
-                                      (usedAnywhere[c] == usedAnywhere[best] && far && !bestFar))));
+      const bool better =
+          c > 0 && (usedNearby[c] < usedNearby[best] || (usedNearby[c] == usedNearby[best] &&
+                                                         (usedAnywhere[c] < usedAnywhere[best] ||
+                                                          (usedAnywhere[c] == usedAnywhere[best] && far && !bestFar))));
       if (c == 0 || better) {
         best = c;
         bestFar = far;
@@ -377,8 +415,10 @@ std::vector<PartData> partData(std::span<const TriMesh> parts, const RenderOptio
     totalVolume += volume[p];
   }
   Vec3 centre;
-  if (explodeCentre) centre = *explodeCentre;
-  else if (totalVolume > 0) centre = weighted / totalVolume;
+  if (explodeCentre)
+    centre = *explodeCentre;
+  else if (totalVolume > 0)
+    centre = weighted / totalVolume;
   else {
     for (const Vec3& c : centroid) centre += c;
     centre = centre / static_cast<double>(parts.size());
@@ -495,7 +535,8 @@ void drawSeams(Canvas& canvas, const Tile& tile, const PartData& data, const std
   const Rgb ink{40, 40, 40};
   for (const auto& e : data.seams) {
     const ScreenPoint a = screen[e[0]], b = screen[e[1]];
-    const int steps = std::max(1, static_cast<int>(std::ceil(2 * std::max(std::fabs(b.x - a.x), std::fabs(b.y - a.y)))));
+    const int steps =
+        std::max(1, static_cast<int>(std::ceil(2 * std::max(std::fabs(b.x - a.x), std::fabs(b.y - a.y)))));
     for (int i = 0; i <= steps; ++i) {
       const double t = static_cast<double>(i) / steps;
       const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y), z = a.z + t * (b.z - a.z);
@@ -513,7 +554,8 @@ void drawSeams(Canvas& canvas, const Tile& tile, const PartData& data, const std
 
 }  // namespace
 
-RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& options, std::optional<Vec3> explodeCentre) {
+RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& options,
+                         std::optional<Vec3> explodeCentre) {
   checkRenderOptions(parts, options);
   const int W = options.width, H = options.height;
   const std::vector<int> colourIndex = partColourIndices(parts);
@@ -543,14 +585,16 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
     }
     if (options.labels) {
       char label[64];
-      std::snprintf(label, sizeof label, "%s  %zu %s", toString(view), parts.size(), parts.size() == 1 ? "part" : "parts");
+      std::snprintf(label, sizeof label, "%s  %zu %s", toString(view), parts.size(),
+                    parts.size() == 1 ? "part" : "parts");
       canvas.text(tile.tx0 + 3 * textScale, tile.ty0 + 3 * textScale, textScale, label, {0, 0, 0});
     }
   }
   return std::move(canvas.result);
 }
 
-RenderResult renderDecomposition(const Decomposition& decomposition, const TriMesh& input, const RenderOptions& options) {
+RenderResult renderDecomposition(const Decomposition& decomposition, const TriMesh& input,
+                                 const RenderOptions& options) {
   std::vector<TriMesh> meshes;
   meshes.reserve(decomposition.parts.size());
   for (const Part& part : decomposition.parts) meshes.push_back(part.mesh);

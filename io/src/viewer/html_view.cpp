@@ -56,11 +56,20 @@ std::string htmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -68,7 +77,8 @@ std::string htmlEscape(const std::string& s) {
 
 /// JSON text safe inside a <script> element: no "</" can close it.
 std::string scriptSafe(std::string json) {
-  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2)) json.replace(at, 2, "<\\/");
+  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 2))
+    json.replace(at, 2, "<\\/");
   return json;
 }
 
@@ -107,9 +117,8 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
       throw Error(ErrorCode::ParseError, std::string("report.json: ") + e.what());
     }
   }
-  const nlohmann::json* reportParts = report.is_object() && report.contains("parts") && report["parts"].is_array()
-                                          ? &report["parts"]
-                                          : nullptr;
+  const nlohmann::json* reportParts =
+      report.is_object() && report.contains("parts") && report["parts"].is_array() ? &report["parts"] : nullptr;
 
   // Positions relative to the bounding-box centre keep float precision far from the origin.
   Box box;
@@ -144,7 +153,8 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
     std::string name = "part " + std::to_string(p);
     if (row && row->contains("file") && (*row)["file"].is_string()) name = (*row)["file"].get<std::string>();
     // A part in a single file (--single-file) is named within it.
-    if (row && row->contains("name") && (*row)["name"].is_string() && name.rfind((*row)["name"].get<std::string>(), 0) != 0)
+    if (row && row->contains("name") && (*row)["name"].is_string() &&
+        name.rfind((*row)["name"].get<std::string>(), 0) != 0)
       name.append(":").append((*row)["name"].get<std::string>());
     nlohmann::json entry = {{"name", htmlEscape(name)},
                             {"colour", {rgb.r, rgb.g, rgb.b}},
@@ -155,7 +165,8 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
                             {"faces", m.numFaces()},
                             {"volume", finiteOr(row ? *row : nlohmann::json(), "volume", volume)},
                             {"area", finiteOr(row ? *row : nlohmann::json(), "area", surfaceArea(m))}};
-    entry["cutArea"] = row && row->contains("cut_area") && (*row)["cut_area"].is_number() ? (*row)["cut_area"] : nlohmann::json(nullptr);
+    entry["cutArea"] = row && row->contains("cut_area") && (*row)["cut_area"].is_number() ? (*row)["cut_area"]
+                                                                                          : nlohmann::json(nullptr);
     metaParts.push_back(entry);
     vertexBase += m.numVertices();
     indexBase += 3 * static_cast<std::size_t>(m.numFaces());
@@ -177,13 +188,16 @@ std::string viewerHtml(std::span<const TriMesh> parts, const std::string& report
   html += "<div id=\"view\"><canvas id=\"canvas\"></canvas><div id=\"message\"></div></div>\n";
   html += "<div id=\"side\"><h1>" + htmlEscape(options.title) + "</h1>\n";
   html += "<div>" + std::to_string(parts.size()) + (parts.size() == 1 ? " part" : " parts") + "</div>\n";
-  html += "<label class=\"slider\">explode <input type=\"range\" id=\"explode\" min=\"0\" max=\"2\" step=\"0.01\">"
-          "<span id=\"explode-value\"></span></label>\n";
-  html += "<table><thead><tr><th></th><th>part</th><th>volume</th><th>area</th><th>cut area</th><th>faces</th></tr>"
-          "</thead><tbody id=\"rows\"></tbody></table>\n";
+  html +=
+      "<label class=\"slider\">explode <input type=\"range\" id=\"explode\" min=\"0\" max=\"2\" step=\"0.01\">"
+      "<span id=\"explode-value\"></span></label>\n";
+  html +=
+      "<table><thead><tr><th></th><th>part</th><th>volume</th><th>area</th><th>cut area</th><th>faces</th></tr>"
+      "</thead><tbody id=\"rows\"></tbody></table>\n";
   html += "<div class=\"buttons\"><button id=\"all\">show all</button> <button id=\"none\">hide all</button></div>\n";
   html += "<div class=\"hint\">drag to orbit, wheel to zoom, double-click to reset</div></div>\n";
-  html += "<script type=\"application/json\" id=\"sealdec-meta\">" + scriptSafe(meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) + "</script>\n";
+  html += "<script type=\"application/json\" id=\"sealdec-meta\">" +
+          scriptSafe(meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) + "</script>\n";
   html += "<script type=\"application/octet-stream\" id=\"sealdec-positions\">" + base64(positions) + "</script>\n";
   html += "<script type=\"application/octet-stream\" id=\"sealdec-indices\">" + base64(indices) + "</script>\n";
   html += "<script>" + std::string(detail::kViewerScript) + "</script>\n</body>\n</html>\n";
@@ -196,7 +210,8 @@ void writeDecompositionView(const fs::path& dir, const fs::path& out, const Html
   std::error_code ec;
   if (fs::is_regular_file(dir / "report.json", ec)) report = readFileBytes(dir / "report.json");
   HtmlViewOptions o = options;
-  if (o.title == HtmlViewOptions{}.title) o.title = "sealdec: " + fs::absolute(dir).lexically_normal().filename().string();
+  if (o.title == HtmlViewOptions{}.title)
+    o.title = "sealdec: " + fs::absolute(dir).lexically_normal().filename().string();
   writeFileBytes(out, viewerHtml(parts, report, o));
 }
 

@@ -42,9 +42,9 @@ struct BatchResult {
   /// "out of memory"; any other non-sealdec exception as Internal with its what().
   ErrorCode error = ErrorCode::Internal;
   std::string message;
-  bool outOfMemory = false;   ///< the failure was std::bad_alloc
-  Index faces = 0;            ///< of the input, once loaded
-  std::size_t parts = 0;      ///< of the decomposition, when it was made
+  bool outOfMemory = false;  ///< the failure was std::bad_alloc
+  Index faces = 0;           ///< of the input, once loaded
+  std::size_t parts = 0;     ///< of the decomposition, when it was made
   /// Wall-clock seconds of the mesh's whole task (load, decompose, store).
   double seconds = 0;
   /// The decomposition itself: kept by decomposeBatch(items, ...) only; the staged form
