@@ -25,19 +25,13 @@
 
 namespace fs = std::filesystem;
 using namespace sealdec;
+using test::namesIn;
 using test::Run;
 using test::Scratch;
 using test::sealdecCli;
 using test::slurpFile;
 
 namespace {
-
-std::vector<std::string> namesIn(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 /// Starts the CLI with `args` (no shell), its output into files of `scratch`; returns its pid.
 pid_t startCli(std::vector<std::string> args, const fs::path& scratch) {

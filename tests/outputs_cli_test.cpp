@@ -19,19 +19,13 @@
 
 namespace fs = std::filesystem;
 using namespace sealdec;
+using test::namesIn;
 using test::Run;
 using test::Scratch;
 using test::sealdecCli;
 using test::slurpFile;
 
 namespace {
-
-std::vector<std::string> namesIn(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 nlohmann::json report(const fs::path& dir) { return nlohmann::json::parse(std::ifstream(dir / "report.json")); }
 
