@@ -373,25 +373,9 @@ class BinaryCursor {
     }
     return 0;
   }
-  /// One integer value (integer types only).
-  std::int64_t integer(PlyType t) {
-    switch (t) {
-      case PlyType::Int8:
-        return get<std::int8_t>();
-      case PlyType::Uint8:
-        return get<std::uint8_t>();
-      case PlyType::Int16:
-        return get<std::int16_t>();
-      case PlyType::Uint16:
-        return get<std::uint16_t>();
-      case PlyType::Int32:
-        return get<std::int32_t>();
-      case PlyType::Uint32:
-        return get<std::uint32_t>();
-      default:
-        return static_cast<std::int64_t>(real(t));
-    }
-  }
+  /// One integer value (integer types only): every PLY integer type is at most 32 bits
+  /// wide, so its value is exact as a double.
+  std::int64_t integer(PlyType t) { return static_cast<std::int64_t>(real(t)); }
 
  private:
   template <class T>
