@@ -85,6 +85,8 @@ struct SubMesh {
 struct CutChoice {
   Index pieceA = 0, pieceB = 0;  ///< seeds: pieceA → source, pieceB → sink
   double alpha = 0;              ///< in units of π
+  /// seedBoundaries' edgeValue averaged over the boundary's length (0 without one).
+  double value = 0;
 };
 
 /// Checks and tetrahedralizes the input and builds the regions. `labels` holds one
@@ -108,6 +110,11 @@ void measureSurface(DecompositionProblem& problem);
 /// The whole tet mesh as the root sub-mesh.
 SubMesh rootSubMesh(const DecompositionProblem& problem);
 
+/// Every boundary between two pieces of `sub` that may seed a cut and whose α lies below
+/// `concavity` (CutOptions::concavity when 0), in order of their pieces. `edgeValue`, when
+/// given, is averaged over each boundary's length into CutChoice::value.
+std::vector<CutChoice> seedBoundaries(const DecompositionProblem& problem, const SubMesh& sub, double concavity = 0,
+                                      const std::function<double(Index edge)>& edgeValue = {});
 /// The concave boundary with the smallest α whose two pieces may seed a cut, if any.
 /// `concavity` (in units of π) replaces CutOptions::concavity when positive.
 std::optional<CutChoice> chooseCut(const DecompositionProblem& problem, const SubMesh& sub, double concavity = 0);
@@ -134,6 +141,17 @@ struct CutGraph {
 /// sub-mesh (SubMesh::claim). The two distance fields run through `runBoth`.
 CutGraph buildCutGraph(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
                        const RunBoth& runBoth);
+/// A plane through a sub-mesh, with a band on either side of it.
+struct CutPlane {
+  Vec3 normal;  ///< of unit length, toward the sink side
+  double offset = 0;
+  double band = 0;  ///< half the band's width
+};
+/// The graph of the least costly cut between the tets beyond either side of the band
+/// around `plane` (by their centroids): E1 arcs and the free rule's priced surface edges
+/// as in buildCutGraph, no distance terms, the tets beyond the band tied to their side.
+/// Claims the sub-mesh.
+CutGraph buildPlaneCutGraph(const DecompositionProblem& problem, const SubMesh& sub, const CutPlane& plane);
 /// A solver for a cut graph, hints included when the graph has them; takes the graph's
 /// arrays over.
 MaxFlow toMaxFlow(CutGraph graph);
@@ -146,6 +164,11 @@ struct CutResult {
 /// MaxFlow. The two distance fields run through `runBoth`.
 CutResult cutSubMesh(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
                      const RunBoth& runBoth);
+
+/// The cut of a sub-mesh near `plane` (buildPlaneCutGraph), for PartOptions::convexity. Its
+/// record names no regions (-1) and has α = 1 (no boundary), so its score is 0.
+CutResult cutSubMeshAlongPlane(const DecompositionProblem& problem, const SubMesh& sub, const CutPlane& plane,
+                               const RunBoth& runBoth);
 
 /// From the leaves of the tree to closed parts: repairs parts that are not solids,
 /// extracts their boundaries, smooths the cut surfaces. Per-part work runs through

@@ -110,6 +110,11 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                      {"node", part.node}});
   }
   if (info.hulls) reportHulls(d, info, parts, report);
+  if (o.parts.convexity > 0) {
+    json below = json::array();
+    for (Index p : d.belowConvexity) below.push_back(partName(p));
+    report["convexity"] = {{"target", o.parts.convexity}, {"parts_below", below}};
+  }
   report["parts"] = parts;
   report["parts_volume"] = number(volume);
   report["format"] = {{"parts", toString(output.format)}, {"single_file", output.singleFile}};

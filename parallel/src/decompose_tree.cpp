@@ -16,13 +16,17 @@
 #include <exception>
 #include <memory>
 #include <numeric>
+#include <cstdio>
+#include <cstdlib>
 
 #include "check/solid_components.h"
+#include "cut/convexity_cut.h"
 #include "cut/hierarchy.h"
 #include "decompose_steps.h"
 #include "sealdec/decompose.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "sealdec/hulls.h"
 #include "sealdec/resources.h"
 #include "sealdec/surface_repair.h"
 #include "sealdec/verify.h"
@@ -41,6 +45,9 @@ struct TreeNode {
   std::optional<CutRecord> cut;
   Index tieKey = 0;  ///< RankedNode::tieKey
   std::unique_ptr<TreeNode> children[2];
+  /// With PartOptions::convexity: the leaf's hull, and its candidate's sides' hulls.
+  std::optional<SubMeshHull> hull;
+  SubMeshHull sideHulls[2];
 };
 
 /// Everything the cuts of one solid read.
@@ -163,6 +170,95 @@ Index growBestFirst(ForestContext& context, std::vector<TreeNode*> leaves) {
   return exact && static_cast<Index>(leaves.size()) < target ? target - static_cast<Index>(leaves.size()) : 0;
 }
 
+/// The leaves of a tree, depth first.
+void collectLeaves(TreeNode& node, std::vector<TreeNode*>& leaves) {
+  if (!node.cut) {
+    leaves.push_back(&node);
+    return;
+  }
+  collectLeaves(*node.children[0], leaves);
+  collectLeaves(*node.children[1], leaves);
+}
+
+/// A convexity cut is tried near this many of a part's best planes (each try is a whole
+/// min cut and two hulls).
+constexpr std::size_t kConvexityTries = 4;
+/// A convexity cut is made only when its two sides' hulls sum to at most this fraction of
+/// the part's hull: a cut that saves less leaves the collision shape as loose as before.
+constexpr double kConvexityHullSaving = 0.97;
+
+/// PartOptions::convexity for a leaf below it: of the cuts near its best planes
+/// (convexityPlanes), the one whose sides' hulls sum to the least, provided it saves enough
+/// and leaves no side below PartOptions::minPart. The sides' hulls are kept for the next
+/// round.
+void decideForConvexity(ForestContext& context, TreeNode& node) {
+  throwIfCancelled(context.options);
+  const SolidProblem& solid = context.solids[node.solid];
+  const DecompositionProblem& problem = *solid.problem;
+  node.decided = true;
+  node.tieKey = node.sub.tets.empty() ? 0 : node.sub.tets.front();
+  double best = kConvexityHullSaving * node.hull->volume;
+  std::vector<double> tried;  // source volumes of the cuts tried
+  for (const CutPlane& plane : convexityPlanes(problem, node.sub, *node.hull, kConvexityTries)) {
+    CutResult result = cutSubMeshAlongPlane(problem, node.sub, plane, parallelRunBoth);
+    CutRecord& r = result.record;
+    r.volume[0] = result.source.volume / solid.volume;
+    r.volume[1] = result.sink.volume / solid.volume;
+    if (std::min(r.volume[0], r.volume[1]) < context.options.parts.minPart) continue;
+    // Planes close together often give the same cut.
+    if (std::find(tried.begin(), tried.end(), result.source.volume) != tried.end()) continue;
+    tried.push_back(result.source.volume);
+    SubMeshHull sides[2] = {subMeshHull(problem, result.source), subMeshHull(problem, result.sink)};
+    const double sum = sides[0].volume + sides[1].volume;
+    if (getenv("SD_DEBUG")) fprintf(stderr, "leaf vol %.5f hull %.5f  plane n=(%.2f %.2f %.2f) sides %.5f %.5f -> sum %.5f (%.3f)\n", node.sub.volume, node.hull->volume, plane.normal.x, plane.normal.y, plane.normal.z, r.volume[0], r.volume[1], sum, sum / node.hull->volume);
+    if (!(sum < best)) continue;
+    best = sum;
+    node.candidate = std::move(result);
+    node.sideHulls[0] = sides[0];
+    node.sideHulls[1] = sides[1];
+  }
+}
+
+/// PartOptions::convexity: leaves below it are cut further (decideForConvexity) until
+/// every leaf reaches it, has no cut left that pays, or maxCount is reached. Every leaf
+/// below it is decided in the same round and cut in leaf order, so the outcome does not
+/// depend on the scheduling.
+void growForConvexity(ForestContext& context, std::vector<TreeNode*> leaves) {
+  const PartOptions& o = context.options.parts;
+  tbb::parallel_for(std::size_t{0}, leaves.size(), [&](std::size_t i) {
+    leaves[i]->hull = subMeshHull(*context.solids[leaves[i]->solid].problem, leaves[i]->sub);
+  });
+  // The leaves of the first round were decided before; those of later rounds are counted
+  // in ForestContext::pending until they are.
+  for (bool fresh = false; !leaves.empty(); fresh = true) {
+    std::vector<TreeNode*> below;
+    for (TreeNode* leaf : leaves)
+      if (leaf->sub.volume < o.convexity * leaf->hull->volume)
+        below.push_back(leaf);
+      else if (fresh)
+        --context.pending;
+    tbb::parallel_for(std::size_t{0}, below.size(), [&](std::size_t i) {
+      decideForConvexity(context, *below[i]);
+      if (fresh) --context.pending;
+    });
+    std::vector<TreeNode*> next;
+    for (TreeNode* leaf : below) {
+      const bool room = o.maxCount == 0 || context.parts.load() < o.maxCount;
+      if (!leaf->candidate || !room) {
+        leaf->candidate.reset();
+        continue;
+      }
+      accept(context, *leaf);
+      for (int side = 0; side < 2; ++side) {
+        leaf->children[side]->hull = std::move(leaf->sideHulls[side]);
+        next.push_back(leaf->children[side].get());
+      }
+      leaf->hull.reset();
+    }
+    leaves = std::move(next);
+  }
+}
+
 /// The forest's nodes in the form rankCuts takes, depth first, source half first; the
 /// leaves (in that order) with their entry in `nodes`.
 Index listNodes(TreeNode& node, std::vector<RankedNode>& nodes, std::vector<TreeNode*>& leaves,
@@ -229,6 +325,11 @@ std::vector<Decomposition> cutAndAssemble(std::vector<SolidProblem>& solids, con
     partsShort = growBestFirst(context, std::move(leaves));
   } else {
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) { growAll(context, roots[s]); });
+  }
+  if (options.parts.convexity > 0 && options.parts.count == 0) {
+    std::vector<TreeNode*> leaves;
+    for (TreeNode& root : roots) collectLeaves(root, leaves);
+    growForConvexity(context, std::move(leaves));
   }
 
   std::vector<RankedNode> nodes;
@@ -438,6 +539,11 @@ Decomposition repairThenDecompose(const TriMesh& input, const std::span<const st
   auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels, const DecomposeOptions& o) {
     Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
     verifyParts(surface, d);
+    if (o.parts.convexity > 0)
+      for (std::size_t p = 0; p < d.parts.size(); ++p) {
+        const ConvexHull hull = convexHull(d.parts[p].mesh.points, HullOptions{.maxVertices = 0});
+        if (convexity(d.parts[p], hull) < o.parts.convexity) d.belowConvexity.push_back(static_cast<Index>(p));
+      }
     return d;
   };
   // Nothing to repair: refused by decompose()'s own check, or vouched for by the caller.

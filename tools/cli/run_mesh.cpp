@@ -92,6 +92,11 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
                  "No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)")
       ->check(CLI::Range(0.0, 0.4999999))
       ->capture_default_str();
+  cmd.add_option("--convexity", args.convexity,
+                 "Cut parts whose volume over their convex hull's is below C further, until each reaches C or "
+                 "--max-parts stops it; in (0, 1]. Default: " +
+                     std::to_string(kHullsConvexity).substr(0, 4) + " with --hulls, else off")
+      ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--min-score", o.parts.minScore,
                  "The default stopping rule: cut while a candidate's score reaches this")
       ->capture_default_str()
@@ -178,6 +183,7 @@ MeshRunSettings resolveMeshRun(const MeshRunArgs& args) {
   repair.tryLocal = args.repair != RepairChoice::Voxel;
   s.force = args.force;
   s.output = resolveFolderOutputs(args.output);
+  s.decompose.parts.convexity = args.convexity >= 0 ? args.convexity : (args.output.hulls ? kHullsConvexity : 0);
   return s;
 }
 

@@ -25,6 +25,10 @@ namespace sealdec::cli {
 enum class RepairChoice { Never, Auto, Voxel, Always, Thicken };
 const char* toString(RepairChoice choice);  ///< "never", "auto", "voxel", "always", "thicken"
 
+/// The convexity --hulls asks of the parts when --convexity is not given, chosen by
+/// measurement against CoACD's hull counts and volumes (docs/benchmarks.md).
+inline constexpr double kHullsConvexity = 0.5;
+
 /// The shared options as the command line gives them.
 struct MeshRunArgs {
   std::string proxies = "auto";
@@ -37,6 +41,8 @@ struct MeshRunArgs {
   bool noSmooth = false;
   bool exactCuts = false;  ///< --exact-cuts: every cut the exact min cut (CutOptions::exactCutTets = 0)
   bool force = false;      ///< --force: write into a folder that holds files sealdec did not write
+  /// --convexity; negative = not given: kHullsConvexity with --hulls, else off.
+  double convexity = -1;
   /// The options registered directly (λ, concavity, TetGen's switches).
   DecomposeOptions options;
   FolderOutputArgs output;  ///< --format, --single-file, --hulls, --hull-vertices

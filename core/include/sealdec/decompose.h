@@ -98,6 +98,11 @@ struct PartOptions {
   /// leaves below it merges into its neighbour: no shards and flaps. Chosen by measurement
   /// (docs/benchmarks.md, "Which cuts").
   double minPart = 0.002;
+  /// Parts whose convexity (volume over their convex hull's) is below this are cut
+  /// further, along their most concave remaining region boundaries whatever their score
+  /// or α, until every part reaches it or `maxCount` stops it (for collision hulls).
+  /// 0 = off; otherwise in (0, 1].
+  double convexity = 0;
   /// The stopping rule without `count`: a candidate is cut only when its score reaches
   /// this. Chosen on the first 19 of the shared Princeton meshes and reported on the 76
   /// others (docs/benchmarks.md, "Which cuts").
@@ -192,6 +197,9 @@ struct CutRecord {
   Index node = 0;                         ///< the node it splits
   Index children[2] = {0, 0};             ///< the nodes it makes: source side, sink side
   bool banded = false;                    ///< cut by the banded cut (CutOptions::exactCutTets), not the exact min cut
+  /// Made for PartOptions::convexity near a plane, not along a region boundary (regionA and
+  /// regionB are then -1, α is 1 and the score 0).
+  bool convexity = false;
 };
 
 struct StageSeconds {
@@ -256,6 +264,9 @@ struct Decomposition {
   Index solids = 1;
   /// With PartOptions::count: how many parts short of it the shape fell (0 = none).
   Index partsShort = 0;
+  /// With PartOptions::convexity: the parts (indices into `parts`) still below it, having
+  /// no boundary left to cut along or stopped by `maxCount`.
+  std::vector<Index> belowConvexity;
   DecomposeStats stats;
   RepairReport repair;
   /// The surface decomposed when the repair changed the input (flipped, repaired locally or

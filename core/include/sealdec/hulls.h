@@ -49,6 +49,11 @@ struct ConvexHull {
 ///        Internal when qhull fails on them otherwise (its message is kept).
 ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options = {});
 
+/// The volume of the exact convex hull of `points`, without making its mesh: what a search
+/// over many candidate cuts compares.
+/// @throw Error as convexHull.
+double convexHullVolume(std::span<const Vec3> points);
+
 /// One hull per part of `decomposition`, in part order.
 std::vector<ConvexHull> computeHulls(const Decomposition& decomposition, const HullOptions& options = {});
 

@@ -152,6 +152,56 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
   return graph;
 }
 
+CutGraph buildPlaneCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutPlane& plane) {
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  sub.claim(p);
+  auto local = [&](Index t) { return p.tetLocal[t]; };
+  CutGraph graph;
+  graph.nodes = n;
+  // Tets beyond the band are tied to their side; those inside it are free, so the cut is
+  // the least costly surface (eq. 2's E1 terms and the priced surface edges) in the band.
+  std::vector<std::uint8_t> side(n, 0);  // 1 = source, 2 = sink, 0 = in the band
+  double meanShared = 0;
+  Index shared = 0;
+  for (Index u = 0; u < n; ++u) {
+    const double s = dot(plane.normal, T.centroid(sub.tets[u])) - plane.offset;
+    side[u] = s < -plane.band ? 1 : s > plane.band ? 2 : 0;
+    for (int k = 0; k < 4; ++k) {
+      const Index t = T.neighbour(sub.tets[u], k);
+      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
+      meanShared += T.faceArea(sub.tets[u], k);
+      ++shared;
+    }
+  }
+  if (shared) meanShared /= shared;
+  double finiteSum = 0;
+  const double lambda = p.cut.lambda;
+  for (Index u = 0; u < n; ++u)
+    for (int k = 0; k < 4; ++k) {
+      const Index t = T.neighbour(sub.tets[u], k);
+      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
+      const double a = T.faceArea(sub.tets[u], k);
+      const double c = lambda * a / (a + meanShared);
+      graph.arcs.push_back({u, local(t), c, c});
+      finiteSum += 2 * c;
+    }
+  if (p.cut.surfaceBoundary == SurfaceBoundary::Free && p.cut.surfaceEdgeWeight > 0)
+    forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
+      const Index u = local(T.faceTet[sub.faces[s]]), v = local(T.faceTet[sub.faces[gs]]);
+      const double w = surfaceEdgeCapacity(p, p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k]);
+      graph.arcs.push_back({u, v, w, w});
+      finiteSum += 2 * w;
+    });
+  const double inf = 2 * finiteSum + 1;
+  graph.terminals.resize(n);
+  for (Index u = 0; u < n; ++u)
+    graph.terminals[u] = side[u] == 1 ? std::array<double, 2>{inf, 0}
+                         : side[u] == 2 ? std::array<double, 2>{0, inf}
+                                        : std::array<double, 2>{0, 0};
+  return graph;
+}
+
 MaxFlow toMaxFlow(CutGraph graph) {
   MaxFlow flow(graph.nodes);
   flow.addEdges(std::move(graph.arcs));

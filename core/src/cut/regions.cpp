@@ -183,20 +183,23 @@ SubMesh rootSubMesh(const DecompositionProblem& p) {
   return root;
 }
 
-std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh& sub, double concavity) {
+std::vector<CutChoice> seedBoundaries(const DecompositionProblem& p, const SubMesh& sub, double concavity,
+                                      const std::function<double(Index edge)>& edgeValue) {
   const double limit = concavity > 0 ? concavity : p.cut.concavity;
   // Boundaries between the pieces of this sub-mesh, with the length-weighted mean of
   // the exterior dihedral angle (eq. 1).
   struct Sample {
     Index a, b;
-    double angleLength, length;
+    double angleLength, valueLength, length;
   };
   std::vector<Sample> samples;
   forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
     const Index a = sub.facePiece[s], b = sub.facePiece[gs];
     if (a == b) return;
     const Index e = p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k];
-    samples.push_back({std::min(a, b), std::max(a, b), p.edgeAngle[e] * p.edgeLength[e], p.edgeLength[e]});
+    const double length = p.edgeLength[e];
+    samples.push_back({std::min(a, b), std::max(a, b), p.edgeAngle[e] * length,
+                       edgeValue ? edgeValue(e) * length : 0.0, length});
   });
   std::sort(samples.begin(), samples.end(),
             [](const Sample& x, const Sample& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
@@ -209,12 +212,16 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     const std::array<Index, 2> key{std::min(ra, rb), std::max(ra, rb)};
     return std::find(pairs.begin(), pairs.end(), key) != pairs.end();
   };
-  std::optional<CutChoice> best;
+  auto refused = [&](Index region) {
+    return std::find(sub.refusedRegions.begin(), sub.refusedRegions.end(), region) != sub.refusedRegions.end();
+  };
+  std::vector<CutChoice> boundaries;
   for (std::size_t i = 0; i < samples.size();) {
     std::size_t j = i;
-    double angleLength = 0, length = 0;
+    double angleLength = 0, valueLength = 0, length = 0;
     for (; j < samples.size() && samples[j].a == samples[i].a && samples[j].b == samples[i].b; ++j) {
       angleLength += samples[j].angleLength;
+      valueLength += samples[j].valueLength;
       length += samples[j].length;
     }
     const Index a = samples[i].a, b = samples[i].b;
@@ -224,11 +231,16 @@ std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh&
     if (alpha >= limit || !mayseed(a) || !mayseed(b)) continue;
     const Index ra = sub.pieces[a].region, rb = sub.pieces[b].region;
     if (free && listed(sub.cutRegionPairs, ra, rb)) continue;
-    if (std::find(sub.refusedRegions.begin(), sub.refusedRegions.end(), ra) != sub.refusedRegions.end() ||
-        std::find(sub.refusedRegions.begin(), sub.refusedRegions.end(), rb) != sub.refusedRegions.end())
-      continue;
-    if (!best || alpha < best->alpha) best = CutChoice{a, b, alpha};
+    if (refused(ra) || refused(rb)) continue;
+    boundaries.push_back(CutChoice{a, b, alpha, valueLength / length});
   }
+  return boundaries;
+}
+
+std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh& sub, double concavity) {
+  std::optional<CutChoice> best;
+  for (const CutChoice& boundary : seedBoundaries(p, sub, concavity))
+    if (!best || boundary.alpha < best->alpha) best = boundary;
   return best;
 }
 

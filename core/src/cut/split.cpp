@@ -10,29 +10,25 @@
 
 namespace sealdec {
 
-CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
-                     const RunBoth& runBoth) {
+namespace {
+
+/// The two halves of a sub-mesh on either side of a solved cut of its graph (claimed), with
+/// the figures that rank the cut: the sides' volumes, the cut's area and perimeter.
+CutResult splitSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutSolution& cut,
+                       const RunBoth& runBoth) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
-  CutGraph graph = buildCutGraph(p, sub, choice, runBoth);  // claims sub: local() below
   auto local = [&](Index t) { return p.tetLocal[t]; };
-  const bool banded = p.cut.exactCutTets > 0 && n > p.cut.exactCutTets;
-  const CutSolution cut =
-      banded ? solveBandedCut(graph, bandedCutOptions(p.cut.exactCutTets)) : solveExactCut(std::move(graph));
   auto sourceSide = [&](Index u) { return cut.sourceSide[u] != 0; };
-
   CutResult result;
   for (SubMesh* half : {&result.source, &result.sink}) {
     half->depth = sub.depth + 1;
     half->cutRegionPairs = sub.cutRegionPairs;
     half->refusedRegions = sub.refusedRegions;
-    const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
-    half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
   }
   for (Index u = 0; u < n; ++u) (sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
   for (Index f : sub.faces) (sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
   runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
-  // The sides' volumes and the cut's area, which rank the cut among all candidates.
   double area = 0;
   for (SubMesh* half : {&result.source, &result.sink}) half->volume = 0;
   for (Index u = 0; u < n; ++u) {
@@ -54,13 +50,41 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
       perimeter += p.edgeLength[p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k]];
   });
   result.record.perimeter = perimeter;
-  result.record.regionA = p.regionLabel[sub.pieces[choice.pieceA].region];
-  result.record.regionB = p.regionLabel[sub.pieces[choice.pieceB].region];
-  result.record.alpha = choice.alpha;
   result.record.cost = cut.cost;
   result.record.banded = cut.banded;
   result.record.tets = n;
   result.record.depth = sub.depth;
+  return result;
+}
+
+CutSolution solveCut(const DecompositionProblem& p, CutGraph graph) {
+  const bool banded = p.cut.exactCutTets > 0 && graph.nodes > p.cut.exactCutTets;
+  return banded ? solveBandedCut(graph, bandedCutOptions(p.cut.exactCutTets)) : solveExactCut(std::move(graph));
+}
+
+}  // namespace
+
+CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
+                     const RunBoth& runBoth) {
+  const CutSolution cut = solveCut(p, buildCutGraph(p, sub, choice, runBoth));  // claims sub
+  CutResult result = splitSubMesh(p, sub, cut, runBoth);
+  const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
+  for (SubMesh* half : {&result.source, &result.sink}) half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
+  result.record.regionA = p.regionLabel[ra];
+  result.record.regionB = p.regionLabel[rb];
+  result.record.alpha = choice.alpha;
+  return result;
+}
+
+CutResult cutSubMeshAlongPlane(const DecompositionProblem& p, const SubMesh& sub, const CutPlane& plane,
+                               const RunBoth& runBoth) {
+  // Exact at any size: the banded cut coarsens along buildCutGraph's distance fields,
+  // which this graph has not.
+  const CutSolution cut = solveExactCut(buildPlaneCutGraph(p, sub, plane));  // claims sub
+  CutResult result = splitSubMesh(p, sub, cut, runBoth);
+  result.record.regionA = result.record.regionB = -1;
+  result.record.alpha = 1;
+  result.record.convexity = true;
   return result;
 }
 

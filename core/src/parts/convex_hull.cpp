@@ -245,6 +245,8 @@ ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) 
   return result;
 }
 
+double convexHullVolume(std::span<const Vec3> points) { return signedVolume(hullMesh(points, runQhull(points))); }
+
 std::vector<ConvexHull> computeHulls(const Decomposition& decomposition, const HullOptions& options) {
   std::vector<ConvexHull> hulls;
   hulls.reserve(decomposition.parts.size());
