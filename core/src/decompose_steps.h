@@ -7,6 +7,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "cut/maxflow.h"
 #include "sealdec/decompose.h"
@@ -169,6 +170,16 @@ CutResult cutSubMesh(const DecompositionProblem& problem, const SubMesh& sub, co
 /// record names no regions (-1) and has α = 1 (no boundary), so its score is 0.
 CutResult cutSubMeshAlongPlane(const DecompositionProblem& problem, const SubMesh& sub, const CutPlane& plane,
                                const RunBoth& runBoth);
+
+/// Numbers the connected components of a claimed sub-mesh's tets (joined across shared
+/// faces; with `side` given, one value per local tet, only between tets of equal value) in
+/// `component`, by their smallest local tet; returns how many there are.
+Index tetComponents(const DecompositionProblem& problem, const SubMesh& sub, std::span<const std::uint8_t> side,
+                    std::vector<Index>& component);
+/// For a sub-mesh of several connected components: the cut (of no area) between its first
+/// component and the rest, recorded as cutSubMeshAlongPlane's are. Claims the sub-mesh.
+std::optional<CutResult> splitOffComponent(const DecompositionProblem& problem, const SubMesh& sub,
+                                           const RunBoth& runBoth);
 
 /// From the leaves of the tree to closed parts: repairs parts that are not solids,
 /// extracts their boundaries, smooths the cut surfaces. Per-part work runs through

@@ -16,8 +16,6 @@
 #include <exception>
 #include <memory>
 #include <numeric>
-#include <cstdio>
-#include <cstdlib>
 
 #include "check/solid_components.h"
 #include "cut/convexity_cut.h"
@@ -48,6 +46,9 @@ struct TreeNode {
   /// With PartOptions::convexity: the leaf's hull, and its candidate's sides' hulls.
   std::optional<SubMeshHull> hull;
   SubMeshHull sideHulls[2];
+  /// Whether the node's convexity cut saved nothing (kFarFromConvex); its halves inherit
+  /// it, so that their own cuts must save.
+  bool lookahead = false;
 };
 
 /// Everything the cuts of one solid read.
@@ -181,11 +182,15 @@ void collectLeaves(TreeNode& node, std::vector<TreeNode*>& leaves) {
 }
 
 /// A convexity cut is tried near this many of a part's best planes (each try is a whole
-/// min cut and two hulls).
+/// min cut and its sides' hulls).
 constexpr std::size_t kConvexityTries = 4;
-/// A convexity cut is made only when its two sides' hulls sum to at most this fraction of
-/// the part's hull: a cut that saves less leaves the collision shape as loose as before.
+/// A convexity cut is made only when its sides' hulls sum to at most this fraction of the
+/// part's hull: a cut that saves less leaves the collision shape about as loose as before.
 constexpr double kConvexityHullSaving = 0.97;
+/// Below this convexity a part may take one cut that saves nothing, if its hulls grow by
+/// at most kLookaheadHullGrowth, so that the next cuts can.
+constexpr double kFarFromConvex = 0.5;
+constexpr double kLookaheadHullGrowth = 1.02;
 
 /// PartOptions::convexity for a leaf below it: of the cuts near its best planes
 /// (convexityPlanes), the one whose sides' hulls sum to the least, provided it saves enough
@@ -197,26 +202,56 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
   const DecompositionProblem& problem = *solid.problem;
   node.decided = true;
   node.tieKey = node.sub.tets.empty() ? 0 : node.sub.tets.front();
-  double best = kConvexityHullSaving * node.hull->volume;
-  std::vector<double> tried;  // source volumes of the cuts tried
-  for (const CutPlane& plane : convexityPlanes(problem, node.sub, *node.hull, kConvexityTries)) {
+  // A part far from convex may need two cuts before its hulls shrink (a ring cut once is
+  // two arcs whose hulls cover the same disc): one cut that saves nothing is allowed there,
+  // if the cut before it saved.
+  const double convexity = node.sub.volume / node.hull->volume;
+  const bool lookahead = convexity < kFarFromConvex && !node.lookahead;
+  double best = (lookahead ? kLookaheadHullGrowth : kConvexityHullSaving) * node.hull->volume;
+  std::vector<double> tried;  // source volumes of the cuts tried: planes close together often give one cut
+  bool lookaheadMade = false;
+  for (const CutPlane& plane : convexityPlanes(problem, node.sub, kConvexityTries)) {
     CutResult result = cutSubMeshAlongPlane(problem, node.sub, plane, parallelRunBoth);
     CutRecord& r = result.record;
     r.volume[0] = result.source.volume / solid.volume;
     r.volume[1] = result.sink.volume / solid.volume;
     if (std::min(r.volume[0], r.volume[1]) < context.options.parts.minPart) continue;
-    // Planes close together often give the same cut.
     if (std::find(tried.begin(), tried.end(), result.source.volume) != tried.end()) continue;
     tried.push_back(result.source.volume);
-    SubMeshHull sides[2] = {subMeshHull(problem, result.source), subMeshHull(problem, result.sink)};
+    const SubMeshHull sides[2] = {subMeshHull(problem, result.source), subMeshHull(problem, result.sink)};
     const double sum = sides[0].volume + sides[1].volume;
-    if (getenv("SD_DEBUG")) fprintf(stderr, "leaf vol %.5f hull %.5f  plane n=(%.2f %.2f %.2f) sides %.5f %.5f -> sum %.5f (%.3f)\n", node.sub.volume, node.hull->volume, plane.normal.x, plane.normal.y, plane.normal.z, r.volume[0], r.volume[1], sum, sum / node.hull->volume);
     if (!(sum < best)) continue;
     best = sum;
     node.candidate = std::move(result);
+    lookaheadMade = sum >= kConvexityHullSaving * node.hull->volume;
     node.sideHulls[0] = sides[0];
     node.sideHulls[1] = sides[1];
   }
+  node.lookahead = lookaheadMade;
+}
+
+/// Cuts a leaf of several connected components into one leaf per component (cuts of no
+/// area, splitOffComponent), each with its hull; appends the leaves to `out`.
+void separateComponents(ForestContext& context, TreeNode& leaf, std::vector<TreeNode*>& out) {
+  const SolidProblem& solid = context.solids[leaf.solid];
+  if (leaf.hull->components < 2) {
+    out.push_back(&leaf);
+    return;
+  }
+  leaf.decided = true;
+  leaf.tieKey = leaf.sub.tets.empty() ? 0 : leaf.sub.tets.front();
+  leaf.candidate = splitOffComponent(*solid.problem, leaf.sub, parallelRunBoth);
+  CutRecord& r = leaf.candidate->record;
+  r.volume[0] = leaf.candidate->source.volume / solid.volume;
+  r.volume[1] = leaf.candidate->sink.volume / solid.volume;
+  accept(context, leaf);
+  --context.pending;  // the component is its own leaf: nothing to decide
+  for (int side = 0; side < 2; ++side) {
+    TreeNode& child = *leaf.children[side];
+    child.hull = subMeshHull(*solid.problem, child.sub);
+    separateComponents(context, child, out);
+  }
+  leaf.hull.reset();
 }
 
 /// PartOptions::convexity: leaves below it are cut further (decideForConvexity) until
@@ -243,15 +278,19 @@ void growForConvexity(ForestContext& context, std::vector<TreeNode*> leaves) {
     });
     std::vector<TreeNode*> next;
     for (TreeNode* leaf : below) {
-      const bool room = o.maxCount == 0 || context.parts.load() < o.maxCount;
+      // The cut makes a part of every connected piece of its sides.
+      const Index made = leaf->candidate ? leaf->sideHulls[0].components + leaf->sideHulls[1].components - 1 : 0;
+      const bool room = o.maxCount == 0 || context.parts.load() + made <= o.maxCount;
       if (!leaf->candidate || !room) {
         leaf->candidate.reset();
         continue;
       }
       accept(context, *leaf);
       for (int side = 0; side < 2; ++side) {
-        leaf->children[side]->hull = std::move(leaf->sideHulls[side]);
-        next.push_back(leaf->children[side].get());
+        TreeNode& child = *leaf->children[side];
+        child.hull = std::move(leaf->sideHulls[side]);
+        child.lookahead = leaf->lookahead;
+        separateComponents(context, child, next);
       }
       leaf->hull.reset();
     }

@@ -2,17 +2,18 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <cstdio>
 
 #include "sealdec/error.h"
+#include "cut/regions.h"
 #include "sealdec/hulls.h"
+#include "util/disjoint_sets.h"
 
 namespace sealdec {
 namespace {
 
-/// Planes are ranked on at most this many surface points per part (every k-th): the
-/// hulls of a sample rank planes as the whole does, at a fraction of the cost.
-constexpr std::size_t kRankingPoints = 800;
+/// Planes are ranked on a sample of at most this many input faces per part (every k-th):
+/// the hulls of a sample rank planes as the whole does, at a fraction of the cost.
+constexpr std::size_t kRankingFaces = 600;
 constexpr int kPositions = 9;  ///< planes per direction, at tenths of the extent
 
 double hullVolume(std::span<const Vec3> points) {
@@ -22,6 +23,15 @@ double hullVolume(std::span<const Vec3> points) {
   } catch (const Error&) {
     return 0;  // flat: no volume
   }
+}
+
+/// Sums the hull volumes of point groups: `group[i]` of points[i], groups in [0, groups).
+double groupedHullVolume(std::span<const Vec3> points, std::span<const Index> group, Index groups) {
+  std::vector<std::vector<Vec3>> members(groups);
+  for (std::size_t i = 0; i < points.size(); ++i) members[group[i]].push_back(points[i]);
+  double sum = 0;
+  for (const std::vector<Vec3>& m : members) sum += hullVolume(m);
+  return sum;
 }
 
 /// The six directions: the coordinate axes and the principal axes of `points`.
@@ -46,63 +56,94 @@ std::array<Vec3, 6> cutDirections(std::span<const Vec3> points) {
 }  // namespace
 
 SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub) {
-  // Only the vertices on the sub-mesh's boundary can be the hull's: those of the tet faces
-  // on the input surface (no neighbour) or shared with a tet outside it.
-  const TetMesh& tets = problem.tets;
-  sub.claim(problem);
-  std::vector<Index> vertices;
-  for (Index t : sub.tets)
-    for (int k = 0; k < 4; ++k) {
-      const Index u = tets.neighbour(t, k);
-      if (u != kInvalid && sub.contains(problem, u)) continue;
-      for (int j = 1; j < 4; ++j) vertices.push_back(tets.tets[t][(k + j) % 4]);
-    }
-  std::sort(vertices.begin(), vertices.end());
-  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-  std::vector<Vec3> points(vertices.size());
-  for (std::size_t i = 0; i < vertices.size(); ++i) points[i] = tets.points[vertices[i]];
-  return SubMeshHull{hullVolume(points)};
-}
-
-std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub,
-                                      const SubMeshHull& hull, std::size_t count) {
   const TriMesh& surface = *problem.surface;
-  std::vector<Index> vertices;
+  sub.claim(problem);
+  std::vector<Index> component;
+  SubMeshHull hull;
+  hull.components = tetComponents(problem, sub, {}, component);
+  // The hull of a component's input faces, not of its tets: the tets along a cut stick out
+  // of it by up to their size, and TetGen's inner tets are large, while the smoothing of
+  // the cut surfaces (smooth.cpp) takes the part to about the hull of its input faces.
+  std::vector<std::pair<Index, Index>> vertices;  // (component, vertex)
   vertices.reserve(3 * sub.faces.size());
   for (Index f : sub.faces)
-    for (Index v : surface.faces[f]) vertices.push_back(v);
+    for (Index v : surface.faces[f]) vertices.push_back({component[problem.tetLocal[problem.tets.faceTet[f]]], v});
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-  const std::size_t step = std::max<std::size_t>(1, (vertices.size() + kRankingPoints - 1) / kRankingPoints);
   std::vector<Vec3> points;
-  for (std::size_t i = 0; i < vertices.size(); i += step) points.push_back(surface.points[vertices[i]]);
-  if (points.size() < 8) return {};
-  // The sample's hull stands for the part's: the sums below compare with it.
-  const double whole = std::min(hull.volume, hullVolume(points));
-  if (getenv("SD_DEBUG")) fprintf(stderr, "planes: %zu points, hull %g sample %g\n", points.size(), hull.volume, hullVolume(points));
+  std::vector<Index> group;
+  points.reserve(vertices.size());
+  group.reserve(vertices.size());
+  for (const auto& [c, v] : vertices) {
+    points.push_back(surface.points[v]);
+    group.push_back(c);
+  }
+  hull.volume = groupedHullVolume(points, group, hull.components);
+  return hull;
+}
+
+std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub, std::size_t count) {
+  const TriMesh& surface = *problem.surface;
+  const Index nf = static_cast<Index>(sub.faces.size());
+  // A side's pieces are told apart on the surface, by its faces joined across edges: tets
+  // split by their centroids would shatter wherever the plane runs inside a thin wall.
+  std::vector<std::array<Index, 2>> edges;
+  forEachSurfaceEdge(problem, sub, [&](Index s, Index gs, int) { edges.push_back({s, gs}); });
+  std::vector<Vec3> faceCentre(nf);
+  for (Index s = 0; s < nf; ++s) {
+    const Triangle& f = surface.faces[sub.faces[s]];
+    faceCentre[s] = (surface.points[f[0]] + surface.points[f[1]] + surface.points[f[2]]) / 3.0;
+  }
+  // The sample: a corner of every k-th face.
+  const std::size_t step = std::max<std::size_t>(1, (nf + kRankingFaces - 1) / kRankingFaces);
+  std::vector<Vec3> points;
+  std::vector<Index> pointFace;
+  for (Index s = 0; s < nf; s += step) {
+    points.push_back(surface.points[surface.faces[sub.faces[s]][0]]);
+    pointFace.push_back(s);
+  }
+  if (points.size() < 12) return {};
+  const double whole = hullVolume(points);
 
   struct Ranked {
     CutPlane plane;
     double sum;
   };
   std::vector<Ranked> ranked;
-  std::vector<Vec3> below, above;
-  for (const Vec3& n : cutDirections(points)) {
+  std::vector<std::uint8_t> side(nf);
+  std::vector<Index> component(nf), group(points.size());
+  DisjointSets sets;
+  const std::array<Vec3, 6> directions = cutDirections(points);
+  for (std::size_t d = 0; d < directions.size(); ++d) {
+    const Vec3 normal = directions[d];
+    // A principal axis along a coordinate axis would only repeat its planes.
+    bool repeated = false;
+    for (std::size_t e = 0; e < d; ++e) repeated = repeated || std::abs(dot(normal, directions[e])) > 0.98;
+    if (repeated) continue;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const Vec3& q : points) {
-      lo = std::min(lo, dot(n, q));
-      hi = std::max(hi, dot(n, q));
+      lo = std::min(lo, dot(normal, q));
+      hi = std::max(hi, dot(normal, q));
     }
     const double extent = hi - lo;
     if (!(extent > 0)) continue;
     const double band = std::max(0.05 * extent, 2 * problem.meanEdgeLength);
     for (int i = 1; i <= kPositions; ++i) {
       const double offset = lo + extent * i / (kPositions + 1);
-      below.clear();
-      above.clear();
-      for (const Vec3& q : points) (dot(n, q) < offset ? below : above).push_back(q);
-      const double sum = hullVolume(below) + hullVolume(above);
-      if (sum < whole) ranked.push_back({CutPlane{n, offset, band}, sum});
+      for (Index s = 0; s < nf; ++s) side[s] = dot(normal, faceCentre[s]) > offset;
+      sets.reset(nf);
+      for (const auto& [a, b] : edges)
+        if (side[a] == side[b]) sets.unite(a, b);
+      Index components = 0;
+      std::fill(component.begin(), component.end(), kInvalid);
+      for (Index s = 0; s < nf; ++s) {
+        const Index root = sets.find(s);
+        if (component[root] == kInvalid) component[root] = components++;
+        component[s] = component[root];
+      }
+      for (std::size_t k = 0; k < points.size(); ++k) group[k] = component[pointFace[k]];
+      const double sum = groupedHullVolume(points, group, components);
+      if (sum < whole) ranked.push_back({CutPlane{normal, offset, band}, sum});
     }
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) { return a.sum < b.sum; });

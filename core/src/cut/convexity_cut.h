@@ -6,30 +6,32 @@
 /// region boundaries left inside a part mostly run along it (the strips VSA lays along a
 /// limb), and the halves' hulls then overlap and sum to more than the whole's. So, as
 /// convex decomposition tools do (CoACD searches axis-aligned planes), a part is cut near
-/// the plane whose two sides' hulls sum to the least; the min cut in a band around that
-/// plane then finds the narrowest section there, and the cut is kept only when the hulls
-/// of its actual sides sum to less than the part's.
+/// the plane whose sides' hulls sum to the least, each connected piece of a side counted
+/// with its own hull (a plane under a table top cuts off every leg stub at once). The min
+/// cut in a band around that plane then finds the narrowest section there, and the cut is
+/// kept only when the hulls of its actual sides sum to enough less than the part's.
 
-#include <array>
 #include <vector>
 
 #include "decompose_steps.h"
 
 namespace sealdec {
 
-/// The convex hull of a sub-mesh's tets' vertices: its volume and facet planes.
+/// The convex hulls of a sub-mesh's connected components, each the hull of its input faces'
+/// vertices (about the hull of the part its cut surfaces smooth to).
 struct SubMeshHull {
-  double volume = 0;
+  double volume = 0;     ///< summed over the components
+  Index components = 0;  ///< connected components of tets
 };
+/// Claims the sub-mesh.
 SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub);
 
 /// The planes to cut `sub` along for convexity, best first, at most `count`: of the planes
 /// across each of six directions (the axes and the principal axes of its surface points) at
-/// nine positions (tenths of its extent), those whose two sides' surface points have the
-/// smallest summed hull volume, each with its band (a tenth of its extent along the normal,
-/// at least two mean edge lengths of the input). Only planes whose sum is below
-/// `hull.volume` are listed.
-std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub,
-                                      const SubMeshHull& hull, std::size_t count);
+/// nine positions (tenths of its extent), those whose sides' connected pieces have the
+/// smallest summed hull volume (of a sample of their surface points), each with its band (a
+/// twentieth of its extent along the normal, at least two mean input edge lengths). Only
+/// planes that beat the sample's own hull are listed. Claims the sub-mesh.
+std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub, std::size_t count);
 
 }  // namespace sealdec

@@ -6,6 +6,7 @@
 
 #include "cut/banded_cut.h"
 #include "cut/regions.h"
+#include "util/disjoint_sets.h"
 #include "decompose_steps.h"
 
 namespace sealdec {
@@ -63,6 +64,42 @@ CutSolution solveCut(const DecompositionProblem& p, CutGraph graph) {
 }
 
 }  // namespace
+
+Index tetComponents(const DecompositionProblem& p, const SubMesh& sub, std::span<const std::uint8_t> side,
+                    std::vector<Index>& component) {
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  DisjointSets sets(n);
+  for (Index u = 0; u < n; ++u)
+    for (int k = 0; k < 4; ++k) {
+      const Index t = T.neighbour(sub.tets[u], k);
+      if (t == kInvalid || !sub.contains(p, t)) continue;
+      const Index v = p.tetLocal[t];
+      if (v > u && (side.empty() || side[u] == side[v])) sets.unite(u, v);
+    }
+  component.assign(n, kInvalid);
+  Index count = 0;
+  for (Index u = 0; u < n; ++u) {
+    const Index root = sets.find(u);
+    if (component[root] == kInvalid) component[root] = count++;  // roots are their sets' smallest members
+    component[u] = component[root];
+  }
+  return count;
+}
+
+std::optional<CutResult> splitOffComponent(const DecompositionProblem& p, const SubMesh& sub, const RunBoth& runBoth) {
+  sub.claim(p);
+  std::vector<Index> component;
+  if (tetComponents(p, sub, {}, component) < 2) return std::nullopt;
+  CutSolution cut;
+  cut.sourceSide.resize(component.size());
+  for (std::size_t u = 0; u < component.size(); ++u) cut.sourceSide[u] = component[u] == 0;
+  CutResult result = splitSubMesh(p, sub, cut, runBoth);
+  result.record.regionA = result.record.regionB = -1;
+  result.record.alpha = 1;
+  result.record.convexity = true;
+  return result;
+}
 
 CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
                      const RunBoth& runBoth) {

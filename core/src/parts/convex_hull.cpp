@@ -2,6 +2,7 @@
 // vertices by greedy support planes (see sealdec/hulls.h for the method).
 
 #include <libqhull_r/libqhull_r.h>
+#include <libqhull_r/geom_r.h>
 #include <libqhull_r/mem_r.h>
 #include <libqhull_r/poly_r.h>
 #include <libqhull_r/qset_r.h>
@@ -207,6 +208,13 @@ TriMesh hullMesh(std::span<const Vec3> points, const QhullHull& hull) {
 void inflateToContain(TriMesh& mesh, std::span<const Vec3> points, Vec3 centre) {
   double scale = 1;
   for (Index f = 0; f < mesh.numFaces(); ++f) {
+    // A sliver (three nearly collinear corners, as the fan of a merged facet can hold) has
+    // no reliable normal: its plane could lie anywhere through its long edge and blow the
+    // hull up. Its neighbours' planes bound the hull there.
+    const Triangle& t = mesh.faces[f];
+    const Vec3 a = mesh.points[t[0]], b = mesh.points[t[1]], c = mesh.points[t[2]];
+    const double longest = std::max({squaredNorm(b - a), squaredNorm(c - b), squaredNorm(a - c)});
+    if (!(norm(cross(b - a, c - a)) > 1e-9 * longest)) continue;
     const Vec3 n = faceNormal(mesh, f);
     const double d = dot(n, mesh.points[mesh.faces[f][0]]);
     const double inside = d - dot(n, centre);
@@ -245,7 +253,35 @@ ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) 
   return result;
 }
 
-double convexHullVolume(std::span<const Vec3> points) { return signedVolume(hullMesh(points, runQhull(points))); }
+double convexHullVolume(std::span<const Vec3> points) {
+  if (points.size() < 4) throw Error(ErrorCode::InvalidArgument, "a convex hull needs at least 4 points");
+  std::vector<coordT> coordinates;
+  coordinates.reserve(3 * points.size());
+  for (const Vec3& p : points) coordinates.insert(coordinates.end(), {p.x, p.y, p.z});
+  MemoryStream messages;
+  auto qh = std::make_unique<qhT>();
+  qh_zero(qh.get(), messages.file());
+  // Joggled input (QJ) instead of merged facets: no facet merging, which is most of
+  // qhull's time, for a volume off by about the joggle (1e-11 of the points' extent).
+  char command[] = "qhull QJ";
+  const int status = qh_new_qhull(qh.get(), 3, static_cast<int>(points.size()), coordinates.data(), False, command,
+                                  nullptr, messages.file());
+  double volume = 0;
+  if (status == 0) {
+    qh_getarea(qh.get(), qh->facet_list);
+    volume = qh->totvol;
+  }
+  qh_freeqhull(qh.get(), !qh_ALL);
+  int longMemory = 0, totalMemory = 0;
+  qh_memfreeshort(qh.get(), &longMemory, &totalMemory);
+  if (status != 0) {
+    const std::string why = messages.firstLine();
+    if (status == qh_ERRsingular || status == qh_ERRprec)
+      throw Error(ErrorCode::InvalidArgument, "the points span no volume, so they have no convex hull: " + why);
+    throw Error(ErrorCode::Internal, "qhull failed on a convex hull: " + why);
+  }
+  return volume;
+}
 
 std::vector<ConvexHull> computeHulls(const Decomposition& decomposition, const HullOptions& options) {
   std::vector<ConvexHull> hulls;
