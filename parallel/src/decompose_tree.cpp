@@ -220,7 +220,12 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
     tried.push_back(result.source.volume);
     const SubMeshHull sides[2] = {subMeshHull(problem, result.source), subMeshHull(problem, result.sink)};
     const double sum = sides[0].volume + sides[1].volume;
-    if (!(sum < best)) continue;
+    // Each connected piece of a side becomes a part (separateComponents): none may be a
+    // shard below PartOptions::minPart, nor hold no input face.
+    const auto fit = [&](const SubMeshHull& side) {
+      return !side.faceless && side.smallestComponent >= context.options.parts.minPart * solid.volume;
+    };
+    if (!(sum < best) || !fit(sides[0]) || !fit(sides[1])) continue;
     best = sum;
     node.candidate = std::move(result);
     lookaheadMade = sum >= kConvexityHullSaving * node.hull->volume;
@@ -230,11 +235,15 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
   node.lookahead = lookaheadMade;
 }
 
-/// Cuts a leaf of several connected components into one leaf per component (cuts of no
-/// area, splitOffComponent), each with its hull; appends the leaves to `out`.
+/// Cuts a leaf of several connected components, each holding input faces and none below
+/// PartOptions::minPart, into one leaf per component (cuts of no area, splitOffComponent), each with its hull; appends the
+/// leaves to `out`.
 void separateComponents(ForestContext& context, TreeNode& leaf, std::vector<TreeNode*>& out) {
   const SolidProblem& solid = context.solids[leaf.solid];
-  if (leaf.hull->components < 2) {
+  // A faceless component or a shard stays with the rest: the part repair gives its tets to
+  // a neighbour (the leaves of the other cuts may hold such pieces).
+  if (leaf.hull->components < 2 || leaf.hull->faceless ||
+      leaf.hull->smallestComponent < context.options.parts.minPart * solid.volume) {
     out.push_back(&leaf);
     return;
   }

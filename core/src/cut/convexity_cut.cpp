@@ -68,6 +68,12 @@ SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub)
   vertices.reserve(3 * sub.faces.size());
   for (Index f : sub.faces)
     for (Index v : surface.faces[f]) vertices.push_back({component[problem.tetLocal[problem.tets.faceTet[f]]], v});
+  std::vector<double> volume(hull.components, 0);
+  for (Index u = 0; u < sub.tets.size(); ++u) volume[component[u]] += problem.tets.volume(sub.tets[u]);
+  hull.smallestComponent = *std::min_element(volume.begin(), volume.end());
+  std::vector<std::uint8_t> hasFace(hull.components, 0);
+  for (const auto& [c, v] : vertices) hasFace[c] = 1;
+  hull.faceless = std::find(hasFace.begin(), hasFace.end(), 0) != hasFace.end();
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
   std::vector<Vec3> points;

@@ -22,6 +22,10 @@ namespace sealdec {
 struct SubMeshHull {
   double volume = 0;     ///< summed over the components
   Index components = 0;  ///< connected components of tets
+  /// Whether a component holds no input face (tets enclosed by the rest of the solid): it
+  /// can be no part of its own.
+  bool faceless = false;
+  double smallestComponent = 0;  ///< the volume of the smallest component
 };
 /// Claims the sub-mesh.
 SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub);
