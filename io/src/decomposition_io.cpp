@@ -133,7 +133,8 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                     {"volumes", {number(c.volume[0]), number(c.volume[1])}},
                     {"tets", c.tets},
                     {"depth", c.depth},
-                    {"banded", c.banded}});
+                    {"banded", c.banded},
+                    {"convexity", c.convexity}});
   report["cuts"] = cuts;
   report["hierarchy"] = {{"solids", d.solids}, {"parts_short", d.partsShort}};
   const DecomposeStats& s = d.stats;

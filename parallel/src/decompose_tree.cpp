@@ -70,6 +70,9 @@ struct ForestContext {
 };
 
 void parallelRunBoth(const std::function<void()>& a, const std::function<void()>& b) { tbb::parallel_invoke(a, b); }
+void parallelForEach(Index count, const std::function<void(Index)>& body) {
+  tbb::parallel_for(Index{0}, count, [&](Index i) { body(i); });
+}
 
 void throwIfCancelled(const DecomposeOptions& options) {
   if (options.cancel && options.cancel->load(std::memory_order_relaxed))
@@ -210,7 +213,7 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
   double best = (lookahead ? kLookaheadHullGrowth : kConvexityHullSaving) * node.hull->volume;
   std::vector<double> tried;  // source volumes of the cuts tried: planes close together often give one cut
   bool lookaheadMade = false;
-  for (const CutPlane& plane : convexityPlanes(problem, node.sub, kConvexityTries)) {
+  for (const CutPlane& plane : convexityPlanes(problem, node.sub, kConvexityTries, parallelForEach)) {
     CutResult result = cutSubMeshAlongPlane(problem, node.sub, plane, parallelRunBoth);
     CutRecord& r = result.record;
     r.volume[0] = result.source.volume / solid.volume;
@@ -389,9 +392,6 @@ std::vector<Decomposition> cutAndAssemble(std::vector<SolidProblem>& solids, con
   cutSeconds = secondsSince(start);
 
   if (options.progress) options.progress(Progress{Stage::Assemble, context.cuts, context.parts, 0});
-  const ForEach parallelForEach = [](Index count, const std::function<void(Index)>& body) {
-    tbb::parallel_for(Index{0}, count, [&](Index i) { body(i); });
-  };
   std::vector<Decomposition> results(n);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
     std::vector<SubMesh> leaves;
@@ -587,11 +587,10 @@ Decomposition repairThenDecompose(const TriMesh& input, const std::span<const st
   auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels, const DecomposeOptions& o) {
     Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
     verifyParts(surface, d);
-    if (o.parts.convexity > 0)
-      for (std::size_t p = 0; p < d.parts.size(); ++p) {
-        const ConvexHull hull = convexHull(d.parts[p].mesh.points, HullOptions{.maxVertices = 0});
-        if (convexity(d.parts[p], hull) < o.parts.convexity) d.belowConvexity.push_back(static_cast<Index>(p));
-      }
+    if (o.parts.convexity > 0 && o.parts.count == 0)
+      for (std::size_t p = 0; p < d.parts.size(); ++p)
+        if (d.parts[p].volume < o.parts.convexity * convexHullVolume(d.parts[p].mesh.points))
+          d.belowConvexity.push_back(static_cast<Index>(p));
     return d;
   };
   // Nothing to repair: refused by decompose()'s own check, or vouched for by the caller.

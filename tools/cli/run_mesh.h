@@ -27,7 +27,7 @@ const char* toString(RepairChoice choice);  ///< "never", "auto", "voxel", "alwa
 
 /// The convexity --hulls asks of the parts when --convexity is not given, chosen by
 /// measurement against CoACD's hull counts and volumes (docs/benchmarks.md).
-inline constexpr double kHullsConvexity = 0.5;
+inline constexpr double kHullsConvexity = 0.8;
 
 /// The shared options as the command line gives them.
 struct MeshRunArgs {

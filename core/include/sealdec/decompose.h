@@ -98,10 +98,10 @@ struct PartOptions {
   /// leaves below it merges into its neighbour: no shards and flaps. Chosen by measurement
   /// (docs/benchmarks.md, "Which cuts").
   double minPart = 0.002;
-  /// Parts whose convexity (volume over their convex hull's) is below this are cut
-  /// further, along their most concave remaining region boundaries whatever their score
-  /// or α, until every part reaches it or `maxCount` stops it (for collision hulls).
-  /// 0 = off; otherwise in (0, 1].
+  /// For collision hulls: parts whose convexity (volume over their convex hull's) is below
+  /// this are cut further, near the planes that shrink their hulls the most, until every
+  /// part reaches it, no cut saves enough, or `maxCount` stops it (docs/method.md, "Cuts
+  /// for convexity"). Ignored with `count`. 0 = off; otherwise in (0, 1].
   double convexity = 0;
   /// The stopping rule without `count`: a candidate is cut only when its score reaches
   /// this. Chosen on the first 19 of the shared Princeton meshes and reported on the 76
@@ -264,8 +264,8 @@ struct Decomposition {
   Index solids = 1;
   /// With PartOptions::count: how many parts short of it the shape fell (0 = none).
   Index partsShort = 0;
-  /// With PartOptions::convexity: the parts (indices into `parts`) still below it, having
-  /// no boundary left to cut along or stopped by `maxCount`.
+  /// With PartOptions::convexity: the parts (indices into `parts`) still below it, no cut
+  /// having paid or `maxCount` having stopped them (by the exact hull of the part).
   std::vector<Index> belowConvexity;
   DecomposeStats stats;
   RepairReport repair;

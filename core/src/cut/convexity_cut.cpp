@@ -88,7 +88,8 @@ SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub)
   return hull;
 }
 
-std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub, std::size_t count) {
+std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub, std::size_t count,
+                                      const ForEach& forEach) {
   const TriMesh& surface = *problem.surface;
   const Index nf = static_cast<Index>(sub.faces.size());
   // A side's pieces are told apart on the surface, by its faces joined across edges: tets
@@ -111,14 +112,7 @@ std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const
   if (points.size() < 12) return {};
   const double whole = hullVolume(points);
 
-  struct Ranked {
-    CutPlane plane;
-    double sum;
-  };
-  std::vector<Ranked> ranked;
-  std::vector<std::uint8_t> side(nf);
-  std::vector<Index> component(nf), group(points.size());
-  DisjointSets sets;
+  std::vector<CutPlane> planes;
   const std::array<Vec3, 6> directions = cutDirections(points);
   for (std::size_t d = 0; d < directions.size(); ++d) {
     const Vec3 normal = directions[d];
@@ -134,28 +128,34 @@ std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const
     const double extent = hi - lo;
     if (!(extent > 0)) continue;
     const double band = std::max(0.05 * extent, 2 * problem.meanEdgeLength);
-    for (int i = 1; i <= kPositions; ++i) {
-      const double offset = lo + extent * i / (kPositions + 1);
-      for (Index s = 0; s < nf; ++s) side[s] = dot(normal, faceCentre[s]) > offset;
-      sets.reset(nf);
-      for (const auto& [a, b] : edges)
-        if (side[a] == side[b]) sets.unite(a, b);
-      Index components = 0;
-      std::fill(component.begin(), component.end(), kInvalid);
-      for (Index s = 0; s < nf; ++s) {
-        const Index root = sets.find(s);
-        if (component[root] == kInvalid) component[root] = components++;
-        component[s] = component[root];
-      }
-      for (std::size_t k = 0; k < points.size(); ++k) group[k] = component[pointFace[k]];
-      const double sum = groupedHullVolume(points, group, components);
-      if (sum < whole) ranked.push_back({CutPlane{normal, offset, band}, sum});
-    }
+    for (int i = 1; i <= kPositions; ++i) planes.push_back({normal, lo + extent * i / (kPositions + 1), band});
   }
-  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) { return a.sum < b.sum; });
-  std::vector<CutPlane> planes;
-  for (std::size_t i = 0; i < ranked.size() && planes.size() < count; ++i) planes.push_back(ranked[i].plane);
-  return planes;
+  // Each plane's sides' pieces and their hulls.
+  std::vector<double> sum(planes.size());
+  forEach(static_cast<Index>(planes.size()), [&](Index i) {
+    const CutPlane& plane = planes[i];
+    std::vector<std::uint8_t> side(nf);
+    for (Index s = 0; s < nf; ++s) side[s] = dot(plane.normal, faceCentre[s]) > plane.offset;
+    DisjointSets sets(nf);
+    for (const auto& [a, b] : edges)
+      if (side[a] == side[b]) sets.unite(a, b);
+    Index components = 0;
+    std::vector<Index> component(nf, kInvalid), group(points.size());
+    for (Index s = 0; s < nf; ++s) {
+      const Index root = sets.find(s);
+      if (component[root] == kInvalid) component[root] = components++;
+      component[s] = component[root];
+    }
+    for (std::size_t k = 0; k < points.size(); ++k) group[k] = component[pointFace[k]];
+    sum[i] = groupedHullVolume(points, group, components);
+  });
+  std::vector<Index> order;
+  for (Index i = 0; i < planes.size(); ++i)
+    if (sum[i] < whole) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return sum[a] < sum[b]; });
+  std::vector<CutPlane> best;
+  for (std::size_t i = 0; i < order.size() && best.size() < count; ++i) best.push_back(planes[order[i]]);
+  return best;
 }
 
 }  // namespace sealdec

@@ -35,7 +35,9 @@ SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub)
 /// nine positions (tenths of its extent), those whose sides' connected pieces have the
 /// smallest summed hull volume (of a sample of their surface points), each with its band (a
 /// twentieth of its extent along the normal, at least two mean input edge lengths). Only
-/// planes that beat the sample's own hull are listed. Claims the sub-mesh.
-std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub, std::size_t count);
+/// planes that beat the sample's own hull are listed. The planes are ranked through
+/// `forEach`. Claims the sub-mesh.
+std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const SubMesh& sub, std::size_t count,
+                                      const ForEach& forEach);
 
 }  // namespace sealdec
