@@ -74,6 +74,25 @@ TEST_CASE("cli outputs: --hulls writes a hull beside each part and reports conve
         std::vector<std::string>{"faces.seg", "part-000.obj", "part-001.obj", "part-002.obj", "report.json"});
 }
 
+TEST_CASE("cli outputs: --hulls cuts for convexity by default, --convexity sets or turns it off") {
+  Scratch s;
+  REQUIRE(sealdecCli("shape lbracket -o " + s.path("l.off"), s.dir).status == 0);
+  const std::string run = "decompose " + s.path("l.off") + " --min-score 1e9 -q --hulls -o ";
+  Run r = sealdecCli(run + s.path("a"), s.dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  nlohmann::json j = report(s.dir / "a");
+  CHECK(j["convexity"]["target"] == 0.8);
+  CHECK(j["parts"].size() >= 2);  // the L is no part a hull fits
+  for (const auto& cut : j["cuts"]) CHECK(cut["convexity"] == true);
+  r = sealdecCli(run + s.path("b") + " --convexity 0", s.dir);
+  REQUIRE(r.status == 0);
+  j = report(s.dir / "b");
+  CHECK(!j.contains("convexity"));
+  CHECK(j["parts"].size() == 1);
+  CHECK(sealdecCli(run + s.path("c") + " --convexity 1.5", s.dir).status == 2);
+}
+
 TEST_CASE("cli outputs: --single-file writes one OBJ with its MTL, or one GLB, and nothing per part") {
   Scratch s;
   writeDumbbell(s);

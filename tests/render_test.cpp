@@ -276,6 +276,33 @@ TEST_CASE("render: an output folder renders as the decomposition it was written 
   CHECK_THROWS_AS(readPartMeshes(dir), Error);
 }
 
+TEST_CASE("render: an output folder's hulls render in their parts' colours") {
+  const Decomposition& d = dumbbellParts();
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sealdec-render-hulls-" + std::to_string(std::random_device{}()));
+  RenderOptions o;
+  o.width = 300;
+  o.height = 200;
+  RunInfo info;
+  writeDecomposition(dir, d, info);
+  CHECK_THROWS_AS(renderDecompositionFolder(dir, o, nullptr, OutputMeshes::Hulls), Error);  // no hulls written
+  const std::vector<ConvexHull> hulls = computeHulls(d);
+  info.hulls = &hulls;
+  writeDecomposition(dir, d, info);
+  const RenderResult parts = renderDecompositionFolder(dir, o);
+  const RenderResult drawn = renderDecompositionFolder(dir, o, nullptr, OutputMeshes::Hulls);
+  CHECK(drawn.partColours == parts.partColours);
+  // Every hull is seen, and a hull covers at least the pixels of its part's silhouette's
+  // area (it contains the part).
+  for (std::size_t p = 0; p < d.parts.size(); ++p) {
+    const auto count = [&](const RenderResult& r) { return std::count(r.partAt.begin(), r.partAt.end(), p); };
+    CHECK(count(drawn) > 0);
+    CHECK(count(drawn) >= count(parts) * 0.95);
+  }
+  CHECK(encodePng(drawn.image) != encodePng(parts.image));
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("render: bad options are rejected") {
   const Decomposition& d = dumbbellParts();
   RenderOptions o;

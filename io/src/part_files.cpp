@@ -127,14 +127,18 @@ void writePartFiles(const std::filesystem::path& dir, const Decomposition& d, st
   forEachPartFile(d, hulls, options, [&](OutputFile file) { writeFileBytes(dir / file.name, file.bytes); });
 }
 
-OutputParts readOutputParts(const std::filesystem::path& dir) {
+OutputParts readOutputParts(const std::filesystem::path& dir, OutputMeshes which) {
   namespace fs = std::filesystem;
+  const bool hulls = which == OutputMeshes::Hulls;
+  const auto fileName = [&](std::size_t p, PartFormat format) {
+    return hulls ? hullFileName(p, format) : partFileName(p, format);
+  };
   OutputParts out;
   std::error_code ec;
   for (PartFormat format : {PartFormat::Obj, PartFormat::Off, PartFormat::Ply, PartFormat::Stl, PartFormat::Glb}) {
-    if (!fs::is_regular_file(dir / partFileName(0, format), ec)) continue;
-    for (std::size_t p = 0; fs::is_regular_file(dir / partFileName(p, format), ec); ++p) {
-      const std::string name = partFileName(p, format);
+    if (!fs::is_regular_file(dir / fileName(0, format), ec)) continue;
+    for (std::size_t p = 0; fs::is_regular_file(dir / fileName(p, format), ec); ++p) {
+      const std::string name = fileName(p, format);
       const fs::path file = dir / name;
       if (format == PartFormat::Glb) {
         std::vector<ReadNamedMesh> read = readGlb(readFileBytes(file), file.string());
@@ -148,10 +152,10 @@ OutputParts readOutputParts(const std::filesystem::path& dir) {
     return out;
   }
   for (PartFormat format : {PartFormat::Obj, PartFormat::Glb}) {
-    const std::string name = partsFileName(format);
+    const std::string name = hulls ? hullsFileName(format) : partsFileName(format);
     const fs::path file = dir / name;
     if (!fs::is_regular_file(file, ec)) continue;
-    const fs::path mtl = dir / "parts.mtl";
+    const fs::path mtl = dir / (hulls ? "hulls.mtl" : "parts.mtl");
     std::vector<ReadNamedMesh> read =
         format == PartFormat::Glb
             ? readGlb(readFileBytes(file), file.string())
@@ -163,8 +167,8 @@ OutputParts readOutputParts(const std::filesystem::path& dir) {
     return out;
   }
   throw Error(ErrorCode::FileNotFound,
-              (dir / partFileName(0, PartFormat::Obj)).string() +
-                  ": no such file, nor parts in another format (not a sealdec output folder?)");
+              (dir / fileName(0, PartFormat::Obj)).string() + ": no such file, nor " + (hulls ? "hulls" : "parts") +
+                  " in another format (" + (hulls ? "not written with --hulls?" : "not a sealdec output folder?") + ")");
 }
 
 }  // namespace sealdec

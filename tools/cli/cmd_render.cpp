@@ -31,7 +31,7 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
     std::string dir, out, views = "iso", size = "1200x900", input;
     Shading shading = Shading::Smooth;
     double explode = 0.5;
-    bool noEdges = false, noLabels = false, force = false;
+    bool noEdges = false, noLabels = false, force = false, hulls = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("dir", args->dir, "Output folder of sealdec decompose (part-000.obj, ...)")->required();
@@ -43,6 +43,7 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
   cmd->add_option("--size", args->size, "Image size WxH in pixels")->capture_default_str();
   cmd->add_option("--input", args->input, "The input mesh, whose centroid the parts move away from");
   addEnumOption(*cmd, "--shading", args->shading, {Shading::Flat, Shading::Smooth}, "flat or smooth");
+  cmd->add_flag("--hulls", args->hulls, "Draw the parts' collision hulls (decompose --hulls) in the parts' colours");
   cmd->add_flag("--no-edges", args->noEdges, "No lines along the cut boundaries");
   cmd->add_flag("--no-labels", args->noLabels, "No view names and part counts");
   cmd->add_flag("--force", args->force, "Replace OUT.png even when it is not a PNG image");
@@ -57,7 +58,8 @@ void addRenderCommand(CLI::App& app, int& /*status*/) {
     o.labels = !args->noLabels;
     TriMesh input;
     if (!args->input.empty()) input = readMesh(args->input);
-    const RenderResult r = renderDecompositionFolder(args->dir, o, args->input.empty() ? nullptr : &input);
+    const RenderResult r = renderDecompositionFolder(args->dir, o, args->input.empty() ? nullptr : &input,
+                                                     args->hulls ? OutputMeshes::Hulls : OutputMeshes::Parts);
     writePng(args->out, r.image);
   });
 }

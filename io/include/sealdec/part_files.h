@@ -77,15 +77,19 @@ std::vector<OutputFile> encodePartFiles(const Decomposition& decomposition, std:
 void writePartFiles(const std::filesystem::path& dir, const Decomposition& decomposition,
                     std::span<const ConvexHull> hulls, const PartFileOptions& options);
 
+/// Which meshes of an output folder to read: the parts, or their collision hulls (--hulls).
+enum class OutputMeshes { Parts, Hulls };
+
 /// The parts of an output folder, in part order, whatever format writeDecomposition wrote
 /// them in: part-000.EXT, part-001.EXT, ... up to the first missing number (EXT the first
 /// of obj, off, ply, stl, glb for which part-000 exists), else the objects of parts.obj (with
-/// parts.mtl) or the nodes of parts.glb.
+/// parts.mtl) or the nodes of parts.glb. With OutputMeshes::Hulls the same for the hulls
+/// (hull-NNN.EXT, hulls.obj, hulls.glb).
 struct OutputParts {
   std::vector<std::string> names;  ///< the file, or "FILE:NAME" for a part in a single file
   std::vector<TriMesh> meshes;
 };
 /// @throw Error FileNotFound when DIR holds no part files; ParseError for a file that cannot be read.
-OutputParts readOutputParts(const std::filesystem::path& dir);
+OutputParts readOutputParts(const std::filesystem::path& dir, OutputMeshes which = OutputMeshes::Parts);
 
 }  // namespace sealdec

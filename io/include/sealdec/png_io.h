@@ -12,6 +12,7 @@
 
 #include "sealdec/decompose.h"
 #include "sealdec/mesh.h"
+#include "sealdec/part_files.h"
 #include "sealdec/render.h"
 
 namespace sealdec {
@@ -27,10 +28,12 @@ void writePng(const std::filesystem::path& path, const Image& image);
 /// @throw Error FileNotFound when DIR has no part files; ParseError for a bad one.
 std::vector<TriMesh> readPartMeshes(const std::filesystem::path& dir);
 
-/// Renders an output folder's parts (renderParts). With `input`, the parts move away from
-/// the input's solid centroid; without, from the parts' own volume-weighted centroid.
+/// Renders an output folder's parts (renderParts), or with OutputMeshes::Hulls their hulls
+/// in the parts' colours. With `input`, they move away from the input's solid centroid;
+/// without, from the parts' own volume-weighted centroid.
+/// @throw Error as readOutputParts; ParseError when hulls and parts differ in number.
 RenderResult renderDecompositionFolder(const std::filesystem::path& dir, const RenderOptions& options = {},
-                                       const TriMesh* input = nullptr);
+                                       const TriMesh* input = nullptr, OutputMeshes which = OutputMeshes::Parts);
 
 /// The picture `decompose --preview` writes: the iso, front, top and side views of the
 /// parts, exploded by 0.5, 1200×900.

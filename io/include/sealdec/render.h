@@ -60,6 +60,11 @@ struct RenderOptions {
   bool edges = true;   ///< thin dark lines where a part's cut faces meet its surface faces
   bool labels = true;  ///< "<view>  <n> parts" in each tile's top-left corner
   Rgb background{255, 255, 255};
+  /// A palette index per mesh (renderPalette()); empty = partColourIndices of the meshes.
+  /// Hulls take their parts' colours this way.
+  std::vector<int> colours;
+  /// What the label counts: "parts", or "hulls".
+  std::string noun = "parts";
 };
 
 /// What was drawn, beside the pixels: enough for a caller (or a test) to tell the parts

@@ -2,11 +2,13 @@
 
 #include <png.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
 #include "sealdec/decomposition_io.h"
 #include "sealdec/error.h"
+#include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
 
 namespace sealdec {
@@ -64,11 +66,31 @@ void writePng(const fs::path& path, const Image& image) { writeFileBytes(path, e
 
 std::vector<TriMesh> readPartMeshes(const fs::path& dir) { return readOutputParts(dir).meshes; }
 
-RenderResult renderDecompositionFolder(const fs::path& dir, const RenderOptions& options, const TriMesh* input) {
+RenderResult renderDecompositionFolder(const fs::path& dir, const RenderOptions& options, const TriMesh* input,
+                                       OutputMeshes which) {
   const std::vector<TriMesh> parts = readPartMeshes(dir);
   std::optional<Vec3> centre;
   if (input) centre = solidCentroid(*input);
-  return renderParts(parts, options, centre);
+  if (which == OutputMeshes::Parts) return renderParts(parts, options, centre);
+  // Hulls in their parts' colours, moved away from the parts' centre as the parts would be.
+  const std::vector<TriMesh> hulls = readOutputParts(dir, OutputMeshes::Hulls).meshes;
+  if (hulls.size() != parts.size())
+    throw Error(ErrorCode::ParseError, dir.string() + ": " + std::to_string(hulls.size()) + " hulls for " +
+                                           std::to_string(parts.size()) + " parts");
+  if (!centre) {
+    Vec3 weighted;
+    double volume = 0;
+    for (const TriMesh& part : parts) {
+      const double v = std::fabs(signedVolume(part));
+      weighted += solidCentroid(part) * v;
+      volume += v;
+    }
+    if (volume > 0) centre = weighted / volume;
+  }
+  RenderOptions o = options;
+  o.colours = partColourIndices(parts);
+  o.noun = "hulls";
+  return renderParts(hulls, o, centre);
 }
 
 RenderOptions previewRenderOptions() {

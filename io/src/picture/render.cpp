@@ -395,6 +395,11 @@ void checkRenderOptions(std::span<const TriMesh> parts, const RenderOptions& opt
   if (!(options.explode >= 0) || !std::isfinite(options.explode))
     throw Error(ErrorCode::InvalidArgument, "the explode factor must be a finite number >= 0");
   if (parts.empty()) throw Error(ErrorCode::InvalidArgument, "no parts to render");
+  if (!options.colours.empty() && options.colours.size() != parts.size())
+    throw Error(ErrorCode::InvalidArgument, "one colour per part, or none");
+  for (int c : options.colours)
+    if (c < 0 || c >= static_cast<int>(renderPalette().size()))
+      throw Error(ErrorCode::InvalidArgument, "a colour outside the palette");
 }
 
 /// Normals, seams and explode offsets of every part: away from `explodeCentre` when given,
@@ -558,7 +563,7 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
                          std::optional<Vec3> explodeCentre) {
   checkRenderOptions(parts, options);
   const int W = options.width, H = options.height;
-  const std::vector<int> colourIndex = partColourIndices(parts);
+  const std::vector<int> colourIndex = options.colours.empty() ? partColourIndices(parts) : options.colours;
   const std::vector<PartData> data = partData(parts, options, explodeCentre);
 
   Canvas canvas(W, H, options.background);
@@ -585,8 +590,9 @@ RenderResult renderParts(std::span<const TriMesh> parts, const RenderOptions& op
     }
     if (options.labels) {
       char label[64];
-      std::snprintf(label, sizeof label, "%s  %zu %s", toString(view), parts.size(),
-                    parts.size() == 1 ? "part" : "parts");
+      std::string noun = options.noun;
+      if (parts.size() == 1 && noun.ends_with('s')) noun.pop_back();
+      std::snprintf(label, sizeof label, "%s  %zu %s", toString(view), parts.size(), noun.c_str());
       canvas.text(tile.tx0 + 3 * textScale, tile.ty0 + 3 * textScale, textScale, label, {0, 0, 0});
     }
   }
