@@ -14,7 +14,7 @@ namespace {
 /// Planes are ranked on a sample of at most this many input faces per part (every k-th):
 /// the hulls of a sample rank planes as the whole does, at a fraction of the cost.
 constexpr std::size_t kRankingFaces = 600;
-constexpr int kPositions = 9;  ///< planes per direction, at tenths of the extent
+constexpr int kCoarsePositions = 6;  ///< the coarse planes cut each direction into sixths
 
 double hullVolume(std::span<const Vec3> points) {
   if (points.size() < 4) return 0;
@@ -112,7 +112,9 @@ std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const
   if (points.size() < 12) return {};
   const double whole = hullVolume(points);
 
+  // Coarse planes first: sixths of the extent across each direction.
   std::vector<CutPlane> planes;
+  std::vector<double> spacing;  // per plane: that of its direction's planes
   const std::array<Vec3, 6> directions = cutDirections(points);
   for (std::size_t d = 0; d < directions.size(); ++d) {
     const Vec3 normal = directions[d];
@@ -128,33 +130,57 @@ std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const
     const double extent = hi - lo;
     if (!(extent > 0)) continue;
     const double band = std::max(0.05 * extent, 2 * problem.meanEdgeLength);
-    for (int i = 1; i <= kPositions; ++i) planes.push_back({normal, lo + extent * i / (kPositions + 1), band});
-  }
-  // Each plane's sides' pieces and their hulls.
-  std::vector<double> sum(planes.size());
-  forEach(static_cast<Index>(planes.size()), [&](Index i) {
-    const CutPlane& plane = planes[i];
-    std::vector<std::uint8_t> side(nf);
-    for (Index s = 0; s < nf; ++s) side[s] = dot(plane.normal, faceCentre[s]) > plane.offset;
-    DisjointSets sets(nf);
-    for (const auto& [a, b] : edges)
-      if (side[a] == side[b]) sets.unite(a, b);
-    Index components = 0;
-    std::vector<Index> component(nf, kInvalid), group(points.size());
-    for (Index s = 0; s < nf; ++s) {
-      const Index root = sets.find(s);
-      if (component[root] == kInvalid) component[root] = components++;
-      component[s] = component[root];
+    for (int i = 1; i < kCoarsePositions; ++i) {
+      planes.push_back({normal, lo + extent * i / kCoarsePositions, band});
+      spacing.push_back(extent / kCoarsePositions);
     }
-    for (std::size_t k = 0; k < points.size(); ++k) group[k] = component[pointFace[k]];
-    sum[i] = groupedHullVolume(points, group, components);
-  });
-  std::vector<Index> order;
-  for (Index i = 0; i < planes.size(); ++i)
-    if (sum[i] < whole) order.push_back(i);
-  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return sum[a] < sum[b]; });
+  }
+  // Each plane's sides' pieces and their hulls, for the planes from `first` on.
+  std::vector<double> sum;
+  const auto evaluate = [&](std::size_t first) {
+    sum.resize(planes.size());
+    forEach(static_cast<Index>(planes.size() - first), [&](Index j) {
+      const std::size_t i = first + j;
+      const CutPlane& plane = planes[i];
+      std::vector<std::uint8_t> side(nf);
+      for (Index s = 0; s < nf; ++s) side[s] = dot(plane.normal, faceCentre[s]) > plane.offset;
+      DisjointSets sets(nf);
+      for (const auto& [a, b] : edges)
+        if (side[a] == side[b]) sets.unite(a, b);
+      Index components = 0;
+      std::vector<Index> component(nf, kInvalid), group(points.size());
+      for (Index s = 0; s < nf; ++s) {
+        const Index root = sets.find(s);
+        if (component[root] == kInvalid) component[root] = components++;
+        component[s] = component[root];
+      }
+      for (std::size_t k = 0; k < points.size(); ++k) group[k] = component[pointFace[k]];
+      sum[i] = groupedHullVolume(points, group, components);
+    });
+  };
+  const auto ranked = [&] {
+    std::vector<Index> order;
+    for (Index i = 0; i < planes.size(); ++i)
+      if (sum[i] < whole) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return sum[a] < sum[b]; });
+    return order;
+  };
+  evaluate(0);
+  // Then halfway to each neighbour of the best coarse planes.
+  const std::size_t coarse = planes.size();
+  const std::vector<Index> best0 = ranked();
+  for (std::size_t k = 0; k < best0.size() && k < count; ++k)
+    for (double shift : {-0.5, 0.5}) {
+      CutPlane plane = planes[best0[k]];
+      plane.offset += shift * spacing[best0[k]];
+      planes.push_back(plane);
+    }
+  evaluate(coarse);
   std::vector<CutPlane> best;
-  for (std::size_t i = 0; i < order.size() && best.size() < count; ++i) best.push_back(planes[order[i]]);
+  for (Index i : ranked()) {
+    if (best.size() == count) break;
+    best.push_back(planes[i]);
+  }
   return best;
 }
 
