@@ -93,8 +93,8 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
       ->check(CLI::Range(0.0, 0.4999999))
       ->capture_default_str();
   cmd.add_option("--convexity", args.convexity,
-                 "Cut parts whose volume over their convex hull's is below C further, until each reaches C or "
-                 "--max-parts stops it; in (0, 1]. Default: " +
+                 "For collision hulls: cut parts whose volume over their convex hull's is below C further, near "
+                 "planes, until each reaches C, no cut pays or --max-parts stops it; 0 = off. Default: " +
                      std::to_string(kHullsConvexity).substr(0, 4) + " with --hulls, else off")
       ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--min-score", o.parts.minScore,
@@ -102,7 +102,8 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
       ->capture_default_str()
       ->group("Expert");
   cmd.add_option("--proxies", args.proxies, "VSA proxies for the regions of a mesh without --seg: a count or 'auto'")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group("Expert");
   addEnumOption(cmd, "--metric", args.metric, {VsaMetric::L21, VsaMetric::L2},
                 "VSA metric: l21 (normals) or l2 (distances)");
   addEnumOption(cmd, "--surface-boundary", args.surfaceBoundary, {SurfaceBoundary::Free, SurfaceBoundary::Regions},
