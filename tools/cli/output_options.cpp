@@ -19,8 +19,8 @@ void addFolderOutputOptions(CLI::App& cmd, FolderOutputArgs& args) {
                "parts.glb with --format glb; hulls likewise in hulls.obj / hulls.glb");
   cmd.add_flag("--hulls", args.hulls,
                "Also write each part's convex collision hull (hull-NNN beside part-NNN), and report each part's "
-               "convexity and the hulls' volume over the input's; parts are cut further to --convexity (0.8 unless "
-               "given)");
+               "convexity and the hulls' volume over the input's; parts are cut further to --convexity (" +
+                   std::to_string(kHullsConvexity).substr(0, 4) + " unless given)");
   cmd.add_option("--hull-vertices", args.hullVertices,
                  "At most this many vertices per hull, still containing its part (0 = the exact hull)")
       ->check(CLI::Validator(

@@ -25,10 +25,6 @@ namespace sealdec::cli {
 enum class RepairChoice { Never, Auto, Voxel, Always, Thicken };
 const char* toString(RepairChoice choice);  ///< "never", "auto", "voxel", "always", "thicken"
 
-/// The convexity --hulls asks of the parts when --convexity is not given, chosen by
-/// measurement against CoACD's hull counts and volumes (docs/benchmarks.md).
-inline constexpr double kHullsConvexity = 0.8;
-
 /// The shared options as the command line gives them.
 struct MeshRunArgs {
   std::string proxies = "auto";
