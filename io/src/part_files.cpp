@@ -166,9 +166,10 @@ OutputParts readOutputParts(const std::filesystem::path& dir, OutputMeshes which
     }
     return out;
   }
-  throw Error(ErrorCode::FileNotFound,
-              (dir / fileName(0, PartFormat::Obj)).string() + ": no such file, nor " + (hulls ? "hulls" : "parts") +
-                  " in another format (" + (hulls ? "not written with --hulls?" : "not a sealdec output folder?") + ")");
+  throw Error(ErrorCode::FileNotFound, (dir / fileName(0, PartFormat::Obj)).string() + ": no such file, nor " +
+                                           (hulls ? "hulls" : "parts") + " in another format (" +
+                                           (hulls ? "not written with --hulls?" : "not a sealdec output folder?") +
+                                           ")");
 }
 
 }  // namespace sealdec

@@ -84,21 +84,31 @@ void throwIfCancelled(const DecomposeOptions& options) {
 /// most this many times per part, since every try is a whole min cut.
 constexpr int kCutAttempts = 6;
 
+/// Marks a leaf decided (its candidate, if any, is about to be set); returns its solid.
+const SolidProblem& startDecision(ForestContext& context, TreeNode& node) {
+  throwIfCancelled(context.options);
+  node.decided = true;
+  node.tieKey = node.sub.tets.empty() ? 0 : node.sub.tets.front();
+  return context.solids[node.solid];
+}
+
+/// A cut's sides' volumes as fractions of its solid's, in its record.
+void recordSideVolumes(CutResult& result, const SolidProblem& solid) {
+  result.record.volume[0] = result.source.volume / solid.volume;
+  result.record.volume[1] = result.sink.volume / solid.volume;
+}
+
 /// The leaf's best candidate cut: the most concave boundary whose cut leaves no side below
 /// PartOptions::minPart.
 void decide(ForestContext& context, TreeNode& node) {
-  throwIfCancelled(context.options);
-  const SolidProblem& solid = context.solids[node.solid];
+  const SolidProblem& solid = startDecision(context, node);
   const DecompositionProblem& problem = *solid.problem;
-  node.decided = true;
-  node.tieKey = node.sub.tets.empty() ? 0 : node.sub.tets.front();
   for (int attempt = 0; attempt < kCutAttempts; ++attempt) {
     const std::optional<CutChoice> choice = chooseCut(problem, node.sub, context.concavity);
     if (!choice) return;
     CutResult result = cutSubMesh(problem, node.sub, *choice, parallelRunBoth);
+    recordSideVolumes(result, solid);
     CutRecord& r = result.record;
-    r.volume[0] = result.source.volume / solid.volume;
-    r.volume[1] = result.sink.volume / solid.volume;
     if (std::min(r.volume[0], r.volume[1]) >= context.options.parts.minPart) {
       r.score = cutScore(r, solid.volume);
       node.candidate = std::move(result);
@@ -200,11 +210,8 @@ constexpr double kLookaheadHullGrowth = 1.02;
 /// and leaves no side below PartOptions::minPart. The sides' hulls are kept for the next
 /// round.
 void decideForConvexity(ForestContext& context, TreeNode& node) {
-  throwIfCancelled(context.options);
-  const SolidProblem& solid = context.solids[node.solid];
+  const SolidProblem& solid = startDecision(context, node);
   const DecompositionProblem& problem = *solid.problem;
-  node.decided = true;
-  node.tieKey = node.sub.tets.empty() ? 0 : node.sub.tets.front();
   // A part far from convex may need two cuts before its hulls shrink (a ring cut once is
   // two arcs whose hulls cover the same disc): one cut that saves nothing is allowed there,
   // if the cut before it saved.
@@ -215,10 +222,8 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
   bool lookaheadMade = false;
   for (const CutPlane& plane : convexityPlanes(problem, node.sub, kConvexityTries, parallelForEach)) {
     CutResult result = cutSubMeshAlongPlane(problem, node.sub, plane, parallelRunBoth);
-    CutRecord& r = result.record;
-    r.volume[0] = result.source.volume / solid.volume;
-    r.volume[1] = result.sink.volume / solid.volume;
-    if (std::min(r.volume[0], r.volume[1]) < context.options.parts.minPart) continue;
+    recordSideVolumes(result, solid);
+    if (std::min(result.record.volume[0], result.record.volume[1]) < context.options.parts.minPart) continue;
     if (std::find(tried.begin(), tried.end(), result.source.volume) != tried.end()) continue;
     tried.push_back(result.source.volume);
     const SubMeshHull sides[2] = {subMeshHull(problem, result.source), subMeshHull(problem, result.sink)};
@@ -239,8 +244,8 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
 }
 
 /// Cuts a leaf of several connected components, each holding input faces and none below
-/// PartOptions::minPart, into one leaf per component (cuts of no area, splitOffComponent), each with its hull; appends the
-/// leaves to `out`.
+/// PartOptions::minPart, into one leaf per component (cuts of no area, splitOffComponent), each with its hull; appends
+/// the leaves to `out`.
 void separateComponents(ForestContext& context, TreeNode& leaf, std::vector<TreeNode*>& out) {
   const SolidProblem& solid = context.solids[leaf.solid];
   // A faceless component or a shard stays with the rest: the part repair gives its tets to
@@ -250,12 +255,9 @@ void separateComponents(ForestContext& context, TreeNode& leaf, std::vector<Tree
     out.push_back(&leaf);
     return;
   }
-  leaf.decided = true;
-  leaf.tieKey = leaf.sub.tets.empty() ? 0 : leaf.sub.tets.front();
+  startDecision(context, leaf);
   leaf.candidate = splitOffComponent(*solid.problem, leaf.sub, parallelRunBoth);
-  CutRecord& r = leaf.candidate->record;
-  r.volume[0] = leaf.candidate->source.volume / solid.volume;
-  r.volume[1] = leaf.candidate->sink.volume / solid.volume;
+  recordSideVolumes(*leaf.candidate, solid);
   accept(context, leaf);
   --context.pending;  // the component is its own leaf: nothing to decide
   for (int side = 0; side < 2; ++side) {

@@ -57,6 +57,25 @@ double surfaceEdgeCapacity(const DecompositionProblem& p, Index e) {
   return p.cut.surfaceEdgeWeight * (p.cut.lambda / 2) * (p.edgeLength[e] / p.meanEdgeLength) * shape;
 }
 
+/// Appends eq. 2's E1 arcs of a claimed sub-mesh (one per triangle two of its tets share,
+/// λ·a/(a + mean shared area) both ways); returns their summed capacity.
+double appendSharedFaceArcs(const DecompositionProblem& p, const SubMesh& sub, double meanShared,
+                            std::vector<FlowEdge>& arcs) {
+  const TetMesh& T = p.tets;
+  double sum = 0;
+  for (Index u = 0; u < sub.tets.size(); ++u) {
+    for (int k = 0; k < 4; ++k) {
+      const Index t = T.neighbour(sub.tets[u], k);
+      if (t == kInvalid || !sub.contains(p, t) || p.tetLocal[t] < u) continue;
+      const double a = T.faceArea(sub.tets[u], k);
+      const double c = p.cut.lambda * a / (a + meanShared);
+      arcs.push_back({u, p.tetLocal[t], c, c});
+      sum += 2 * c;
+    }
+  }
+  return sum;
+}
+
 }  // namespace
 
 CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
@@ -93,18 +112,7 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
   std::vector<FlowEdge>& arcs = graph.arcs;
   arcs.reserve(2 * std::size_t{n} + sub.faces.size());
   std::vector<std::array<Index, 2>> infinite;
-  double finiteSum = 0;
-  const double lambda = p.cut.lambda;
-  for (Index u = 0; u < n; ++u) {
-    for (int k = 0; k < 4; ++k) {
-      const Index t = T.neighbour(sub.tets[u], k);
-      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
-      const double a = T.faceArea(sub.tets[u], k);
-      const double c = lambda * a / (a + meanShared);
-      arcs.push_back({u, local(t), c, c});
-      finiteSum += 2 * c;
-    }
-  }
+  double finiteSum = appendSharedFaceArcs(p, sub, meanShared, arcs);
   const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
   forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
     const Index f = sub.faces[s], g = sub.faces[gs];
@@ -175,17 +183,7 @@ CutGraph buildPlaneCutGraph(const DecompositionProblem& p, const SubMesh& sub, c
     }
   }
   if (shared) meanShared /= shared;
-  double finiteSum = 0;
-  const double lambda = p.cut.lambda;
-  for (Index u = 0; u < n; ++u)
-    for (int k = 0; k < 4; ++k) {
-      const Index t = T.neighbour(sub.tets[u], k);
-      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
-      const double a = T.faceArea(sub.tets[u], k);
-      const double c = lambda * a / (a + meanShared);
-      graph.arcs.push_back({u, local(t), c, c});
-      finiteSum += 2 * c;
-    }
+  double finiteSum = appendSharedFaceArcs(p, sub, meanShared, graph.arcs);
   if (p.cut.surfaceBoundary == SurfaceBoundary::Free && p.cut.surfaceEdgeWeight > 0)
     forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
       const Index u = local(T.faceTet[sub.faces[s]]), v = local(T.faceTet[sub.faces[gs]]);
@@ -196,7 +194,7 @@ CutGraph buildPlaneCutGraph(const DecompositionProblem& p, const SubMesh& sub, c
   const double inf = 2 * finiteSum + 1;
   graph.terminals.resize(n);
   for (Index u = 0; u < n; ++u)
-    graph.terminals[u] = side[u] == 1 ? std::array<double, 2>{inf, 0}
+    graph.terminals[u] = side[u] == 1   ? std::array<double, 2>{inf, 0}
                          : side[u] == 2 ? std::array<double, 2>{0, inf}
                                         : std::array<double, 2>{0, 0};
   return graph;

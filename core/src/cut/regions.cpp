@@ -198,8 +198,8 @@ std::vector<CutChoice> seedBoundaries(const DecompositionProblem& p, const SubMe
     if (a == b) return;
     const Index e = p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k];
     const double length = p.edgeLength[e];
-    samples.push_back({std::min(a, b), std::max(a, b), p.edgeAngle[e] * length,
-                       edgeValue ? edgeValue(e) * length : 0.0, length});
+    samples.push_back(
+        {std::min(a, b), std::max(a, b), p.edgeAngle[e] * length, edgeValue ? edgeValue(e) * length : 0.0, length});
   });
   std::sort(samples.begin(), samples.end(),
             [](const Sample& x, const Sample& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });

@@ -106,7 +106,8 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
   const CutSolution cut = solveCut(p, buildCutGraph(p, sub, choice, runBoth));  // claims sub
   CutResult result = splitSubMesh(p, sub, cut, runBoth);
   const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
-  for (SubMesh* half : {&result.source, &result.sink}) half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
+  for (SubMesh* half : {&result.source, &result.sink})
+    half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
   result.record.regionA = p.regionLabel[ra];
   result.record.regionB = p.regionLabel[rb];
   result.record.alpha = choice.alpha;

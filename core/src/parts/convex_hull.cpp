@@ -63,9 +63,12 @@ class MemoryStream {
   FILE* file_ = nullptr;
 };
 
-/// Runs qhull on 3-d points. qhull merges nearly coplanar facets (its default for 3-d),
-/// so a facet may have more than three corners.
-QhullHull runQhull(std::span<const Vec3> points) {
+/// Runs qhull (`command`: "qhull" and its options) on 3-d points and hands its result to
+/// read(qh) before qhull's memory is freed.
+/// @throw Error InvalidArgument for fewer than 4 points or points that span no volume,
+///        Internal when qhull fails otherwise (its message is kept).
+template <class Read>
+void runQhullWith(std::span<const Vec3> points, const char* command, Read&& read) {
   if (points.size() < 4) throw Error(ErrorCode::InvalidArgument, "a convex hull needs at least 4 points");
   std::vector<coordT> coordinates;
   coordinates.reserve(3 * points.size());
@@ -73,20 +76,35 @@ QhullHull runQhull(std::span<const Vec3> points) {
   MemoryStream messages;
   auto qh = std::make_unique<qhT>();
   qh_zero(qh.get(), messages.file());
-  char command[] = "qhull";
-  const int status = qh_new_qhull(qh.get(), 3, static_cast<int>(points.size()), coordinates.data(), False, command,
-                                  nullptr, messages.file());
+  std::string commandLine(command);  // qhull takes a mutable string
+  const int status = qh_new_qhull(qh.get(), 3, static_cast<int>(points.size()), coordinates.data(), False,
+                                  commandLine.data(), nullptr, messages.file());
+  if (status == 0) read(qh.get());
+  qh_freeqhull(qh.get(), !qh_ALL);
+  int longMemory = 0, totalMemory = 0;
+  qh_memfreeshort(qh.get(), &longMemory, &totalMemory);
+  if (status != 0) {
+    const std::string why = messages.firstLine();
+    if (status == qh_ERRsingular || status == qh_ERRprec)
+      throw Error(ErrorCode::InvalidArgument, "the points span no volume, so they have no convex hull: " + why);
+    throw Error(ErrorCode::Internal, "qhull failed on a convex hull: " + why);
+  }
+}
+
+/// Runs qhull on 3-d points. qhull merges nearly coplanar facets (its default for 3-d),
+/// so a facet may have more than three corners.
+QhullHull runQhull(std::span<const Vec3> points) {
   QhullHull hull;
-  if (status == 0) {
+  runQhullWith(points, "qhull", [&](qhT* qh) {
     facetT* facet;
     vertexT* vertex;
     vertexT** vertexp;
-    FORALLvertices hull.vertices.push_back(static_cast<Index>(qh_pointid(qh.get(), vertex->point)));
+    FORALLvertices hull.vertices.push_back(static_cast<Index>(qh_pointid(qh, vertex->point)));
     FORALLfacets {
-      setT* corners = qh_facet3vertex(qh.get(), facet);
+      setT* corners = qh_facet3vertex(qh, facet);
       std::vector<Index> polygon;
-      FOREACHvertex_(corners) polygon.push_back(static_cast<Index>(qh_pointid(qh.get(), vertex->point)));
-      qh_settempfree(qh.get(), &corners);
+      FOREACHvertex_(corners) polygon.push_back(static_cast<Index>(qh_pointid(qh, vertex->point)));
+      qh_settempfree(qh, &corners);
       const Vec3 n{facet->normal[0], facet->normal[1], facet->normal[2]};
       // qh_facet3vertex's order depends on the facet's orientation flag: make it outward,
       // judged by the polygon's area vector (Newell), which near-collinear corners do not upset.
@@ -97,16 +115,7 @@ QhullHull runQhull(std::span<const Vec3> points) {
       hull.facets.push_back(std::move(polygon));
       hull.planes.push_back({n, -facet->offset});
     }
-  }
-  qh_freeqhull(qh.get(), !qh_ALL);
-  int longMemory = 0, totalMemory = 0;
-  qh_memfreeshort(qh.get(), &longMemory, &totalMemory);
-  if (status != 0) {
-    const std::string why = messages.firstLine();
-    if (status == qh_ERRsingular || status == qh_ERRprec)
-      throw Error(ErrorCode::InvalidArgument, "the points span no volume, so they have no convex hull: " + why);
-    throw Error(ErrorCode::Internal, "qhull failed on a convex hull: " + why);
-  }
+  });
   return hull;
 }
 
@@ -254,32 +263,13 @@ ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) 
 }
 
 double convexHullVolume(std::span<const Vec3> points) {
-  if (points.size() < 4) throw Error(ErrorCode::InvalidArgument, "a convex hull needs at least 4 points");
-  std::vector<coordT> coordinates;
-  coordinates.reserve(3 * points.size());
-  for (const Vec3& p : points) coordinates.insert(coordinates.end(), {p.x, p.y, p.z});
-  MemoryStream messages;
-  auto qh = std::make_unique<qhT>();
-  qh_zero(qh.get(), messages.file());
+  double volume = 0;
   // Joggled input (QJ) instead of merged facets: no facet merging, which is most of
   // qhull's time, for a volume off by about the joggle (1e-11 of the points' extent).
-  char command[] = "qhull QJ";
-  const int status = qh_new_qhull(qh.get(), 3, static_cast<int>(points.size()), coordinates.data(), False, command,
-                                  nullptr, messages.file());
-  double volume = 0;
-  if (status == 0) {
-    qh_getarea(qh.get(), qh->facet_list);
+  runQhullWith(points, "qhull QJ", [&](qhT* qh) {
+    qh_getarea(qh, qh->facet_list);
     volume = qh->totvol;
-  }
-  qh_freeqhull(qh.get(), !qh_ALL);
-  int longMemory = 0, totalMemory = 0;
-  qh_memfreeshort(qh.get(), &longMemory, &totalMemory);
-  if (status != 0) {
-    const std::string why = messages.firstLine();
-    if (status == qh_ERRsingular || status == qh_ERRprec)
-      throw Error(ErrorCode::InvalidArgument, "the points span no volume, so they have no convex hull: " + why);
-    throw Error(ErrorCode::Internal, "qhull failed on a convex hull: " + why);
-  }
+  });
   return volume;
 }
 
