@@ -130,6 +130,35 @@ TEST_CASE("hulls: every part's hull contains the part and keeps within the verte
   }
 }
 
+TEST_CASE("hulls: an exact hull whose flat sides are merged facets has every triangle facing outward") {
+  // The cup's flat bottom and rim are facets qhull merges from many coplanar points; such a
+  // facet need not be convex, and a fan over it folded back into inward triangles.
+  const Shape cup = makeShape("cup");
+  const Decomposition d = decompose(cup.mesh, VsaOptions{});  // its bowl's part has such a bottom
+  std::vector<std::vector<Vec3>> pointSets{cup.mesh.points};
+  for (const Part& part : d.parts) pointSets.push_back(part.mesh.points);
+  for (std::size_t s = 0; s < pointSets.size(); ++s) {
+    CAPTURE(s);
+    const std::vector<Vec3>& points = pointSets[s];
+    const ConvexHull hull = convexHull(points, HullOptions{0});
+    CHECK(checkTopology(hull.mesh).isClosedSolid());
+    const double size = boundingBox(points).diagonal();
+    Index inward = 0;
+    for (Index f = 0; f < hull.mesh.numFaces(); ++f) {
+      const Triangle& t = hull.mesh.faces[f];
+      const Vec3 a = hull.mesh.points[t[0]], b = hull.mesh.points[t[1]], c = hull.mesh.points[t[2]];
+      // A sliver of collinear corners has no plane to test (see inflateToContain).
+      const double longest = std::max({squaredNorm(b - a), squaredNorm(c - b), squaredNorm(a - c)});
+      if (!(norm(cross(b - a, c - a)) > 1e-9 * longest)) continue;
+      const Vec3 n = faceNormal(hull.mesh, f);
+      double farthest = -std::numeric_limits<double>::infinity();
+      for (const Vec3& p : points) farthest = std::max(farthest, dot(n, p - a));
+      inward += farthest > 1e-9 * size;
+    }
+    CHECK(inward == 0);
+  }
+}
+
 TEST_CASE("hulls: the reduced hull of points on a sphere contains them all within the limit") {
   for (unsigned seed : {1u, 2u, 3u}) {
     const std::vector<Vec3> points = spherePoints(2000, seed);

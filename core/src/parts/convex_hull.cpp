@@ -189,6 +189,35 @@ std::vector<Vec3> reducedCorners(std::span<const Vec3> points, const QhullHull& 
   return corners;
 }
 
+/// Appends the triangles of one facet of normal `n`, its corners counter-clockwise about n,
+/// clipped ear by ear. A merged facet (a flat side of many coplanar points) need not be
+/// convex: a corner may lie inside the line of its neighbours, and a fan over it folds back
+/// into inward triangles.
+void triangulateFacet(std::span<const Vec3> points, std::vector<Index> polygon, Vec3 n, std::vector<Triangle>& out) {
+  auto turn = [&](Index a, Index b, Index c) { return dot(cross(points[b] - points[a], points[c] - points[b]), n); };
+  auto within = [&](Index p, Index a, Index b, Index c) {
+    return turn(a, b, p) >= 0 && turn(b, c, p) >= 0 && turn(c, a, p) >= 0;
+  };
+  while (polygon.size() > 3) {
+    const std::size_t k = polygon.size();
+    auto corner = [&](std::size_t i, int offset) { return polygon[(i + k + offset) % k]; };
+    std::size_t ear = k, sharpest = 0;
+    for (std::size_t i = 0; i < k && ear == k; ++i) {
+      const Index a = corner(i, -1), b = corner(i, 0), c = corner(i, 1);
+      if (turn(a, b, c) > turn(corner(sharpest, -1), corner(sharpest, 0), corner(sharpest, 1))) sharpest = i;
+      if (!(turn(a, b, c) > 0)) continue;
+      if (std::none_of(polygon.begin(), polygon.end(),
+                       [&](Index p) { return p != a && p != b && p != c && within(p, a, b, c); }))
+        ear = i;
+    }
+    // Rounding can leave no clean ear (corners all but collinear): clip the most convex one.
+    if (ear == k) ear = sharpest;
+    out.push_back({corner(ear, -1), corner(ear, 0), corner(ear, 1)});
+    polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(ear));
+  }
+  out.push_back({polygon[0], polygon[1], polygon[2]});
+}
+
 /// Triangulates a qhull hull of `points` into a compact mesh of its vertices.
 TriMesh hullMesh(std::span<const Vec3> points, const QhullHull& hull) {
   TriMesh mesh;
@@ -197,9 +226,12 @@ TriMesh hullMesh(std::span<const Vec3> points, const QhullHull& hull) {
     slot[v] = mesh.numVertices();
     mesh.points.push_back(points[v]);
   }
-  for (const std::vector<Index>& polygon : hull.facets)
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
-      mesh.faces.push_back({slot[polygon[0]], slot[polygon[k]], slot[polygon[k + 1]]});
+  std::vector<Triangle> triangles;
+  for (std::size_t f = 0; f < hull.facets.size(); ++f) {
+    triangles.clear();
+    triangulateFacet(points, hull.facets[f], hull.planes[f].n, triangles);
+    for (const Triangle& t : triangles) mesh.faces.push_back({slot[t[0]], slot[t[1]], slot[t[2]]});
+  }
   return mesh;
 }
 
