@@ -12,7 +12,8 @@ Functions: :func:`decompose` (arrays), :func:`decompose_file` (a mesh file, as
 ``sealdec decompose``), :func:`read_mesh`, :func:`write_mesh`, :func:`check` (the
 independent OpenVDB check, as ``sealdec check``), :func:`segment` (VSA, as
 ``sealdec segment``), :func:`evaluate` (the Princeton benchmark's metrics, as
-``sealdec eval``), :func:`shape` (the built-in solids with their ground truth) and
+``sealdec eval``), :func:`hulls` (convex collision hulls of the parts, as
+``sealdec decompose --hulls``), :func:`shape` (the built-in solids with their ground truth) and
 :func:`check_output_folder` (the rules on where sealdec may write). Many meshes on many
 machines: :mod:`sealdec.distributed` (Dask).
 
@@ -66,8 +67,8 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = [
     "decompose", "decompose_file", "read_mesh", "write_mesh", "check", "segment", "evaluate",
-    "shape", "shape_names", "check_output_folder", "default_options", "Decomposition", "Part",
-    "Mesh", "Shape", "Segmentation", "Stage", "Error", "InvalidArgumentError", "MissingFileError",
+    "shape", "shape_names", "check_output_folder", "default_options", "hulls", "Decomposition", "Part",
+    "Hull", "Mesh", "Shape", "Segmentation", "Stage", "Error", "InvalidArgumentError", "MissingFileError",
     "ParseError", "WriteFailedError", "MeshError", "OpenMeshError", "NonManifoldError",
     "BadOrientationError", "DegenerateFacesError", "SelfIntersectingError", "TetgenError",
     "TetgenFailedError", "BoundaryMismatchError", "CancelledError", "OutOfMemoryError",
@@ -124,6 +125,17 @@ class Segmentation(NamedTuple):
     converged: bool  #: the labels stopped changing before max_iterations
 
 
+class Hull(NamedTuple):
+    """The convex collision hull of one part (:func:`hulls`)."""
+
+    part: int  #: the index of its part in ``Decomposition.parts``
+    vertices: np.ndarray  #: (n, 3) float64, n <= max_vertices (unless that is 0)
+    faces: np.ndarray  #: (m, 3) uint32, closed and convex, counter-clockwise seen from outside
+    volume: float  #: of the hull
+    exact: bool  #: the exact convex hull of the part's vertices (False: reduced to max_vertices, so larger)
+    convexity: float  #: the part's volume over this hull's, in (0, 1]
+
+
 class Shape(NamedTuple):
     """A built-in solid (:func:`shape`): its mesh, and the primitive of every face."""
 
@@ -145,12 +157,14 @@ def default_options() -> dict:
     return dict(_core.default_options())
 
 
-def _options(proxies, metric, surface_boundary, lambda_, concavity, parts, max_parts, min_part, tet_quality,
-             max_tet_volume, no_smooth, repair, max_memory, threads) -> dict:
-    return dict(proxies=proxies, metric=metric, surface_boundary=surface_boundary, lambda_=lambda_,
-                concavity=concavity, parts=parts, max_parts=max_parts, min_part=min_part,
-                tet_quality=tet_quality, max_tet_volume=max_tet_volume,
-                no_smooth=no_smooth, repair=repair, max_memory=max_memory, threads=threads)
+#: The keyword options decompose and decompose_file hand to the library, in the library's
+#: order; each function's signature spells them out with their defaults.
+_OPTION_NAMES = tuple(_core.default_options())
+
+
+def _options(arguments: dict) -> dict:
+    """The options among a call's arguments (its ``locals()`` on entry)."""
+    return {name: arguments[name] for name in _OPTION_NAMES}
 
 
 def _run(call: Callable[..., Decomposition], progress: Optional[ProgressCallback], cancel: Optional[CancelFlag],
@@ -187,6 +201,7 @@ def decompose(
     parts: int = 0,
     max_parts: int = 0,
     min_part: float = 0.002,
+    convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
     no_smooth: bool = False,
@@ -232,6 +247,12 @@ def decompose(
     min_part
         No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)
         (``--min-part``).
+    convexity
+        Cut parts whose volume over their convex hull's is below this further, until each
+        reaches it or ``max_parts`` stops it: for collision hulls (:func:`hulls`). In
+        [0, 1]; 0 = off; not applied with ``parts`` (``--convexity``; the CLI's ``--hulls``
+        implies 0.5 where :func:`hulls` implies nothing). The parts still below it are
+        ``Decomposition.below_convexity``.
     tet_quality
         TetGen's radius-edge bound (-q); 0 = none (``--tet-quality``).
     max_tet_volume
@@ -263,7 +284,10 @@ def decompose(
     Returns a :class:`Decomposition`: ``parts`` (each with ``vertices``, ``faces``,
     ``volume``, ``area``, ``cut_area``, ``input_faces``; the arrays are read-only views on
     the result, which their ``base`` keeps alive), ``face_labels`` (the part of every input
-    face, as ``faces.seg``), ``repair``, ``report`` (report.json's content), ``warnings``,
+    face, as ``faces.seg``), ``cuts`` (one dict per cut; ``convexity`` is True for the
+    cuts made for the ``convexity`` option), ``below_convexity`` (a tuple of the indices
+    of the parts still below ``convexity``: no boundary left to cut along, or stopped by
+    ``max_parts``; empty when it is 0), ``repair``, ``report`` (report.json's content), ``warnings``,
     ``surface`` (the surface decomposed, when the repair changed it) and
     ``write(out_dir, force=False)``, which writes the CLI's output folder.
 
@@ -272,8 +296,7 @@ def decompose(
     may not or cannot fix, ResourceLimitError for the memory limit, CancelledError; and
     KeyboardInterrupt when Ctrl-C stops the run.
     """
-    options = _options(proxies, metric, surface_boundary, lambda_, concavity, parts, max_parts, min_part,
-                       tet_quality, max_tet_volume, no_smooth, repair, max_memory, threads)
+    options = _options(locals())
     return _run(_core.decompose, progress, cancel, vertices, faces, labels, options)
 
 
@@ -289,6 +312,7 @@ def decompose_file(
     parts: int = 0,
     max_parts: int = 0,
     min_part: float = 0.002,
+    convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
     no_smooth: bool = False,
@@ -305,8 +329,7 @@ def decompose_file(
     what the CLI knows of the file: its path in the report, the reader's warnings, and the
     labels of a file of polygons, which ``face_labels`` gives per polygon of the file.
     """
-    options = _options(proxies, metric, surface_boundary, lambda_, concavity, parts, max_parts, min_part,
-                       tet_quality, max_tet_volume, no_smooth, repair, max_memory, threads)
+    options = _options(locals())
     return _run(_core.decompose_file, progress, cancel, os.fspath(path), "" if seg is None else os.fspath(seg),
                 options)
 
@@ -414,6 +437,29 @@ def check(
     if isinstance(decomposition_or_dir, Decomposition):
         return decomposition_or_dir._verify(vertices, faces, float(voxel_size), bool(topology))
     return _check_folder(Path(os.fspath(decomposition_or_dir)), vertices, faces, float(voxel_size), bool(topology))
+
+
+def hulls(decomposition: Decomposition, *, max_vertices: int = 64) -> list[Hull]:
+    """One convex collision hull per part of a decomposition, in part order (sealdec/hulls.h).
+
+    Each :class:`Hull` contains every vertex of its part. A part whose exact convex hull has
+    more than ``max_vertices`` vertices gets a reduced hull of at most that many (physics
+    engines limit them; V-HACD's default is 64): an intersection of support planes of the
+    part, so larger than the exact hull, with ``exact`` False; 0 = no limit, the exact hull
+    of every part. The hulls ``sealdec decompose --hulls --hull-vertices N`` writes.
+
+    ``convexity`` is the part's volume over its hull's; with ``max_vertices=0`` it is the
+    measure ``decompose(convexity=C)`` holds the parts to (a reduced hull gives less).
+    Raises InvalidArgumentError for a ``max_vertices`` other than 0 or 4..1000000.
+    """
+    if not isinstance(decomposition, Decomposition):
+        raise InvalidArgumentError(f"hulls takes a sealdec.Decomposition; got {decomposition!r}")
+    if (isinstance(max_vertices, bool) or not isinstance(max_vertices, (int, np.integer))
+            or not (max_vertices == 0 or 4 <= max_vertices <= 1_000_000)):
+        raise InvalidArgumentError(f"max_vertices must be 0 (no limit) or a whole number from 4 to 1000000; "
+                                   f"got {max_vertices!r}")
+    return [Hull(h["part"], h["vertices"], h["faces"], h["volume"], h["exact"], h["convexity"])
+            for h in decomposition._hulls(int(max_vertices))]
 
 
 def segment(

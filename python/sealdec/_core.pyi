@@ -9,6 +9,7 @@ _Path = Union[str, PathLike[str]]
 
 __version__: str
 ERROR_CODES: dict[str, int]
+HULL_MAX_VERTICES: int
 
 class Part:
     """One closed part of a decomposition; its arrays are read-only views."""
@@ -45,7 +46,11 @@ class Decomposition:
     def surface(self) -> Optional[tuple[np.ndarray, np.ndarray]]:
         """The surface decomposed (vertices, faces), when the repair changed the input."""
     @property
-    def cuts(self) -> list[dict[str, Any]]: ...
+    def cuts(self) -> list[dict[str, Any]]:
+        """One dict per cut; its ``convexity`` is True for a cut made for the convexity option."""
+    @property
+    def below_convexity(self) -> tuple[int, ...]:
+        """The indices of the parts still below the convexity option (empty when it is 0)."""
     @property
     def repair(self) -> dict[str, Any]: ...
     @property
@@ -59,6 +64,8 @@ class Decomposition:
     def write(self, out_dir: _Path, force: bool = False) -> None:
         """Writes the output folder of `sealdec decompose -o` (parts, faces.seg, report.json)."""
     def _verify(self, vertices: Any, faces: Any, voxel_size: float, topology: bool) -> dict[str, Any]: ...
+    def _hulls(self, max_vertices: int) -> list[dict[str, Any]]:
+        """computeHulls: per part its index, vertices, faces, volume, exact and convexity."""
 
 def default_options() -> dict[str, Any]: ...
 def check_options(options: dict[str, Any]) -> None: ...

@@ -19,6 +19,7 @@
 #include "sealdec/decomposition_io.h"
 #include "sealdec/mesh_io.h"
 #include "sealdec/helper_programs.h"
+#include "sealdec/hulls.h"
 #include "sealdec/metrics.h"
 #include "sealdec/output_folder.h"
 #include "sealdec/seg_io.h"
@@ -152,6 +153,24 @@ py::dict verifyResult(const Result& result, const py::object& vertices, const py
   }
   if (!d.surface.faces.empty()) return verifyParts(d.surface, parts, options);
   return verifyParts(meshFromArrays(vertices, faces), parts, options);
+}
+
+/// sealdec.hulls: the parts' collision hulls (computeHulls), as copies the caller owns.
+py::list hullsOf(const Result& result, Index maxVertices) {
+  std::vector<ConvexHull> hulls;
+  {
+    const py::gil_scoped_release release;
+    hulls = computeHulls(result.decomposition, HullOptions{.maxVertices = maxVertices});
+  }
+  py::list list;
+  for (std::size_t p = 0; p < hulls.size(); ++p) {
+    const ConvexHull& h = hulls[p];
+    list.append(py::dict(py::arg("part") = p, py::arg("vertices") = pointsCopy(h.mesh.points),
+                         py::arg("faces") = facesCopy(h.mesh.faces), py::arg("volume") = h.volume,
+                         py::arg("exact") = h.exact,
+                         py::arg("convexity") = convexity(result.decomposition.parts[p], h)));
+  }
+  return list;
 }
 
 py::tuple readMeshFile(const fs::path& path) {
@@ -342,9 +361,17 @@ void bindResult(py::module_& m) {
                                    py::arg("alpha") = c.alpha, py::arg("cost") = c.cost, py::arg("tets") = c.tets,
                                    py::arg("depth") = c.depth, py::arg("banded") = c.banded, py::arg("rank") = c.rank,
                                    py::arg("score") = c.score, py::arg("node") = c.node,
-                                   py::arg("children") = py::make_tuple(c.children[0], c.children[1])));
+                                   py::arg("children") = py::make_tuple(c.children[0], c.children[1]),
+                                   py::arg("convexity") = c.convexity));
             return cuts;
           })
+      .def_property_readonly("below_convexity",
+                             [](const Result& r) {
+                               py::tuple below(r.decomposition.belowConvexity.size());
+                               for (std::size_t i = 0; i < below.size(); ++i)
+                                 below[i] = r.decomposition.belowConvexity[i];
+                               return below;
+                             })
       .def_property_readonly("repair", [](const Result& r) { return repairDict(r.decomposition.repair); })
       .def_property_readonly(
           "report",
@@ -361,6 +388,7 @@ void bindResult(py::module_& m) {
           },
           py::arg("out_dir"), py::arg("force") = false)
       .def("_verify", &verifyResult)
+      .def("_hulls", &hullsOf, py::arg("max_vertices"))
       .def("__repr__", [](const Result& r) {
         return "<sealdec.Decomposition: " + std::to_string(r.decomposition.parts.size()) + " parts, " +
                std::to_string(r.decomposition.cuts.size()) + " cuts, repair " +
@@ -422,5 +450,6 @@ PYBIND11_MODULE(_core, m) {
         ErrorCode::ResourceLimit, ErrorCode::MissingComponent, ErrorCode::Internal})
     codes[codeName(c)] = static_cast<int>(c);
   m.attr("ERROR_CODES") = codes;
+  m.attr("HULL_MAX_VERTICES") = HullOptions{}.maxVertices;  // sealdec.hulls' default, which a test holds to it
   m.attr("__version__") = SEALDEC_VERSION;
 }

@@ -146,6 +146,11 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const double minPart = number(options, "min_part");
   if (!(minPart >= 0 && minPart < 0.5)) throw invalid("min_part must lie in [0, 0.5); got " + std::to_string(minPart));
   args.options.parts.minPart = minPart;
+  // 0 is off; MeshRunArgs::convexity's "not given" (negative) is the CLI's, for --hulls.
+  const double convexity = number(options, "convexity");
+  if (!(convexity >= 0 && convexity <= 1))
+    throw invalid("convexity must lie in [0, 1] (0 = off); got " + std::to_string(convexity));
+  args.convexity = convexity;
   args.options.tet.quality = nonNegative(options, "tet_quality");
   args.options.tet.maxVolume = nonNegative(options, "max_tet_volume");
   const py::object noSmooth = option(options, "no_smooth");
@@ -171,6 +176,7 @@ py::dict defaultOptions() {
   d["parts"] = o.parts.count;
   d["max_parts"] = o.parts.maxCount;
   d["min_part"] = o.parts.minPart;
+  d["convexity"] = o.parts.convexity;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;
   d["no_smooth"] = args.noSmooth;
