@@ -289,7 +289,9 @@ def decompose(
     of the parts still below ``convexity``: no boundary left to cut along, or stopped by
     ``max_parts``; empty when it is 0), ``repair``, ``report`` (report.json's content), ``warnings``,
     ``surface`` (the surface decomposed, when the repair changed it) and
-    ``write(out_dir, force=False)``, which writes the CLI's output folder.
+    ``write(out_dir, force=False, hulls=False, hull_vertices=64)``, which writes the CLI's
+    output folder (with ``hulls``, each part's hull beside it and their figures in the
+    report, as ``--hulls --hull-vertices N``).
 
     Raises :class:`sealdec.Error` subclasses with the CLI's meaning: InvalidArgumentError
     (a ValueError) for a bad array or option, MeshError subclasses for a surface the repair
@@ -446,7 +448,8 @@ def hulls(decomposition: Decomposition, *, max_vertices: int = 64) -> list[Hull]
     more than ``max_vertices`` vertices gets a reduced hull of at most that many (physics
     engines limit them; V-HACD's default is 64): an intersection of support planes of the
     part, so larger than the exact hull, with ``exact`` False; 0 = no limit, the exact hull
-    of every part. The hulls ``sealdec decompose --hulls --hull-vertices N`` writes.
+    of every part. The hulls ``sealdec decompose --hulls --hull-vertices N`` writes, as
+    ``Decomposition.write(out_dir, hulls=True, hull_vertices=N)`` does.
 
     ``convexity`` is the part's volume over its hull's; with ``max_vertices=0`` it is the
     measure ``decompose(convexity=C)`` holds the parts to (a reduced hull gives less).
@@ -454,12 +457,8 @@ def hulls(decomposition: Decomposition, *, max_vertices: int = 64) -> list[Hull]
     """
     if not isinstance(decomposition, Decomposition):
         raise InvalidArgumentError(f"hulls takes a sealdec.Decomposition; got {decomposition!r}")
-    if (isinstance(max_vertices, bool) or not isinstance(max_vertices, (int, np.integer))
-            or not (max_vertices == 0 or 4 <= max_vertices <= 1_000_000)):
-        raise InvalidArgumentError(f"max_vertices must be 0 (no limit) or a whole number from 4 to 1000000; "
-                                   f"got {max_vertices!r}")
     return [Hull(h["part"], h["vertices"], h["faces"], h["volume"], h["exact"], h["convexity"])
-            for h in decomposition._hulls(int(max_vertices))]
+            for h in decomposition._hulls(max_vertices)]
 
 
 def segment(

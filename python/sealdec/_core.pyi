@@ -61,10 +61,11 @@ class Decomposition:
     @property
     def seconds(self) -> float:
         """Wall seconds of the library's decompose() call, conversions excluded."""
-    def write(self, out_dir: _Path, force: bool = False) -> None:
-        """Writes the output folder of `sealdec decompose -o` (parts, faces.seg, report.json)."""
+    def write(self, out_dir: _Path, force: bool = False, hulls: bool = False, hull_vertices: int = 64) -> None:
+        """Writes the output folder of `sealdec decompose -o` (parts, faces.seg, report.json);
+        with hulls, each part's hull beside it (hull-NNN.obj), as `--hulls --hull-vertices N`."""
     def _verify(self, vertices: Any, faces: Any, voxel_size: float, topology: bool) -> dict[str, Any]: ...
-    def _hulls(self, max_vertices: int) -> list[dict[str, Any]]:
+    def _hulls(self, max_vertices: Any) -> list[dict[str, Any]]:
         """computeHulls: per part its index, vertices, faces, volume, exact and convexity."""
 
 def default_options() -> dict[str, Any]: ...

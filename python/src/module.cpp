@@ -156,11 +156,12 @@ py::dict verifyResult(const Result& result, const py::object& vertices, const py
 }
 
 /// sealdec.hulls: the parts' collision hulls (computeHulls), as copies the caller owns.
-py::list hullsOf(const Result& result, Index maxVertices) {
+py::list hullsOf(const Result& result, const py::object& maxVertices) {
+  const HullOptions options{.maxVertices = hullVertexLimit(maxVertices, "max_vertices")};
   std::vector<ConvexHull> hulls;
   {
     const py::gil_scoped_release release;
-    hulls = computeHulls(result.decomposition, HullOptions{.maxVertices = maxVertices});
+    hulls = computeHulls(result.decomposition, options);
   }
   py::list list;
   for (std::size_t p = 0; p < hulls.size(); ++p) {
@@ -380,13 +381,16 @@ void bindResult(py::module_& m) {
       .def_property_readonly("seconds", [](const Result& r) { return r.seconds; })
       .def(
           "write",
-          [](const Result& r, const fs::path& dir, bool force) {
-            const py::gil_scoped_release release;
+          [](const Result& r, const fs::path& dir, bool force, bool hulls, const py::object& hullVertices) {
             cli::MeshRunSettings settings;  // the parts as OBJ files, as `sealdec decompose` writes them
             settings.force = force;
+            settings.output.hulls = hulls;  // --hulls --hull-vertices N
+            settings.output.hullOptions.maxVertices = hullVertexLimit(hullVertices, "hull_vertices");
+            const py::gil_scoped_release release;
             cli::writeMeshOutput(dir, r.decomposition, r.prepared, settings);
           },
-          py::arg("out_dir"), py::arg("force") = false)
+          py::arg("out_dir"), py::arg("force") = false, py::arg("hulls") = false,
+          py::arg("hull_vertices") = HullOptions{}.maxVertices)
       .def("_verify", &verifyResult)
       .def("_hulls", &hullsOf, py::arg("max_vertices"))
       .def("__repr__", [](const Result& r) {

@@ -164,6 +164,18 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   return cli::resolveMeshRun(args);
 }
 
+Index hullVertexLimit(const py::object& value, const char* name) {
+  long long n = -1;
+  if (!py::isinstance<py::bool_>(value)) try {
+      n = value.cast<long long>();
+    } catch (const py::cast_error&) {
+    }
+  if (n != 0 && (n < 4 || n > 1'000'000))
+    throw invalid(std::string(name) + " must be 0 (no limit) or a whole number from 4 to 1000000; got " +
+                  reprText(value));
+  return static_cast<Index>(n);
+}
+
 py::dict defaultOptions() {
   const cli::MeshRunArgs args;
   const DecomposeOptions& o = args.options;

@@ -21,6 +21,11 @@ namespace py = pybind11;
 /// @throw Error(InvalidArgument) naming the option, as the CLI's parser would refuse it.
 cli::MeshRunSettings settingsFromOptions(const py::dict& options);
 
+/// A limit on a hull's vertices as --hull-vertices takes it: 0 (no limit) or 4..1000000, a
+/// whole number (no bool). `name` stands for the argument in the message.
+/// @throw Error(InvalidArgument) otherwise.
+Index hullVertexLimit(const py::object& value, const char* name);
+
 /// The options' defaults, which are the CLI's: the Python signature repeats them, and a
 /// test holds it to these.
 py::dict defaultOptions();

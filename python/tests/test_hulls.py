@@ -11,7 +11,7 @@ import pytest
 
 import sealdec
 from sealdec import _core
-from conftest import run_cli
+from conftest import files_of, report_without_times, run_cli
 
 #: Asked of the parts below; the cup's default parts (its open bowl) fall short of it.
 TARGET = 0.9
@@ -117,17 +117,32 @@ def test_hulls_and_convexity_are_the_clis(tmp_path, cli, cup, convex_cup_parts):
         (p["hull"]["volume"], p["hull"]["exact"], p["hull"]["convexity"], p["hull"]["vertices"], p["hull"]["faces"])
         for p in report["parts"]]
     assert [d.report["parts"][p]["name"] for p in d.below_convexity] == report["convexity"]["parts_below"]
+    # The folder with the hulls beside the parts, as the CLI writes it.
+    d.write(tmp_path / "python", hulls=True, hull_vertices=24)
+    assert "hull-000.obj" in files_of(tmp_path / "cli")
+    assert files_of(tmp_path / "python") == files_of(tmp_path / "cli")
+    written, expected = (report_without_times(tmp_path / f) for f in ("python", "cli"))
+    for r in (written, expected):
+        r["hulls"].pop("seconds")
+    assert written == expected
 
 
-def test_the_hull_limit_defaults_to_the_librarys():
+def test_the_hull_limit_defaults_to_the_librarys(tmp_path, cup_parts):
     assert inspect.signature(sealdec.hulls).parameters["max_vertices"].default == _core.HULL_MAX_VERTICES == 64
+    cup_parts.write(tmp_path / "out", hulls=True)
+    assert json.loads((tmp_path / "out" / "report.json").read_text())["hulls"]["max_vertices"] == 64
+    cup_parts.write(tmp_path / "plain")
+    assert not any(p.name.startswith("hull") for p in (tmp_path / "plain").iterdir())
 
 
 @pytest.mark.parametrize("max_vertices", [3, 1, -1, True, 2.5, "64", 2_000_000])
-def test_a_bad_hull_limit_is_refused(cup_parts, max_vertices):
-    with pytest.raises(sealdec.InvalidArgumentError, match="max_vertices must be 0") as caught:
+def test_a_bad_hull_limit_is_refused(tmp_path, cup_parts, max_vertices):
+    with pytest.raises(sealdec.InvalidArgumentError, match="^max_vertices must be 0 \\(no limit\\)") as caught:
         sealdec.hulls(cup_parts, max_vertices=max_vertices)
     assert isinstance(caught.value, ValueError) and caught.value.exit_status == 2
+    with pytest.raises(sealdec.InvalidArgumentError, match="^hull_vertices must be 0 \\(no limit\\)"):
+        cup_parts.write(tmp_path / "out", hulls=True, hull_vertices=max_vertices)
+    assert not (tmp_path / "out").exists()
 
 
 def test_hulls_take_a_decomposition_only(cup):
