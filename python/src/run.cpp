@@ -146,6 +146,11 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const double minPart = number(options, "min_part");
   if (!(minPart >= 0 && minPart < 0.5)) throw invalid("min_part must lie in [0, 0.5); got " + std::to_string(minPart));
   args.options.parts.minPart = minPart;
+  // 0 is off; MeshRunArgs::convexity's "not given" (negative) is the CLI's, for --hulls.
+  const double convexity = number(options, "convexity");
+  if (!(convexity >= 0 && convexity <= 1))
+    throw invalid("convexity must lie in [0, 1] (0 = off); got " + std::to_string(convexity));
+  args.convexity = convexity;
   args.options.tet.quality = nonNegative(options, "tet_quality");
   args.options.tet.maxVolume = nonNegative(options, "max_tet_volume");
   const py::object noSmooth = option(options, "no_smooth");
@@ -157,6 +162,18 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   args.maxMemory = memoryText(option(options, "max_memory"));
   whole(option(options, "threads"), "threads", 0);
   return cli::resolveMeshRun(args);
+}
+
+Index hullVertexLimit(const py::object& value, const char* name) {
+  long long n = -1;
+  if (!py::isinstance<py::bool_>(value)) try {
+      n = value.cast<long long>();
+    } catch (const py::cast_error&) {
+    }
+  if (n != 0 && (n < 4 || n > 1'000'000))
+    throw invalid(std::string(name) + " must be 0 (no limit) or a whole number from 4 to 1000000; got " +
+                  reprText(value));
+  return static_cast<Index>(n);
 }
 
 py::dict defaultOptions() {
@@ -171,6 +188,7 @@ py::dict defaultOptions() {
   d["parts"] = o.parts.count;
   d["max_parts"] = o.parts.maxCount;
   d["min_part"] = o.parts.minPart;
+  d["convexity"] = o.parts.convexity;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;
   d["no_smooth"] = args.noSmooth;
