@@ -251,7 +251,7 @@ def decompose(
         Cut parts whose volume over their convex hull's is below this further, until each
         reaches it or ``max_parts`` stops it: for collision hulls (:func:`hulls`). In
         [0, 1]; 0 = off; not applied with ``parts`` (``--convexity``; the CLI's ``--hulls``
-        implies 0.5 where :func:`hulls` implies nothing). The parts still below it are
+        implies 0.8 where :func:`hulls` implies nothing). The parts still below it are
         ``Decomposition.below_convexity``.
     tet_quality
         TetGen's radius-edge bound (-q); 0 = none (``--tet-quality``).
@@ -286,7 +286,7 @@ def decompose(
     the result, which their ``base`` keeps alive), ``face_labels`` (the part of every input
     face, as ``faces.seg``), ``cuts`` (one dict per cut; ``convexity`` is True for the
     cuts made for the ``convexity`` option), ``below_convexity`` (a tuple of the indices
-    of the parts still below ``convexity``: no boundary left to cut along, or stopped by
+    of the parts still below ``convexity``: no cut that pays, or stopped by
     ``max_parts``; empty when it is 0), ``repair``, ``report`` (report.json's content), ``warnings``,
     ``surface`` (the surface decomposed, when the repair changed it) and
     ``write(out_dir, force=False, hulls=False, hull_vertices=64)``, which writes the CLI's
