@@ -82,7 +82,7 @@ TEST_CASE("cli outputs: --hulls cuts for convexity by default, --convexity sets 
   INFO(r.err);
   REQUIRE(r.status == 0);
   nlohmann::json j = report(s.dir / "a");
-  CHECK(j["convexity"]["target"] == 0.8);
+  CHECK(j["convexity"]["target"] == 0.85);
   CHECK(j["parts"].size() >= 2);  // the L is no part a hull fits
   for (const auto& cut : j["cuts"]) CHECK(cut["convexity"] == true);
   r = sealdecCli(run + s.path("b") + " --convexity 0", s.dir);

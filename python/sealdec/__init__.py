@@ -251,7 +251,7 @@ def decompose(
         Cut parts whose volume over their convex hull's is below this further, until each
         reaches it or ``max_parts`` stops it: for collision hulls (:func:`hulls`). In
         [0, 1]; 0 = off; not applied with ``parts`` (``--convexity``; the CLI's ``--hulls``
-        implies 0.8 where :func:`hulls` implies nothing). The parts still below it are
+        implies 0.85 where :func:`hulls` implies nothing). The parts still below it are
         ``Decomposition.below_convexity``.
     tet_quality
         TetGen's radius-edge bound (-q); 0 = none (``--tet-quality``).

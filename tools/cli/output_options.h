@@ -19,7 +19,7 @@ namespace sealdec::cli {
 /// The convexity --hulls asks of the parts when --convexity is not given: the knee of the
 /// summed hull volume over C on meshes other than the ones reported (docs/benchmarks.md,
 /// "Collision hulls").
-inline constexpr double kHullsConvexity = 0.8;
+inline constexpr double kHullsConvexity = 0.85;
 
 /// The folder's options as the command line gives them.
 struct FolderOutputArgs {
