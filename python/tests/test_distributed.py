@@ -136,3 +136,18 @@ def test_bad_options_and_meshes_are_refused_before_any_task(tmp_path, client, me
     with pytest.raises(sealdec.InvalidArgumentError, match="not a mesh file"):
         sd.decompose_many([meshes / "box.txt"], tmp_path / "out", client)
     assert not (tmp_path / "out").exists()
+
+
+def test_the_command_takes_the_part_options(tmp_path, client, meshes):
+    from sealdec.distributed.__main__ import main
+
+    out = tmp_path / "out"
+    status = main([str(meshes), "-o", str(out), "--scheduler", client.scheduler.address, "--parts", "2",
+                   "--min-part", "0.01", "--convexity", "0.5", "-q"])
+    assert status == 1  # the broken mesh
+    for name in ("dumbbell", "lbracket", "tpipe"):
+        report = json.loads((out / name / "report.json").read_text())
+        assert len(report["parts"]) == 2, name
+        assert report["options"]["parts"] == 2
+        assert report["options"]["min_part"] == 0.01
+        assert report["options"]["convexity"] == 0.5

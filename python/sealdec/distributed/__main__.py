@@ -39,6 +39,14 @@ def parser() -> argparse.ArgumentParser:
                             "(default without --scheduler: one per core)")
     p.add_argument("--threads", type=int, default=0,
                    help="threads of each mesh's run (0 = the worker machine's cores shared among its task slots)")
+    p.add_argument("--parts", type=int, default=defaults["parts"],
+                   help="exactly N parts where the shape allows (0 = the default stopping rule)")
+    p.add_argument("--max-parts", type=int, default=defaults["max_parts"], help="at most N parts (0 = no bound)")
+    p.add_argument("--min-part", type=float, default=defaults["min_part"],
+                   help="no cut leaves a part below this fraction of its solid's volume (default %(default)s)")
+    p.add_argument("--convexity", type=float, default=defaults["convexity"],
+                   help="cut parts below this fraction of their convex hull's volume further; 0 = off "
+                        "(default %(default)s)")
     p.add_argument("--proxies", type=_proxies, default=defaults["proxies"],
                    help="VSA proxies for the regions: a count or 'auto' (default %(default)s)")
     p.add_argument("--metric", choices=["l21", "l2"], default=defaults["metric"],
@@ -99,8 +107,9 @@ def report(summary: dict) -> None:
 
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
-    options = {k: getattr(args, k) for k in ("proxies", "metric", "surface_boundary", "lambda_", "concavity",
-                                             "tet_quality", "max_tet_volume", "no_smooth", "repair", "max_memory")}
+    options = {k: getattr(args, k) for k in ("parts", "max_parts", "min_part", "convexity", "proxies", "metric",
+                                             "surface_boundary", "lambda_", "concavity", "tet_quality",
+                                             "max_tet_volume", "no_smooth", "repair", "max_memory")}
     try:
         if args.scheduler:
             client = sd.distributed.Client(args.scheduler, set_as_default=False)
