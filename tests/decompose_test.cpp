@@ -1,6 +1,14 @@
 #include <doctest/doctest.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <condition_variable>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <thread>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -173,6 +181,15 @@ TEST_CASE("decompose: outputs are identical with 1 and 2 threads, run after run"
     }
     REQUIRE(a.cuts.size() == b.cuts.size());
     for (std::size_t c = 0; c < a.cuts.size(); ++c) CHECK(a.cuts[c].cost == b.cuts[c].cost);
+  }
+  // The default path, where the check, VSA and the surface's measures run while TetGen does.
+  const Decomposition c = decompose(shape.mesh, VsaOptions{}, one), e = decompose(shape.mesh, VsaOptions{}, two);
+  CHECK(c.stats.surfaceChecked);
+  REQUIRE(c.parts.size() == e.parts.size());
+  CHECK((c.facePart == e.facePart));
+  for (std::size_t p = 0; p < c.parts.size(); ++p) {
+    CHECK((c.parts[p].mesh.faces == e.parts[p].mesh.faces));
+    CHECK((c.parts[p].mesh.points == e.parts[p].mesh.points));
   }
 }
 
@@ -405,6 +422,89 @@ TEST_CASE("tetrahedralize: TetGen runs in this build's worker, where an input it
   CHECK(partsVolume == doctest::Approx(signedVolume(nested)).epsilon(1e-9));
 }
 
+namespace {
+
+/// The TetGen workers this process has started and not yet reaped (children named
+/// sealdec-tetgen in /proc).
+std::vector<pid_t> tetgenWorkers() {
+  std::vector<pid_t> found;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+    std::ifstream in(entry.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // pid (comm) state ppid ...
+    const std::size_t open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    char state = 0;
+    pid_t parent = 0;
+    rest >> state >> parent;
+    if (parent == ::getpid() && stat.substr(open + 1, close - open - 1) == "sealdec-tetgen")
+      found.push_back(std::stoi(name));
+  }
+  return found;
+}
+
+}  // namespace
+
+TEST_CASE("decompose: TetGen starts before the check, and the check's refusal kills it at once") {
+  REQUIRE_FALSE(tetgenWorkerPath().empty());
+  // Closed, outward and manifold, so TetGen is started; the boxes cross, so the check refuses.
+  const TriMesh overlapping = test::join(test::box(), test::box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}));
+  for (RepairMode mode : {RepairMode::Never, RepairMode::Auto}) {
+    CAPTURE(static_cast<int>(mode));
+    // When the check starts, TetGen's worker already runs: it is stopped (SIGSTOP) so that
+    // it can never answer. Only a kill ends it; a decomposition that waited for it would
+    // hang, so a watchdog ends it after a minute, and says so.
+    std::vector<pid_t> stopped;
+    std::mutex m;
+    std::condition_variable done;
+    bool finished = false, watchdogFired = false;
+    DecomposeOptions options;
+    options.repair.mode = mode;
+    options.progress = [&](const Progress& p) {
+      std::lock_guard<std::mutex> lock(m);
+      if (p.stage != Stage::Check || !stopped.empty()) return;  // the input's check only, not the repaired one's
+      stopped = tetgenWorkers();
+      for (pid_t pid : stopped) ::kill(pid, SIGSTOP);
+    };
+    std::thread watchdog([&] {
+      std::unique_lock<std::mutex> lock(m);
+      if (done.wait_for(lock, std::chrono::seconds(60), [&] { return finished; })) return;
+      watchdogFired = true;
+      for (pid_t pid : stopped) ::kill(pid, SIGKILL);
+    });
+    std::optional<ErrorCode> code;
+    std::optional<Decomposition> d;
+    try {
+      d = decompose(overlapping, VsaOptions{}, options);
+    } catch (const Error& e) {
+      code = e.code();
+    }
+    {
+      std::lock_guard<std::mutex> lock(m);
+      finished = true;
+    }
+    done.notify_all();
+    watchdog.join();
+    CHECK(stopped.size() == 1);  // TetGen was running while the input was checked
+    CHECK_FALSE(watchdogFired);  // and was killed, not waited for
+    for (pid_t pid : stopped) CHECK((::kill(pid, 0) == -1 && errno == ESRCH));  // and reaped
+    if (mode == RepairMode::Never) {
+      // The check's error, not TetGen's (which crashes on this input).
+      CHECK((code == ErrorCode::SelfIntersecting));
+    } else {
+      // The refused input goes through the repair, as it would without the overlap.
+      REQUIRE(d);
+      CHECK((d->repair.method != RepairMethod::None));
+      INFO(d->repair.inputProblems);
+      CHECK(d->repair.inputProblems.find("cross") != std::string::npos);
+      for (const Part& part : d->parts) CHECK(checkTopology(part.mesh).isClosedSolid());
+    }
+  }
+}
+
 TEST_CASE("decompose: progress reports every stage in order, every cut, and nothing left to decide at the end") {
   const Shape shape = makeShape("dumbbell");
   for (unsigned threads : {1u, 2u}) {
@@ -422,7 +522,8 @@ TEST_CASE("decompose: progress reports every stage in order, every cut, and noth
     std::vector<Stage> stages;
     for (const Progress& p : seen)
       if (stages.empty() || stages.back() != p.stage) stages.push_back(p.stage);
-    CHECK((stages == std::vector<Stage>{Stage::Repair, Stage::Tetrahedralize, Stage::Cut, Stage::Assemble}));
+    // A sound input is checked while TetGen runs, with no repair stage.
+    CHECK((stages == std::vector<Stage>{Stage::Check, Stage::Tetrahedralize, Stage::Cut, Stage::Assemble}));
     CHECK((seen.back().stage == Stage::Assemble));
     CHECK(seen.back().cutsMade == d.cuts.size());
     CHECK(seen.back().pending == 0);

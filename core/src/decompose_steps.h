@@ -5,11 +5,13 @@
 /// a RunBoth or ForEach from the caller.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 
 #include "cut/maxflow.h"
 #include "sealdec/decompose.h"
+#include "sealdec/error.h"
 #include "sealdec/topology.h"
 #include "tet/tet_mesh.h"
 
@@ -87,22 +89,34 @@ struct CutChoice {
   double alpha = 0;              ///< in units of π
 };
 
+/// The check's refusal of the input (checkSurface's Error) as prepareSolid throws it, so
+/// that the repair before the decomposition can tell it from the errors of later steps.
+struct CheckRefused : Error {
+  using Error::Error;
+};
+
 /// Checks and tetrahedralizes the input and builds the regions. `labels` holds one
 /// integer per input face (any values). Fills the input and tet counts of `stats`.
-/// @throw Error on an input that is not a closed solid or that TetGen cannot take.
+/// @throw CheckRefused on an input that is not a closed solid; Error where TetGen cannot
+///        take it.
 std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
                                                      const DecomposeOptions& options, DecomposeStats& stats);
 
-/// prepareProblem in two steps, so that the labels may be computed while TetGen runs:
-/// prepareSolid checks the options and the input, tetrahedralizes and measures the
-/// surface (fills the check and tet figures of `stats`); setRegions then builds the
-/// regions of `labels` (one per face) and merges the small ones.
+/// Work on a problem that needs only its surface and measures (not its tets).
+using SurfaceWork = std::function<void(DecompositionProblem&)>;
+
+/// prepareProblem with the regions left to `besideTetgen`, so that the labels may be
+/// computed while TetGen runs: checks the options, starts TetGen in its worker, then,
+/// while it runs, checks the input (fills the check figures of `stats`), measures the
+/// surface (measureSurface) and calls `besideTetgen` (e.g. the segmentation, then
+/// setRegions, which builds the regions of the labels and merges the small ones); then
+/// waits for the tets. A refusal of the check, or an error of `besideTetgen`, kills the
+/// worker at once.
 std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
-                                                   DecomposeStats& stats);
+                                                   DecomposeStats& stats, const SurfaceWork& besideTetgen = {});
 void setRegions(DecompositionProblem& problem, std::span<const std::int32_t> labels, DecomposeStats& stats);
 /// The measures of the surface the cuts read (edges, face neighbours and areas, dihedral
-/// angles, edge lengths) and the scratch array of the tets; prepareSolid's last step, for a
-/// problem whose surface and tets are set.
+/// angles, edge lengths); for a problem whose surface is set and checked.
 void measureSurface(DecompositionProblem& problem);
 
 /// The whole tet mesh as the root sub-mesh.

@@ -8,8 +8,10 @@
 
 #include "cut/regions.h"
 #include "decompose_steps.h"
+#include "repair/repair_steps.h"
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
+#include "tet/tet_mesh.h"
 #include "util/timing.h"
 
 namespace sealdec {
@@ -51,49 +53,77 @@ void checkOptions(const DecomposeOptions& options) {
   if (!std::isfinite(options.parts.minScore)) fail("the minimum cut score must be finite");
 }
 
+/// Whether TetGen may start before the check: the surface is something its worker can be
+/// sent (faces, finite coordinates, corners that exist). The check says what else is wrong.
+bool sendableToTetgen(const TriMesh& surface) {
+  if (surface.faces.empty()) return false;
+  for (const Vec3& p : surface.points)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+  const Index nv = surface.numVertices();
+  for (const Triangle& t : surface.faces)
+    for (Index v : t)
+      if (v >= nv) return false;
+  return true;
+}
+
+/// checkSurface, its refusal as CheckRefused; a face's missing corner is refused too, before
+/// the topology is built on it.
+void checkInput(const TriMesh& surface) {
+  try {
+    validateIndices(surface, "the mesh");
+    checkSurface(surface);
+  } catch (const Error& e) {
+    throw CheckRefused(e.code(), e.what());
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<DecompositionProblem> prepareProblem(const TriMesh& surface, std::span<const std::int32_t> labels,
                                                      const DecomposeOptions& options, DecomposeStats& stats) {
   checkOptions(options);
   checkLabelCount(surface, labels);  // before TetGen, not only in setRegions after it
-  std::unique_ptr<DecompositionProblem> problem = prepareSolid(surface, options, stats);
-  setRegions(*problem, labels, stats);
-  return problem;
+  return prepareSolid(surface, options, stats,
+                      [&](DecompositionProblem& problem) { setRegions(problem, labels, stats); });
 }
 
 std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const DecomposeOptions& options,
-                                                   DecomposeStats& stats) {
+                                                   DecomposeStats& stats, const SurfaceWork& besideTetgen) {
   checkOptions(options);
-  auto start = std::chrono::steady_clock::now();
-  stats.surfaceChecked = !(options.checked && options.checked->matches(surface));
-  if (stats.surfaceChecked) {
-    if (options.progress) options.progress(Progress{.stage = Stage::Check});
-    checkSurface(surface);
-  }
-  stats.seconds.check = secondsSince(start);
-
   auto problem = std::make_unique<DecompositionProblem>();
   DecompositionProblem& p = *problem;
   p.surface = &surface;
   p.cut = options.cut;
   stats.inputFaces = surface.numFaces();
+  stats.surfaceChecked = !(options.checked && options.checked->matches(surface));
+  auto start = std::chrono::steady_clock::now();
+  if (stats.surfaceChecked && !sendableToTetgen(surface)) checkInput(surface);  // refuses: nothing to start
 
-  start = std::chrono::steady_clock::now();
+  // TetGen starts first, in its worker process, and all that needs only the surface is
+  // done here meanwhile: the check, the surface's measures, `besideTetgen`. A refusal of
+  // the check leaves `tets` unfinished, which kills the worker at once.
+  const auto tetStart = std::chrono::steady_clock::now();
+  PendingTetMesh tets(surface, options.tet);
+  if (stats.surfaceChecked) {
+    if (options.progress) options.progress(Progress{.stage = Stage::Check});
+    checkInput(surface);
+  }
+  stats.seconds.check = secondsSince(start);
   if (options.progress) options.progress(Progress{.stage = Stage::Tetrahedralize});
-  p.tets = tetrahedralize(surface, options.tet, options.cancel);
+  measureSurface(p);
+  if (besideTetgen) besideTetgen(p);
+
+  p.tets = tets.finish(options.cancel);
   stats.tetgenTets = p.tets.numTets();
   stats.splitTets = splitMultiSurfaceTets(p.tets);
   stats.tets = p.tets.numTets();
-  stats.seconds.tetrahedralize = secondsSince(start);
-
-  measureSurface(p);
+  p.tetLocal = std::make_unique<Index[]>(p.tets.numTets());
+  stats.seconds.tetrahedralize = secondsSince(tetStart);
   return problem;
 }
 
 void measureSurface(DecompositionProblem& p) {
   const TriMesh& surface = *p.surface;
-  p.tetLocal = std::make_unique<Index[]>(p.tets.numTets());
   p.edges = buildEdgeTable(surface);
   p.faceNeighbours = faceNeighbours(p.edges);
   p.faceArea = faceAreas(surface);

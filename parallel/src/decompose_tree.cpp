@@ -283,28 +283,18 @@ Decomposition run(const TriMesh& mesh, std::span<const std::int32_t> regions, co
   return cutAndAssembleOne(std::move(solid), options);
 }
 
-/// VSA beside the check and TetGen: the segmentation needs only the surface, TetGen only
-/// the solid, and TetGen runs on one thread. An error of the check is the one reported
-/// (VSA may fail on input the check refuses, with a less telling message).
+/// VSA while TetGen runs in its worker: the segmentation needs only the surface. It runs
+/// after the check, whose error tells more about an input it refuses than VSA's would.
 Decomposition runWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
                          VsaResult& segmentation) {
   SolidProblem solid;
   DecomposeStats& stats = solid.stats;
-  std::unique_ptr<DecompositionProblem>& problem = solid.problem;
-  std::exception_ptr vsaError;
-  tbb::parallel_invoke(
-      [&] {
-        try {
-          const auto start = std::chrono::steady_clock::now();
-          segmentation = segmentSurface(mesh, vsa);
-          stats.seconds.segment = secondsSince(start);
-        } catch (...) {
-          vsaError = std::current_exception();
-        }
-      },
-      [&] { problem = prepareSolid(mesh, options, stats); });
-  if (vsaError) std::rethrow_exception(vsaError);
-  setRegions(*problem, segmentation.labels, stats);
+  solid.problem = prepareSolid(mesh, options, stats, [&](DecompositionProblem& problem) {
+    const auto start = std::chrono::steady_clock::now();
+    segmentation = segmentSurface(mesh, vsa);
+    stats.seconds.segment = secondsSince(start);
+    setRegions(problem, segmentation.labels, stats);
+  });
   return cutAndAssembleOne(std::move(solid), options);
 }
 
@@ -400,21 +390,21 @@ Decomposition runEach(const TriMesh& mesh, std::span<const std::int32_t> regions
   return whole;
 }
 
-Decomposition runSolids(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options) {
+/// The input faces of each separate solid (separateSolids).
+using Solids = std::vector<std::vector<Index>>;
+
+Decomposition runSolids(const TriMesh& mesh, std::span<const std::int32_t> regions, const DecomposeOptions& options,
+                        const Solids& solids) {
   // A label count that does not match is refused by run(), with its message.
-  if (regions.size() == mesh.faces.size()) {
-    const std::vector<std::vector<Index>> solids = separateSolids(mesh);
-    if (solids.size() > 1) return runEach(mesh, regions, solids, options);
-  }
+  if (regions.size() == mesh.faces.size() && solids.size() > 1) return runEach(mesh, regions, solids, options);
   return run(mesh, regions, options);
 }
 
 /// The surface as given, segmented by VSA beside TetGen.
 Decomposition decomposeWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const DecomposeOptions& options,
-                               VsaResult& result) {
+                               VsaResult& result, const Solids& solids) {
   // Several solids are decomposed one by one (runEach), each with its share of the
   // labels: segment the whole surface first.
-  const std::vector<std::vector<Index>> solids = separateSolids(mesh);
   if (solids.size() > 1) {
     const auto start = std::chrono::steady_clock::now();
     result = segmentSurface(mesh, vsa);
@@ -435,19 +425,44 @@ Decomposition decomposeWithVsa(const TriMesh& mesh, const VsaOptions& vsa, const
 Decomposition repairThenDecompose(const TriMesh& input, const std::span<const std::int32_t>* regions,
                                   const VsaOptions* vsa, const DecomposeOptions& options, VsaResult& segmentation) {
   // Every decomposition is checked against the surface it was made from before it is returned.
-  auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels, const DecomposeOptions& o) {
-    Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation) : runSolids(surface, labels, o);
+  auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels, const DecomposeOptions& o,
+                              const Solids& solids) {
+    Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation, solids) : runSolids(surface, labels, o, solids);
     verifyParts(surface, d);
     return d;
   };
-  // Nothing to repair: refused by decompose()'s own check, or vouched for by the caller.
-  const bool vouched = options.checked && options.checked->matches(input);
-  if (options.repair.mode == RepairMode::Never || vouched)
-    return decomposeSurface(input, regions ? *regions : std::span<const std::int32_t>{}, options);
+  const std::span<const std::int32_t> given = regions ? *regions : std::span<const std::int32_t>{};
+  // Nothing to repair: vouched for by the caller, or refused by decompose()'s own check.
+  if (options.checked && options.checked->matches(input))
+    return decomposeSurface(input, given, options, separateSolids(input));
+  if (options.repair.mode == RepairMode::Never) {
+    try {
+      return decomposeSurface(input, given, options, separateSolids(input));
+    } catch (const CheckRefused& refused) {
+      throw Error(refused.code(), refused.what());
+    }
+  }
   if (regions && regions->size() != input.faces.size())
     throw Error(ErrorCode::InvalidArgument, "the segmentation has " + std::to_string(regions->size()) +
                                                 " labels but the mesh has " + std::to_string(input.faces.size()) +
                                                 " faces");
+  std::optional<Solids> inputSolids;
+  if (options.repair.mode != RepairMode::Always) {
+    // A sound input of one solid is decomposed as it is, its check (the repair's
+    // diagnosis, stopped at the first problem) made while TetGen runs. An input the check
+    // refuses (TetGen stopped) is diagnosed in full by the repair, which decides. Several
+    // solids are checked one by one in the decomposition: the repair's diagnosis of the
+    // whole comes first for them, as its tolerances are the whole's.
+    inputSolids = separateSolids(input);
+    if (inputSolids->size() == 1) {
+      try {
+        Decomposition d = decomposeSurface(input, given, options, *inputSolids);
+        d.repair.inputFaces = input.numFaces();
+        return d;
+      } catch (const CheckRefused&) {
+      }
+    }
+  }
 
   if (options.progress) options.progress(Progress{.stage = Stage::Repair});
   RepairedSurface repaired = repairSurface(input, options.repair);
@@ -463,7 +478,9 @@ Decomposition repairThenDecompose(const TriMesh& input, const std::span<const st
     for (Index g = 0; g < repaired.mesh.numFaces(); ++g) carried[g] = (*regions)[repaired.surfaceToInput[g]];
     labels = carried;
   }
-  Decomposition d = decomposeSurface(repaired.rebuilt ? repaired.mesh : input, labels, o);
+  const TriMesh& surface = repaired.rebuilt ? repaired.mesh : input;
+  Decomposition d =
+      decomposeSurface(surface, labels, o, inputSolids && !repaired.rebuilt ? *inputSolids : separateSolids(surface));
   // The repair's diagnosis is decompose()'s check, run before deciding.
   d.stats.surfaceChecked = true;
   if (!repaired.inputToSurface.empty()) {

@@ -3,6 +3,7 @@
 /// @brief The tetrahedral mesh of a solid, with the adjacency the cuts walk over.
 
 #include <atomic>
+#include <memory>
 #include <span>
 #include <string>
 
@@ -57,6 +58,32 @@ struct TetMesh {
 ///        Cancelled.
 TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options = {},
                        const std::atomic<bool>* cancel = nullptr);
+
+class TetgenJob;
+
+/// tetrahedralize() in two steps, so that the caller works while TetGen runs in its
+/// worker: the constructor starts TetGen there (TetgenJob, tet/tetgen_run.h), finish()
+/// waits for it and builds the tet mesh. Dropping it unfinished kills the worker at once,
+/// so the caller may start TetGen before its check of the input and stop it when the
+/// check refuses. Without a worker TetGen runs in finish(), in this process, where an
+/// input it rejects crashes the process: call finish() on checked input only.
+/// `surface` must outlive it.
+class PendingTetMesh {
+ public:
+  /// @throw Error InvalidArgument for negative options.
+  PendingTetMesh(const TriMesh& surface, const TetOptions& options);
+  ~PendingTetMesh();
+  PendingTetMesh(const PendingTetMesh&) = delete;
+  PendingTetMesh& operator=(const PendingTetMesh&) = delete;
+  /// Whether TetGen is running in its worker (started and not waited for).
+  bool inWorker() const;
+  /// The tet mesh, as tetrahedralize() makes it; call once.
+  TetMesh finish(const std::atomic<bool>* cancel = nullptr);
+
+ private:
+  const TriMesh& surface_;
+  std::unique_ptr<TetgenJob> job_;
+};
 
 /// Matches every surface face of the tet mesh to the input face on the same three
 /// vertices, by sorting both lists: Tri(T) = M holds when the match is a bijection.

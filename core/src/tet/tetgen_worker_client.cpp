@@ -175,69 +175,102 @@ std::string crashText(int wstatus, int errors) {
   return "TetGen crashed on this input (" + how + ")" + (said.empty() ? "" : ": " + said);
 }
 
-/// TetGen in the worker process (sealdec-tetgen), with the request's flags
-/// (tetgen_protocol.h). Nothing when the worker crashed, with `crash` saying how.
-std::optional<TetGenOutput> tetgenInWorker(const std::string& worker, const TriMesh& surface,
-                                           const std::string& switches, std::uint32_t flags,
-                                           const std::atomic<bool>* cancel, std::string& crash) {
-  auto fail = [](const std::string& what) -> void { throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + what); };
-  int pair[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0)
-    fail(std::string("no socket: ") + std::strerror(errno));
-  FileDescriptor ours(pair[0]), theirs(pair[1]);
-  FileDescriptor errors(::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC));
-  if (errors.fd < 0) fail(std::string("no file for its messages: ") + std::strerror(errno));
-  pid_t pid = 0;
-  // A worker that cannot be started (a sandbox that forbids it, no processes left) is
-  // no reason to refuse the input: TetGen runs here instead.
-  if (spawnWorker(worker, theirs.fd, errors.fd, pid) != 0) return tetgenInProcess(surface, switches);
-  theirs.reset();
+}  // namespace
 
-  // The reply is read in full before the worker is waited for; a worker that ends early
-  // just ends the reply.
-  TetGenOutput result;
-  bool complete = false;
-  std::int32_t status = 0;
-  int wstatus = 0;
-  auto reap = [&] {
-    ours.reset();
-    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
-    }
-  };
-  try {
-    const bool sent = sendRequest(ours.fd, flags, switches, surface);
-    ::shutdown(ours.fd, SHUT_WR);
-    if (sent && cancel && !awaitReply(ours.fd, *cancel)) {
-      ::kill(pid, SIGKILL);  // reaped below, as on every way out
-      throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
-    }
-    complete = sent && readReply(ours.fd, status, result);
-  } catch (...) {
-    reap();  // no worker is left behind unwaited for (an allocation of the reply failed)
-    throw;
+TetgenWorkerRun::TetgenWorkerRun(const std::string& worker, const TriMesh& surface, const std::string& switches,
+                                 std::uint32_t flags)
+    : worker_(worker) {
+  int pair[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, pair) != 0) {
+    failure_ = std::string("no socket: ") + std::strerror(errno);
+    return;
   }
-  reap();
+  socket_ = pair[0];
+  FileDescriptor theirs(pair[1]);
+  errors_ = ::memfd_create("sealdec-tetgen-stderr", MFD_CLOEXEC);
+  if (errors_ < 0) {
+    failure_ = std::string("no file for its messages: ") + std::strerror(errno);
+    return;
+  }
+  if (spawnWorker(worker, theirs.fd, errors_, pid_) != 0) {
+    pid_ = -1;
+    return;
+  }
+  theirs.reset();
+  // The worker reads the whole request before TetGen starts, so this returns about as
+  // soon as the bytes are copied; then TetGen runs while the caller goes on.
+  sent_ = sendRequest(socket_, flags, switches, surface);
+  ::shutdown(socket_, SHUT_WR);
+}
+
+TetgenWorkerRun::~TetgenWorkerRun() {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    reap();
+  }
+  if (socket_ >= 0) ::close(socket_);
+  if (errors_ >= 0) ::close(errors_);
+}
+
+int TetgenWorkerRun::reap() {
+  if (socket_ >= 0) ::close(socket_);
+  socket_ = -1;
+  int wstatus = 0;
+  while (::waitpid(pid_, &wstatus, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  return wstatus;
+}
+
+std::optional<TetGenOutput> TetgenWorkerRun::finish(const std::atomic<bool>* cancel, std::string& crash) {
+  if (!failure_.empty()) throw Error(ErrorCode::TetgenFailed, "TetGen's worker: " + failure_);
+  if (pid_ <= 0) throw Error(ErrorCode::Internal, "TetGen's worker was not started, or was waited for already");
+  // The reply is read in full before the worker is waited for; a worker that ends early
+  // just ends the reply. Every way out reaps the worker (the destructor kills it first).
+  TetGenOutput result;
+  std::int32_t status = 0;
+  if (sent_ && cancel && !awaitReply(socket_, *cancel)) throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
+  const bool complete = sent_ && readReply(socket_, status, result);
+  const int wstatus = reap();
   // A worker that ends without its whole reply died in TetGen: by a signal, or by an exit
   // of its own (a sanitizer's report of TetGen's double free, say).
   if (WIFSIGNALED(wstatus) || !complete) {
-    crash = crashText(wstatus, errors.fd);
+    crash = crashText(wstatus, errors_);
     return std::nullopt;
   }
-  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) fail("its worker " + worker + " failed after replying");
+  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0)
+    throw Error(ErrorCode::TetgenFailed, "TetGen's worker: its worker " + worker_ + " failed after replying");
   if (status != 0) tetgenThrew(status);
   return result;
 }
 
-}  // namespace
+TetgenJob::TetgenJob(const TriMesh& surface, std::string switches) : surface_(surface), switches_(std::move(switches)) {
+  if (!workerPath().empty()) first_ = std::make_unique<TetgenWorkerRun>(workerPath(), surface_, switches_, 0);
+}
 
-TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches, const std::atomic<bool>* cancel) {
+TetgenJob::~TetgenJob() = default;
+
+bool TetgenJob::inWorker() const { return first_ && first_->started(); }
+
+TetGenOutput TetgenJob::finish(const std::atomic<bool>* cancel) {
+  // A worker that cannot be started is no reason to refuse the input: TetGen runs here
+  // instead (the caller has checked the input by now).
+  if (!inWorker()) {
+    const bool failed = first_ && first_->failed();
+    if (!failed) return tetgenInProcess(surface_, switches_);
+  }
   std::string crash, again;
-  if (std::optional<TetGenOutput> out = tetgenInWorker(workerPath(), surface, switches, 0, cancel, crash))
-    return *std::move(out);
-  std::optional<TetGenOutput> out =
-      tetgenInWorker(workerPath(), surface, switches, tetgen_protocol::kUnsortedInsertion, cancel, again);
+  if (std::optional<TetGenOutput> out = first_->finish(cancel, crash)) return *std::move(out);
+  first_.reset();
+  TetgenWorkerRun second(workerPath(), surface_, switches_, tetgen_protocol::kUnsortedInsertion);
+  if (!second.started() && !second.failed()) return tetgenInProcess(surface_, switches_);
+  std::optional<TetGenOutput> out = second.finish(cancel, again);
   if (!out) throw Error(ErrorCode::TetgenFailed, crash);
   return *std::move(out);
+}
+
+TetGenOutput tetgenInWorkers(const TriMesh& surface, const std::string& switches, const std::atomic<bool>* cancel) {
+  return TetgenJob(surface, switches).finish(cancel);
 }
 
 std::string tetgenWorkerPath() { return workerPath(); }

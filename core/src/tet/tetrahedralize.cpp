@@ -87,12 +87,25 @@ TetGenOutput tetgenInProcess(const TriMesh& surface, const std::string& switches
   return result;
 }
 
-TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options, const std::atomic<bool>* cancel) {
+PendingTetMesh::PendingTetMesh(const TriMesh& surface, const TetOptions& options) : surface_(surface) {
   if (options.quality < 0 || options.maxVolume < 0)
     throw Error(ErrorCode::InvalidArgument, "tet quality and maximum volume must not be negative");
-  const std::string switches = tetgenSwitches(options);
-  TetGenOutput out =
-      workerPath().empty() ? tetgenInProcess(surface, switches) : tetgenInWorkers(surface, switches, cancel);
+  job_ = std::make_unique<TetgenJob>(surface, tetgenSwitches(options));
+}
+
+PendingTetMesh::~PendingTetMesh() = default;
+
+bool PendingTetMesh::inWorker() const { return job_ && job_->inWorker(); }
+
+TetMesh tetrahedralize(const TriMesh& surface, const TetOptions& options, const std::atomic<bool>* cancel) {
+  return PendingTetMesh(surface, options).finish(cancel);
+}
+
+TetMesh PendingTetMesh::finish(const std::atomic<bool>* cancel) {
+  if (!job_) throw Error(ErrorCode::Internal, "the tet mesh was finished already");
+  const TriMesh& surface = surface_;
+  TetGenOutput out = job_->finish(cancel);
+  job_.reset();
   if (out.numTets() == 0 || out.corners != 4)
     throw Error(ErrorCode::TetgenFailed, "TetGen produced no tetrahedra (is the surface closed?)");
   if (out.points.size() < surface.points.size())
