@@ -37,6 +37,7 @@ struct PrismProblem {
     problem.tets = mesh.tets;
     problem.cut = cut;
     measureSurface(problem);
+    problem.tetLocal = std::make_unique<Index[]>(problem.tets.numTets());  // as prepareSolid sets it with the tets
     std::vector<std::int32_t> labels(mesh.surface.numFaces(), 2);
     for (Index f = 0; f < mesh.surface.numFaces(); ++f) {
       const Vec3 n = faceNormal(mesh.surface, f);

@@ -385,7 +385,8 @@ TEST_CASE("cli: --progress gives one line per stage on stderr, --quiet none") {
   writeOff(s.dir / "d.off", makeShape("dumbbell").mesh);
   Run r = sealdecCli("decompose " + s.path("d.off") + " -o " + s.path("a") + " --progress", s.dir);
   REQUIRE(r.status == 0);
-  for (const char* stage : {"repair", "tetrahedralize", "cut: 0 cuts", "assemble: 2 cuts"}) {
+  // A sound input is checked while TetGen runs: no repair stage.
+  for (const char* stage : {"check", "tetrahedralize", "cut: 0 cuts", "assemble: 2 cuts"}) {
     CAPTURE(stage);
     CHECK(r.err.find(stage) != std::string::npos);
   }

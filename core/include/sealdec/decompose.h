@@ -114,8 +114,10 @@ struct SmoothOptions {
 
 /// The stages of a decomposition, in the order they start.
 enum class Stage {
-  Repair,          ///< the input's diagnosis and, where needed, its repair
-  Check,           ///< decompose()'s check of the surface it decomposes
+  /// The input's diagnosis and its repair, where the check refused the input (or for
+  /// RepairMode::Always, or an input of several solids, which are diagnosed first)
+  Repair,
+  Check,           ///< decompose()'s check of the surface it decomposes, while TetGen runs
   Tetrahedralize,  ///< TetGen (in its worker process), the surface's verification, the splits
   Cut,             ///< the recursive min cuts
   Assemble,        ///< part repair, smoothing and extraction
@@ -136,7 +138,9 @@ struct Progress {
 struct DecomposeOptions {
   /// What to do with an input TetGen cannot take (sealdec/surface_repair.h): by default it
   /// is repaired when it needs it (RepairMode::Auto), as `sealdec decompose` does; with
-  /// RepairMode::Never it is refused with the check's error.
+  /// RepairMode::Never it is refused with the check's error. The check of an input of one
+  /// solid runs while TetGen does (StageSeconds); when it refuses the input, TetGen's
+  /// worker is killed at once and the repair (or the refusal) follows.
   RepairOptions repair;
   TetOptions tet;
   CutOptions cut;
@@ -195,10 +199,13 @@ struct CutRecord {
 };
 
 struct StageSeconds {
+  /// TetGen starts first, in its worker process, and the check, the surface's measures and
+  /// (the VsaOptions form) VSA run in this process while it does: `tetrahedralize` is from
+  /// TetGen's start to its tets' verification and splits, so it includes `check` and
+  /// `segment`, which add to the wall-clock time only where they outlast TetGen (or where
+  /// there is no worker, and TetGen runs in this process after the check).
   double check = 0, tetrahedralize = 0, decompose = 0, repair = 0, extract = 0, smooth = 0;
-  /// VSA, when decompose() segmented the surface itself (the VsaOptions form); it runs
-  /// beside check and tetrahedralize, so it adds to the wall-clock time only where it
-  /// outlasts them or there is a single thread.
+  /// VSA, when decompose() segmented the surface itself (the VsaOptions form).
   double segment = 0;
 };
 
@@ -237,7 +244,10 @@ struct RepairReport {
   std::string inputProblems;  ///< why the input was repaired (empty when it was valid)
   std::string localFailure;   ///< why the local repair was not taken, when it was tried
   double seconds = 0;         ///< the repair, its diagnosis included
-  double checkSeconds = 0;    ///< the diagnosis of the input alone
+  /// The diagnosis of the input alone, where it came before the decomposition (a repair,
+  /// RepairMode::Always, several solids); 0 where the input passed decompose()'s own check,
+  /// made while TetGen ran (StageSeconds::check).
+  double checkSeconds = 0;
 };
 
 /// The one-line account of a repair a person reads as a warning ("the surface was repaired
@@ -292,7 +302,7 @@ Decomposition decompose(const TriMesh& mesh, std::span<const std::int32_t> regio
                         const DecomposeOptions& options = {});
 
 /// The same from the bare mesh: segments the surface with VSA (segmentSurface in
-/// sealdec/segment.h) while the input is checked and tetrahedralized, then cuts along the
+/// sealdec/segment.h) after the input's check, while TetGen runs, then cuts along the
 /// VSA regions. The result equals decompose(mesh, segmentSurface(mesh, vsa).labels,
 /// options). `segmentation`, when given, receives the VSA result; the VSA seconds are in
 /// stats.seconds.segment.
