@@ -427,7 +427,8 @@ Decomposition repairThenDecompose(const TriMesh& input, const std::span<const st
   // Every decomposition is checked against the surface it was made from before it is returned.
   auto decomposeSurface = [&](const TriMesh& surface, std::span<const std::int32_t> labels, const DecomposeOptions& o,
                               const Solids& solids) {
-    Decomposition d = vsa ? decomposeWithVsa(surface, *vsa, o, segmentation, solids) : runSolids(surface, labels, o, solids);
+    Decomposition d =
+        vsa ? decomposeWithVsa(surface, *vsa, o, segmentation, solids) : runSolids(surface, labels, o, solids);
     verifyParts(surface, d);
     return d;
   };

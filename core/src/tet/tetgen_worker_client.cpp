@@ -229,7 +229,8 @@ std::optional<TetGenOutput> TetgenWorkerRun::finish(const std::atomic<bool>* can
   // just ends the reply. Every way out reaps the worker (the destructor kills it first).
   TetGenOutput result;
   std::int32_t status = 0;
-  if (sent_ && cancel && !awaitReply(socket_, *cancel)) throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
+  if (sent_ && cancel && !awaitReply(socket_, *cancel))
+    throw Error(ErrorCode::Cancelled, "the decomposition was cancelled");
   const bool complete = sent_ && readReply(socket_, status, result);
   const int wstatus = reap();
   // A worker that ends without its whole reply died in TetGen: by a signal, or by an exit
