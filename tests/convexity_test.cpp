@@ -74,7 +74,7 @@ TEST_CASE("convexity: the parts still below the target are the ones reported") {
   CHECK(d.belowConvexity == below);
 }
 
-TEST_CASE("convexity: the same parts with one thread and two, and never more than --max-parts") {
+TEST_CASE("decompose: convexity cuts give the same parts with one thread and two, and never more than --max-parts") {
   const Decomposition one = decomposeShape("table", 0.95, kNoShapeCuts, 1);
   const Decomposition two = decomposeShape("table", 0.95, kNoShapeCuts, 2);
   REQUIRE(one.parts.size() > 2);
