@@ -3,8 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
-#include "sealdec/error.h"
 #include "cut/regions.h"
+#include "sealdec/error.h"
 #include "sealdec/hulls.h"
 #include "util/disjoint_sets.h"
 

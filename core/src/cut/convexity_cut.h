@@ -32,7 +32,8 @@ SubMeshHull subMeshHull(const DecompositionProblem& problem, const SubMesh& sub)
 
 /// The planes to cut `sub` along for convexity, best first, at most `count`: of the planes
 /// across each of six directions (the axes and the principal axes of its surface points) at
-/// nine positions (tenths of its extent), those whose sides' connected pieces have the
+/// five positions (sixths of its extent), and then halfway to the neighbours of the best
+/// `count` of those, the ones whose sides' connected pieces have the
 /// smallest summed hull volume (of a sample of their surface points), each with its band (a
 /// twentieth of its extent along the normal, at least two mean input edge lengths). Only
 /// planes that beat the sample's own hull are listed. The planes are ranked through
