@@ -244,8 +244,8 @@ void decideForConvexity(ForestContext& context, TreeNode& node) {
 }
 
 /// Cuts a leaf of several connected components, each holding input faces and none below
-/// PartOptions::minPart, into one leaf per component (cuts of no area, splitOffComponent), each with its hull; appends
-/// the leaves to `out`.
+/// PartOptions::minPart, into one leaf per component (cuts of no area, splitOffComponent),
+/// each with its hull; appends the leaves to `out`.
 void separateComponents(ForestContext& context, TreeNode& leaf, std::vector<TreeNode*>& out) {
   const SolidProblem& solid = context.solids[leaf.solid];
   // A faceless component or a shard stays with the rest: the part repair gives its tets to
