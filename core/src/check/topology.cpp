@@ -75,14 +75,9 @@ std::vector<Index> faceComponents(const TriMesh& mesh, const EdgeTable& edges, I
   for (Index e = 0; e < edges.numEdges(); ++e)
     for (Index i = edges.faceOffsets[e] + 1; i < edges.faceOffsets[e + 1]; ++i)
       sets.unite(edges.edgeFaces[edges.faceOffsets[e]], edges.edgeFaces[i]);
-  // Roots are the smallest face of each component, so numbering by first appearance
-  // numbers components by their smallest face.
-  std::vector<Index> component(nf, kInvalid);
-  Index n = 0;
-  for (Index f = 0; f < nf; ++f) {
-    const Index root = sets.find(f);
-    component[f] = root == f ? n++ : component[root];
-  }
+  // Components numbered by their smallest face.
+  std::vector<Index> component;
+  const Index n = sets.numberSets(component);
   if (count) *count = n;
   return component;
 }

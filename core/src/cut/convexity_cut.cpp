@@ -147,13 +147,8 @@ std::vector<CutPlane> convexityPlanes(const DecompositionProblem& problem, const
       DisjointSets sets(nf);
       for (const auto& [a, b] : edges)
         if (side[a] == side[b]) sets.unite(a, b);
-      Index components = 0;
-      std::vector<Index> component(nf, kInvalid), group(points.size());
-      for (Index s = 0; s < nf; ++s) {
-        const Index root = sets.find(s);
-        if (component[root] == kInvalid) component[root] = components++;
-        component[s] = component[root];
-      }
+      std::vector<Index> component, group(points.size());
+      const Index components = sets.numberSets(component);
       for (std::size_t k = 0; k < points.size(); ++k) group[k] = component[pointFace[k]];
       sum[i] = groupedHullVolume(points, group, components);
     });

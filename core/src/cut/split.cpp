@@ -77,14 +77,7 @@ Index tetComponents(const DecompositionProblem& p, const SubMesh& sub, std::span
       const Index v = p.tetLocal[t];
       if (v > u && (side.empty() || side[u] == side[v])) sets.unite(u, v);
     }
-  component.assign(n, kInvalid);
-  Index count = 0;
-  for (Index u = 0; u < n; ++u) {
-    const Index root = sets.find(u);
-    if (component[root] == kInvalid) component[root] = count++;  // roots are their sets' smallest members
-    component[u] = component[root];
-  }
-  return count;
+  return sets.numberSets(component);  // by smallest local tet
 }
 
 std::optional<CutResult> splitOffComponent(const DecompositionProblem& p, const SubMesh& sub, const RunBoth& runBoth) {

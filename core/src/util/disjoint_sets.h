@@ -34,6 +34,18 @@ struct DisjointSets {
   /// Puts the set rooted at `root` under `to`, the root of another set: for a caller that
   /// decides which root survives (the larger region, the patch merged into).
   void link(Index root, Index to) { parent[root] = to; }
+  /// Numbers the sets 0, 1, ... in order of their roots; with unite's smallest roots (and
+  /// no link), in order of their smallest members. label[x] is x's set; returns the count.
+  Index numberSets(std::vector<Index>& label) {
+    const std::size_t n = parent.size();
+    label.assign(n, kInvalid);
+    Index count = 0;
+    for (std::size_t x = 0; x < n; ++x) {
+      const Index root = find(static_cast<Index>(x));
+      label[x] = root == x ? count++ : label[root];
+    }
+    return count;
+  }
 };
 
 }  // namespace sealdec
