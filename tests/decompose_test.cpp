@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -17,6 +18,7 @@
 #include <tbb/global_control.h>
 
 #include "check/solid_components.h"
+#include "cut/hierarchy.h"
 #include "checks.h"
 #include "decompose_steps.h"
 #include "sealdec/decompose.h"
@@ -531,4 +533,56 @@ TEST_CASE("decompose: progress reports every stage in order, every cut, and noth
     for (const Progress& p : seen) cutReports += (p.stage == Stage::Cut && p.cutsMade > 0) ? 1 : 0;
     CHECK(cutReports == d.cuts.size());
   }
+}
+
+TEST_CASE("decompose: a part's candidate is the best-scoring cut along its most concave boundaries") {
+  const Shape shape = makeShape("ant");
+  const VsaResult regions = segmentSurface(shape.mesh, {.proxies = 0});
+  DecomposeOptions options;
+  DecomposeStats stats;
+  const auto problem = prepareProblem(shape.mesh, regions.labels, options, stats);
+  const SubMesh root = rootSubMesh(*problem);
+  std::vector<CutChoice> boundaries = seedBoundaries(*problem, root);
+  std::sort(boundaries.begin(), boundaries.end(), [](const CutChoice& a, const CutChoice& b) {
+    return std::tie(a.alpha, a.pieceA, a.pieceB) < std::tie(b.alpha, b.pieceA, b.pieceB);
+  });
+  // Each of the most concave boundaries cut on its own, scored as the ranking scores it. A
+  // cut leaving a side below the minimum part rules out the small side's region.
+  struct Scored {
+    std::int32_t regionA, regionB;
+    double score;
+  };
+  std::vector<Scored> scored;
+  std::vector<Index> refused;
+  for (const CutChoice& choice : boundaries) {
+    if (scored.size() == 3) break;
+    const Index ra = root.pieces[choice.pieceA].region, rb = root.pieces[choice.pieceB].region;
+    if (std::count(refused.begin(), refused.end(), ra) || std::count(refused.begin(), refused.end(), rb)) continue;
+    const CutResult cut = cutSubMesh(*problem, root, choice, runBothInOrder);
+    if (std::min(cut.source.volume, cut.sink.volume) < options.parts.minPart * root.volume) {
+      refused.push_back(cut.source.volume < cut.sink.volume ? ra : rb);
+      continue;
+    }
+    CutRecord record = cut.record;
+    record.volume[0] = cut.source.volume / root.volume;
+    record.volume[1] = cut.sink.volume / root.volume;
+    scored.push_back({record.regionA, record.regionB, cutScore(record, root.volume)});
+  }
+  REQUIRE(scored.size() == 3);
+  for (int candidates : {1, 3}) {
+    CAPTURE(candidates);
+    const auto best = std::max_element(scored.begin(), scored.begin() + candidates,
+                                       [](const Scored& a, const Scored& b) { return a.score < b.score; });
+    DecomposeOptions asked;
+    asked.parts.count = 2;
+    asked.parts.candidates = candidates;
+    const Decomposition d = decompose(shape.mesh, regions.labels, asked);
+    REQUIRE(d.cuts.size() == 1);
+    CHECK(d.cuts[0].regionA == best->regionA);
+    CHECK(d.cuts[0].regionB == best->regionB);
+    CHECK(d.cuts[0].score == doctest::Approx(best->score).epsilon(1e-12));
+  }
+  // On the ant the best of three is not the most concave boundary's cut, so the two counts
+  // choose differently.
+  CHECK(std::max(scored[1].score, scored[2].score) > scored[0].score);
 }

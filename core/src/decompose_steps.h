@@ -4,6 +4,7 @@
 /// (parallel/). They know nothing of threads: where work may run concurrently they take
 /// a RunBoth or ForEach from the caller.
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -152,10 +153,23 @@ struct CutGraph {
   /// settled them; unreached nodes left out), which spares MaxFlow the sorting.
   std::vector<Index> sinkOrder, sourceOrder;
 };
+/// What the cut graphs of one sub-mesh share, whatever their seeds: its tet adjacency (CSR
+/// over local indices, with the centroid distances the distance fields run on) and eq. 2's
+/// E1 arcs, so that the candidate cuts of a part build them once.
+struct SubMeshArcs {
+  std::vector<Index> start, next;
+  std::vector<double> length;
+  double meanSharedArea = 1;  ///< of the triangles its tets share (eq. 4's normalizer)
+  std::vector<FlowEdge> sharedFaceArcs;
+  double sharedFaceSum = 0;  ///< their summed capacity, both ways
+};
+/// The shared arcs of a sub-mesh. Claims the sub-mesh.
+SubMeshArcs subMeshArcs(const DecompositionProblem& problem, const SubMesh& sub);
 /// The graph of the min cut of a sub-mesh between the two seeds of `choice`. Claims the
-/// sub-mesh (SubMesh::claim). The two distance fields run through `runBoth`.
+/// sub-mesh (SubMesh::claim). The two distance fields run through `runBoth`. `shared`, when
+/// given, is subMeshArcs of this sub-mesh; otherwise they are built here.
 CutGraph buildCutGraph(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
-                       const RunBoth& runBoth);
+                       const RunBoth& runBoth, const SubMeshArcs* shared = nullptr);
 /// A plane through a sub-mesh, with a band on either side of it.
 struct CutPlane {
   Vec3 normal;  ///< of unit length, toward the sink side
@@ -172,13 +186,28 @@ CutGraph buildPlaneCutGraph(const DecompositionProblem& problem, const SubMesh& 
 MaxFlow toMaxFlow(CutGraph graph);
 
 struct CutResult {
+  /// The two halves; until buildHalves only their volumes are set.
   SubMesh source, sink;
   CutRecord record;
+  /// Until buildHalves: per tet of the sub-mesh cut, 1 on the source side.
+  std::vector<std::uint8_t> sourceSide;
+  /// The region pair cut along (ascending), which neither half cuts again; kInvalid for
+  /// cuts along no boundary.
+  std::array<Index, 2> cutRegions{kInvalid, kInvalid};
+  /// How many of the sub-mesh's refused regions there were when it was cut: the halves
+  /// inherit those, not the ones its other candidates refuse after.
+  std::size_t refusedBefore = 0;
 };
+/// Whether cutSubMesh builds the halves' arrays at once or leaves them to buildHalves, for a
+/// candidate that may never be cut.
+enum class Halves { Now, Later };
 /// One min cut of a sub-mesh between the two seeds of `choice`: buildCutGraph solved by
 /// MaxFlow. The two distance fields run through `runBoth`.
 CutResult cutSubMesh(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
-                     const RunBoth& runBoth);
+                     const RunBoth& runBoth, Halves halves = Halves::Now, const SubMeshArcs* shared = nullptr);
+/// The halves of a cut made with Halves::Later, from its sides; `sub` is the sub-mesh cut,
+/// unchanged since. Does nothing when they are built already.
+void buildHalves(const DecompositionProblem& problem, const SubMesh& sub, CutResult& result, const RunBoth& runBoth);
 
 /// The cut of a sub-mesh near `plane` (buildPlaneCutGraph), for PartOptions::convexity. Its
 /// record names no regions (-1) and has α = 1 (no boundary), so its score is 0.

@@ -51,6 +51,7 @@ void checkOptions(const DecomposeOptions& options) {
   if (!(options.smooth.tolerance > 0) || options.smooth.maxIterations < 0) fail("smoothing tolerance must be > 0");
   if (!(options.parts.minPart >= 0 && options.parts.minPart < 0.5)) fail("the minimum part must lie in [0, 0.5)");
   if (!std::isfinite(options.parts.minScore)) fail("the minimum cut score must be finite");
+  if (options.parts.candidates < 1) fail("the candidate cuts per part must be >= 1");
   if (!(options.parts.convexity >= 0 && options.parts.convexity <= 1)) fail("the convexity must lie in [0, 1]");
 }
 

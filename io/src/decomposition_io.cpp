@@ -84,6 +84,7 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                        {"max_parts", o.parts.maxCount},
                        {"min_part", o.parts.minPart},
                        {"min_score", o.parts.minScore},
+                       {"candidates", o.parts.candidates},
                        {"convexity", o.parts.convexity},
                        {"surface_boundary", toString(o.cut.surfaceBoundary)},
                        {"surface_edge_weight", o.cut.surfaceEdgeWeight},

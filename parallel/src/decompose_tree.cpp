@@ -16,6 +16,7 @@
 #include <exception>
 #include <memory>
 #include <numeric>
+#include <tuple>
 
 #include "check/solid_components.h"
 #include "cut/convexity_cut.h"
@@ -81,8 +82,14 @@ void throwIfCancelled(const DecomposeOptions& options) {
 
 /// A candidate leaving a side below PartOptions::minPart is not made, and its small side's
 /// seed region seeds no more cuts; the part's next concave boundary is tried instead, at
-/// most this many times per part, since every try is a whole min cut.
-constexpr int kCutAttempts = 6;
+/// most this many times per part beyond PartOptions::candidates, since every try is a
+/// whole min cut.
+constexpr int kRefusedCuts = 5;
+
+/// Below this many tets a part's candidate cuts run concurrently and share their arcs
+/// (SubMeshArcs); above it they run one at a time, so that only one cut graph of a large
+/// sub-mesh is held at once.
+constexpr Index kConcurrentCandidateTets = 200'000;
 
 /// Marks a leaf decided (its candidate, if any, is about to be set); returns its solid.
 const SolidProblem& startDecision(ForestContext& context, TreeNode& node) {
@@ -98,30 +105,72 @@ void recordSideVolumes(CutResult& result, const SolidProblem& solid) {
   result.record.volume[1] = result.sink.volume / solid.volume;
 }
 
-/// The leaf's best candidate cut: the most concave boundary whose cut leaves no side below
-/// PartOptions::minPart.
+/// The leaf's candidate cut: of the cuts along its PartOptions::candidates most concave
+/// boundaries that leave no side below PartOptions::minPart, the best-scoring one (ties to
+/// the more concave boundary). A mild boundary around a narrow neck can thus win over a
+/// sharp crease across a wide section, which, most concave first, would be cut alone.
 void decide(ForestContext& context, TreeNode& node) {
   const SolidProblem& solid = startDecision(context, node);
   const DecompositionProblem& problem = *solid.problem;
-  for (int attempt = 0; attempt < kCutAttempts; ++attempt) {
-    const std::optional<CutChoice> choice = chooseCut(problem, node.sub, context.concavity);
-    if (!choice) return;
-    CutResult result = cutSubMesh(problem, node.sub, *choice, parallelRunBoth);
-    recordSideVolumes(result, solid);
-    CutRecord& r = result.record;
-    if (std::min(r.volume[0], r.volume[1]) >= context.options.parts.minPart) {
-      r.score = cutScore(r, solid.volume);
-      node.candidate = std::move(result);
-      return;
+  const PartOptions& o = context.options.parts;
+  std::vector<CutChoice> boundaries = seedBoundaries(problem, node.sub, context.concavity);
+  std::sort(boundaries.begin(), boundaries.end(), [](const CutChoice& a, const CutChoice& b) {
+    return std::tie(a.alpha, a.pieceA, a.pieceB) < std::tie(b.alpha, b.pieceA, b.pieceB);
+  });
+  auto refused = [&](const CutChoice& c) {
+    const std::vector<Index>& r = node.sub.refusedRegions;
+    return std::find(r.begin(), r.end(), node.sub.pieces[c.pieceA].region) != r.end() ||
+           std::find(r.begin(), r.end(), node.sub.pieces[c.pieceB].region) != r.end();
+  };
+  const int wanted = std::max(1, o.candidates);
+  // Without an exact part count a candidate below the stopping rule is never cut, so a
+  // boundary whose cut cannot reach it is not worth its min cut.
+  const double floor = o.count > 0 ? 0.0 : o.minScore;
+  int made = 0, tries = 0;
+  std::size_t next = 0;
+  // Built once for all the candidates of a small part; a large one's cuts are made one at
+  // a time, each with its own, so that its arrays are held once.
+  std::optional<SubMeshArcs> shared;
+  while (made < wanted && tries < wanted + kRefusedCuts) {
+    // The next boundaries not refused, as many as candidates are still wanted.
+    std::vector<CutChoice> batch;
+    for (; next < boundaries.size() && static_cast<int>(batch.size()) < wanted - made; ++next) {
+      // Boundaries come most concave first, so once one cannot score enough, none can.
+      const double needed = std::max(floor, node.candidate ? node.candidate->record.score : 0.0);
+      if (cutScoreBound(boundaries[next].alpha) < needed) break;
+      if (!refused(boundaries[next])) batch.push_back(boundaries[next]);
     }
-    // The seed on the small side is the sliver's region.
-    const Index seed = r.volume[0] < r.volume[1] ? choice->pieceA : choice->pieceB;
-    node.sub.refusedRegions.push_back(node.sub.pieces[seed].region);
+    if (batch.empty()) return;
+    tries += static_cast<int>(batch.size());
+    const bool small = node.sub.tets.size() < kConcurrentCandidateTets;
+    if (small && !shared && batch.size() + made > 1) shared = subMeshArcs(problem, node.sub);
+    std::vector<CutResult> results(batch.size());
+    auto cut = [&](std::size_t i) {
+      results[i] = cutSubMesh(problem, node.sub, batch[i], parallelRunBoth, Halves::Later, shared ? &*shared : nullptr);
+      recordSideVolumes(results[i], solid);
+    };
+    if (small)
+      tbb::parallel_for(std::size_t{0}, batch.size(), cut);
+    else
+      for (std::size_t i = 0; i < batch.size(); ++i) cut(i);
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      CutRecord& r = results[i].record;
+      if (std::min(r.volume[0], r.volume[1]) < o.minPart) {
+        // The seed on the small side is the sliver's region.
+        const Index seed = r.volume[0] < r.volume[1] ? batch[i].pieceA : batch[i].pieceB;
+        node.sub.refusedRegions.push_back(node.sub.pieces[seed].region);
+        continue;
+      }
+      ++made;
+      r.score = cutScore(r, solid.volume);
+      if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(results[i]);
+    }
   }
 }
 
 /// Makes the leaf's candidate cut: its two halves become leaves.
 void accept(ForestContext& context, TreeNode& node) {
+  buildHalves(*context.solids[node.solid].problem, node.sub, *node.candidate, parallelRunBoth);
   node.cut = node.candidate->record;
   for (int side = 0; side < 2; ++side) {
     node.children[side] = std::make_unique<TreeNode>();

@@ -201,6 +201,7 @@ def decompose(
     parts: int = 0,
     max_parts: int = 0,
     min_part: float = 0.002,
+    candidates: int = 2,
     convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
@@ -247,6 +248,10 @@ def decompose(
     min_part
         No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)
         (``--min-part``).
+    candidates
+        Each part is cut along this many of its most concave boundaries and the
+        best-scoring cut is its candidate; 1 = the most concave boundary alone, about 1.4
+        times faster (``--candidates``, expert).
     convexity
         Cut parts whose volume over their convex hull's is below this further, until each
         reaches it or ``max_parts`` stops it: for collision hulls (:func:`hulls`). In
@@ -314,6 +319,7 @@ def decompose_file(
     parts: int = 0,
     max_parts: int = 0,
     min_part: float = 0.002,
+    candidates: int = 2,
     convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,

@@ -146,6 +146,7 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const double minPart = number(options, "min_part");
   if (!(minPart >= 0 && minPart < 0.5)) throw invalid("min_part must lie in [0, 0.5); got " + std::to_string(minPart));
   args.options.parts.minPart = minPart;
+  args.options.parts.candidates = static_cast<int>(whole(option(options, "candidates"), "candidates", 1));
   // 0 is off; MeshRunArgs::convexity's "not given" (negative) is the CLI's, for --hulls.
   const double convexity = number(options, "convexity");
   if (!(convexity >= 0 && convexity <= 1))
@@ -188,6 +189,7 @@ py::dict defaultOptions() {
   d["parts"] = o.parts.count;
   d["max_parts"] = o.parts.maxCount;
   d["min_part"] = o.parts.minPart;
+  d["candidates"] = o.parts.candidates;
   d["convexity"] = o.parts.convexity;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;

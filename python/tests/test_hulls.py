@@ -22,14 +22,20 @@ def cup():
     return sealdec.shape("cup", resolution=48)
 
 
+#: One candidate cut per part: the cup's handle then comes off with a stub and a strip of its
+#: wall follows, parts that plane cuts improve. With the default two, the handle is a whole
+#: ring, which no single plane cut improves (docs/limits.md).
+CANDIDATES = 1
+
+
 @pytest.fixture(scope="module")
 def cup_parts(cup):
-    return sealdec.decompose(cup.vertices, cup.faces)
+    return sealdec.decompose(cup.vertices, cup.faces, candidates=CANDIDATES)
 
 
 @pytest.fixture(scope="module")
 def convex_cup_parts(cup):
-    return sealdec.decompose(cup.vertices, cup.faces, convexity=TARGET)
+    return sealdec.decompose(cup.vertices, cup.faces, convexity=TARGET, candidates=CANDIDATES)
 
 
 def outside(hull: sealdec.Hull, points: np.ndarray) -> float:
@@ -106,10 +112,10 @@ def test_convexity_cuts_until_the_parts_fill_their_hulls(cup_parts, convex_cup_p
 def test_hulls_and_convexity_are_the_clis(tmp_path, cli, cup, convex_cup_parts):
     mesh = tmp_path / "cup.off"
     sealdec.write_mesh(mesh, cup.vertices, cup.faces)
-    run_cli(cli, "decompose", mesh, "--convexity", TARGET, "--hulls", "--hull-vertices", 24, "-o", tmp_path / "cli",
-            "-q")
+    run_cli(cli, "decompose", mesh, "--convexity", TARGET, "--candidates", CANDIDATES, "--hulls", "--hull-vertices",
+            24, "-o", tmp_path / "cli", "-q")
     report = json.loads((tmp_path / "cli" / "report.json").read_text())
-    d = sealdec.decompose_file(mesh, convexity=TARGET)
+    d = sealdec.decompose_file(mesh, convexity=TARGET, candidates=CANDIDATES)
     assert d.face_labels.tolist() == convex_cup_parts.face_labels.tolist()
     assert d.face_labels.tolist() == [int(x) for x in (tmp_path / "cli" / "faces.seg").read_text().split()]
     hulls = sealdec.hulls(d, max_vertices=24)

@@ -101,6 +101,12 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
                  "The default stopping rule: cut while a candidate's score reaches this")
       ->capture_default_str()
       ->group("Expert");
+  cmd.add_option("--candidates", o.parts.candidates,
+                 "Cut each part along this many of its most concave boundaries and keep the best-scoring cut; "
+                 "1 = the most concave boundary alone")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str()
+      ->group("Expert");
   cmd.add_option("--proxies", args.proxies, "VSA proxies for the regions of a mesh without --seg: a count or 'auto'")
       ->capture_default_str()
       ->group("Expert");

@@ -107,6 +107,11 @@ struct PartOptions {
   /// this. Chosen on the first 19 of the shared Princeton meshes and reported on the 76
   /// others (docs/benchmarks.md, "Which cuts").
   double minScore = 0.023;
+  /// How many of a part's most concave boundaries are cut to find its candidate: the
+  /// best-scoring of those cuts is the part's candidate. 1 = the most concave boundary
+  /// alone, as in the paper. Each is a whole min cut. Chosen by measurement
+  /// (docs/benchmarks.md, "Which cuts").
+  int candidates = 2;
 };
 
 struct SmoothOptions {

@@ -13,20 +13,11 @@
 namespace sealdec {
 namespace {
 
-/// Tet adjacency inside a sub-mesh (CSR over local indices), with centroid distances for
-/// Dijkstra and the mean area of the triangles its tets share (eq. 4's normalizer).
-struct TetAdjacency {
-  std::vector<Index> start, next;
-  std::vector<double> length;
-  double meanSharedArea = 1;
-};
-
-TetAdjacency tetAdjacency(const DecompositionProblem& p, const SubMesh& sub) {
+void fillTetAdjacency(const DecompositionProblem& p, const SubMesh& sub, SubMeshArcs& adj) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
   std::vector<Vec3> centroid(n);
   for (Index u = 0; u < n; ++u) centroid[u] = T.centroid(sub.tets[u]);
-  TetAdjacency adj;
   adj.start.assign(std::size_t{n} + 1, 0);
   adj.next.reserve(4 * std::size_t{n});
   adj.length.reserve(4 * std::size_t{n});
@@ -47,7 +38,6 @@ TetAdjacency tetAdjacency(const DecompositionProblem& p, const SubMesh& sub) {
     adj.start[u + 1] = static_cast<Index>(adj.next.size());
   }
   if (sharedFaces) adj.meanSharedArea = sharedArea / sharedFaces;
-  return adj;
 }
 
 /// The free rule's price of cutting the surface across edge e.
@@ -78,8 +68,17 @@ double appendSharedFaceArcs(const DecompositionProblem& p, const SubMesh& sub, d
 
 }  // namespace
 
+SubMeshArcs subMeshArcs(const DecompositionProblem& p, const SubMesh& sub) {
+  sub.claim(p);
+  SubMeshArcs arcs;
+  fillTetAdjacency(p, sub, arcs);
+  arcs.sharedFaceArcs.reserve(2 * sub.tets.size() + sub.faces.size());
+  arcs.sharedFaceSum = appendSharedFaceArcs(p, sub, arcs.meanSharedArea, arcs.sharedFaceArcs);
+  return arcs;
+}
+
 CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
-                       const RunBoth& runBoth) {
+                       const RunBoth& runBoth, const SubMeshArcs* shared) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
   sub.claim(p);
@@ -98,21 +97,25 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
     (piece == choice.pieceA ? sources : sinks).push_back(u);
   }
   DistanceField field0, field1;
-  double meanShared = 1;
-  {
-    const TetAdjacency adj = tetAdjacency(p, sub);
-    meanShared = adj.meanSharedArea;
-    runBoth([&] { field0 = distanceField(adj.start, adj.next, adj.length, sources); },
-            [&] { field1 = distanceField(adj.start, adj.next, adj.length, sinks); });
-  }
+  std::optional<SubMeshArcs> own;
+  if (!shared) own = subMeshArcs(p, sub);
+  const SubMeshArcs& adj = shared ? *shared : *own;
+  runBoth([&] { field0 = distanceField(adj.start, adj.next, adj.length, sources); },
+          [&] { field1 = distanceField(adj.start, adj.next, adj.length, sinks); });
 
   // Arcs between tets: E1 (shared triangles), E3 (surface tets tied within a region) and,
   // for the free rule, priced surface edges. ∞ is a capacity above the sum of all
   // finite ones, patched in once that sum is known.
   std::vector<FlowEdge>& arcs = graph.arcs;
-  arcs.reserve(2 * std::size_t{n} + sub.faces.size());
+  if (own) {
+    arcs = std::move(own->sharedFaceArcs);
+    own.reset();
+  } else {
+    arcs.reserve(shared->sharedFaceArcs.size() + sub.faces.size());
+    arcs = shared->sharedFaceArcs;
+  }
   std::vector<std::array<Index, 2>> infinite;
-  double finiteSum = appendSharedFaceArcs(p, sub, meanShared, arcs);
+  double finiteSum = adj.sharedFaceSum;
   const bool free = p.cut.surfaceBoundary == SurfaceBoundary::Free;
   forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
     const Index f = sub.faces[s], g = sub.faces[gs];

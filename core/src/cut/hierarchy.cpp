@@ -37,6 +37,8 @@ double cutScore(const CutRecord& cut, double solidVolume) {
   return (1.0 - cut.alpha) * std::pow(neck, kNeckExponent) * std::pow(sheet, kSheetExponent);
 }
 
+double cutScoreBound(double alpha) { return (1.0 - alpha) * std::pow(1024.0, kNeckExponent); }
+
 std::vector<Index> rankCuts(const std::vector<RankedNode>& nodes, const std::vector<Index>& roots,
                             std::vector<CutRecord>& ranked, std::vector<Index>& nodeParent) {
   std::vector<Index> number(nodes.size(), kInvalid);

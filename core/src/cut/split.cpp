@@ -13,25 +13,16 @@ namespace sealdec {
 
 namespace {
 
-/// The two halves of a sub-mesh on either side of a solved cut of its graph (claimed), with
-/// the figures that rank the cut: the sides' volumes, the cut's area and perimeter.
-CutResult splitSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutSolution& cut,
-                       const RunBoth& runBoth) {
+/// The figures that rank a solved cut of a sub-mesh's graph (claimed): the sides'
+/// volumes (in the halves, whose arrays stay empty), the cut's area and perimeter; the
+/// sides themselves kept for buildHalves.
+CutResult measureCut(const DecompositionProblem& p, const SubMesh& sub, CutSolution cut) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
   auto local = [&](Index t) { return p.tetLocal[t]; };
   auto sourceSide = [&](Index u) { return cut.sourceSide[u] != 0; };
   CutResult result;
-  for (SubMesh* half : {&result.source, &result.sink}) {
-    half->depth = sub.depth + 1;
-    half->cutRegionPairs = sub.cutRegionPairs;
-    half->refusedRegions = sub.refusedRegions;
-  }
-  for (Index u = 0; u < n; ++u) (sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
-  for (Index f : sub.faces) (sourceSide(local(T.faceTet[f])) ? result.source : result.sink).faces.push_back(f);
-  runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
   double area = 0;
-  for (SubMesh* half : {&result.source, &result.sink}) half->volume = 0;
   for (Index u = 0; u < n; ++u) {
     const Index t = sub.tets[u];
     const bool source = sourceSide(u);
@@ -55,6 +46,15 @@ CutResult splitSubMesh(const DecompositionProblem& p, const SubMesh& sub, const 
   result.record.banded = cut.banded;
   result.record.tets = n;
   result.record.depth = sub.depth;
+  result.sourceSide = std::move(cut.sourceSide);
+  result.refusedBefore = sub.refusedRegions.size();
+  return result;
+}
+
+/// measureCut with the halves built.
+CutResult splitSubMesh(const DecompositionProblem& p, const SubMesh& sub, CutSolution cut, const RunBoth& runBoth) {
+  CutResult result = measureCut(p, sub, std::move(cut));
+  buildHalves(p, sub, result, runBoth);
   return result;
 }
 
@@ -87,7 +87,7 @@ std::optional<CutResult> splitOffComponent(const DecompositionProblem& p, const 
   CutSolution cut;
   cut.sourceSide.resize(component.size());
   for (std::size_t u = 0; u < component.size(); ++u) cut.sourceSide[u] = component[u] == 0;
-  CutResult result = splitSubMesh(p, sub, cut, runBoth);
+  CutResult result = splitSubMesh(p, sub, std::move(cut), runBoth);
   result.record.regionA = result.record.regionB = -1;
   result.record.alpha = 1;
   result.record.convexity = true;
@@ -95,24 +95,41 @@ std::optional<CutResult> splitOffComponent(const DecompositionProblem& p, const 
 }
 
 CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
-                     const RunBoth& runBoth) {
-  const CutSolution cut = solveCut(p, buildCutGraph(p, sub, choice, runBoth));  // claims sub
-  CutResult result = splitSubMesh(p, sub, cut, runBoth);
+                     const RunBoth& runBoth, Halves halves, const SubMeshArcs* shared) {
+  CutResult result = measureCut(p, sub, solveCut(p, buildCutGraph(p, sub, choice, runBoth, shared)));  // claims sub
   const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
-  for (SubMesh* half : {&result.source, &result.sink})
-    half->cutRegionPairs.push_back({std::min(ra, rb), std::max(ra, rb)});
+  result.cutRegions = {std::min(ra, rb), std::max(ra, rb)};
   result.record.regionA = p.regionLabel[ra];
   result.record.regionB = p.regionLabel[rb];
   result.record.alpha = choice.alpha;
+  if (halves == Halves::Now) buildHalves(p, sub, result, runBoth);
   return result;
+}
+
+void buildHalves(const DecompositionProblem& p, const SubMesh& sub, CutResult& result, const RunBoth& runBoth) {
+  if (result.sourceSide.empty() && !sub.tets.empty()) return;  // built already
+  sub.claim(p);
+  const TetMesh& T = p.tets;
+  const Index n = static_cast<Index>(sub.tets.size());
+  auto sourceSide = [&](Index u) { return result.sourceSide[u] != 0; };
+  for (SubMesh* half : {&result.source, &result.sink}) {
+    half->depth = sub.depth + 1;
+    half->cutRegionPairs = sub.cutRegionPairs;
+    if (result.cutRegions[0] != kInvalid) half->cutRegionPairs.push_back(result.cutRegions);
+    half->refusedRegions.assign(sub.refusedRegions.begin(),
+                                sub.refusedRegions.begin() + std::min(result.refusedBefore, sub.refusedRegions.size()));
+  }
+  for (Index u = 0; u < n; ++u) (sourceSide(u) ? result.source : result.sink).tets.push_back(sub.tets[u]);
+  for (Index f : sub.faces) (sourceSide(p.tetLocal[T.faceTet[f]]) ? result.source : result.sink).faces.push_back(f);
+  runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
+  result.sourceSide = {};
 }
 
 CutResult cutSubMeshAlongPlane(const DecompositionProblem& p, const SubMesh& sub, const CutPlane& plane,
                                const RunBoth& runBoth) {
   // Exact at any size: the banded cut coarsens along buildCutGraph's distance fields,
   // which this graph has not.
-  const CutSolution cut = solveExactCut(buildPlaneCutGraph(p, sub, plane));  // claims sub
-  CutResult result = splitSubMesh(p, sub, cut, runBoth);
+  CutResult result = splitSubMesh(p, sub, solveExactCut(buildPlaneCutGraph(p, sub, plane)), runBoth);  // claims sub
   result.record.regionA = result.record.regionB = -1;
   result.record.alpha = 1;
   result.record.convexity = true;
