@@ -586,3 +586,39 @@ TEST_CASE("decompose: a part's candidate is the best-scoring cut along its most 
   // choose differently.
   CHECK(std::max(scored[1].score, scored[2].score) > scored[0].score);
 }
+
+TEST_CASE("decompose: a cut's halves built later, or with the part's shared arcs, are the ones built at once") {
+  const Shape shape = makeShape("ant");
+  const VsaResult regions = segmentSurface(shape.mesh, {.proxies = 0});
+  DecomposeStats stats;
+  const auto problem = prepareProblem(shape.mesh, regions.labels, DecomposeOptions{}, stats);
+  const SubMesh root = rootSubMesh(*problem);
+  const std::optional<CutChoice> choice = chooseCut(*problem, root);
+  REQUIRE(choice);
+  const CutResult now = cutSubMesh(*problem, root, *choice, runBothInOrder);
+  const SubMeshArcs arcs = subMeshArcs(*problem, root);
+  for (const SubMeshArcs* shared : {static_cast<const SubMeshArcs*>(nullptr), &arcs}) {
+    CAPTURE(shared != nullptr);
+    CutResult later = cutSubMesh(*problem, root, *choice, runBothInOrder, Halves::Later, shared);
+    CHECK(later.source.tets.empty());
+    CHECK(later.record.cost == now.record.cost);
+    CHECK(later.record.area == now.record.area);
+    CHECK(later.record.perimeter == now.record.perimeter);
+    CHECK(later.source.volume == now.source.volume);
+    CHECK(later.sink.volume == now.sink.volume);
+    // Another sub-mesh claims the tets in between, as the cuts of other parts may.
+    now.source.claim(*problem);
+    buildHalves(*problem, root, later, runBothInOrder);
+    for (int side = 0; side < 2; ++side) {
+      const SubMesh& a = side == 0 ? now.source : now.sink;
+      const SubMesh& b = side == 0 ? later.source : later.sink;
+      CHECK(a.tets == b.tets);
+      CHECK(a.faces == b.faces);
+      CHECK(a.facePiece == b.facePiece);
+      CHECK(a.pieces.size() == b.pieces.size());
+      CHECK(a.cutRegionPairs == b.cutRegionPairs);
+      CHECK(a.depth == b.depth);
+    }
+    CHECK(!later.source.cutRegionPairs.empty());
+  }
+}

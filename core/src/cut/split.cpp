@@ -94,8 +94,8 @@ std::optional<CutResult> splitOffComponent(const DecompositionProblem& p, const 
   return result;
 }
 
-CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice,
-                     const RunBoth& runBoth, Halves halves, const SubMeshArcs* shared) {
+CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const CutChoice& choice, const RunBoth& runBoth,
+                     Halves halves, const SubMeshArcs* shared) {
   CutResult result = measureCut(p, sub, solveCut(p, buildCutGraph(p, sub, choice, runBoth, shared)));  // claims sub
   const Index ra = sub.pieces[choice.pieceA].region, rb = sub.pieces[choice.pieceB].region;
   result.cutRegions = {std::min(ra, rb), std::max(ra, rb)};
