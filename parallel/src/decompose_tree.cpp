@@ -86,6 +86,11 @@ void throwIfCancelled(const DecomposeOptions& options) {
 /// whole min cut.
 constexpr int kRefusedCuts = 5;
 
+/// Above this many tets a part's candidate is its most concave boundary's cut alone
+/// (PartOptions::candidates): the cuts of such parts dominate the run, and a second one
+/// doubled the cut stage of Ant 91 at 1.1M faces (41.8 → 80.6 s).
+constexpr Index kCandidatesTets = 1'000'000;
+
 /// Below this many tets a part's candidate cuts run concurrently and share their arcs
 /// (SubMeshArcs); above it they run one at a time, so that only one cut graph of a large
 /// sub-mesh is held at once.
@@ -122,7 +127,7 @@ void decide(ForestContext& context, TreeNode& node) {
     return std::find(r.begin(), r.end(), node.sub.pieces[c.pieceA].region) != r.end() ||
            std::find(r.begin(), r.end(), node.sub.pieces[c.pieceB].region) != r.end();
   };
-  const int wanted = std::max(1, o.candidates);
+  const int wanted = node.sub.tets.size() > kCandidatesTets ? 1 : std::max(1, o.candidates);
   // Without an exact part count a candidate below the stopping rule is never cut, so a
   // boundary whose cut cannot reach it is not worth its min cut.
   const double floor = o.count > 0 ? 0.0 : o.minScore;

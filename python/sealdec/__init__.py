@@ -251,7 +251,8 @@ def decompose(
     candidates
         Each part is cut along this many of its most concave boundaries and the
         best-scoring cut is its candidate; 1 = the most concave boundary alone, about 1.4
-        times faster (``--candidates``, expert).
+        times faster; parts of more than 1,000,000 tets try one (``--candidates``,
+        expert).
     convexity
         Cut parts whose volume over their convex hull's is below this further, until each
         reaches it or ``max_parts`` stops it: for collision hulls (:func:`hulls`). In

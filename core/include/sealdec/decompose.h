@@ -109,8 +109,8 @@ struct PartOptions {
   double minScore = 0.023;
   /// How many of a part's most concave boundaries are cut to find its candidate: the
   /// best-scoring of those cuts is the part's candidate. 1 = the most concave boundary
-  /// alone, as in the paper. Each is a whole min cut. Chosen by measurement
-  /// (docs/benchmarks.md, "Which cuts").
+  /// alone, as in the paper. Each is a whole min cut, so parts of more than 1,000,000
+  /// tets try one only. Chosen by measurement (docs/benchmarks.md, "Candidates per part").
   int candidates = 2;
 };
 
