@@ -11,15 +11,15 @@
 namespace sealdec {
 
 /// The score of a candidate cut (higher is cut first), from its record: the boundary's
-/// concavity, the cut's area and the sides' volumes (see docs/method.md, "Which cuts").
+/// concavity, the cut's area and the sides' volumes (see docs/benchmarks.md, "Which cuts").
 /// `solidVolume` is the volume of the solid the cut belongs to.
 double cutScore(const CutRecord& cut, double solidVolume);
 
 /// An upper bound of cutScore for any cut along a boundary of concavity `alpha` (in units
 /// of π): the sheet term is at most 1, and the neck term is taken below 2, which it passes
-/// only for a neck whose smaller side's volume^(2/3) is over 1,024 times its area (the
-/// cuts of the 95 shared meshes reach 1.31). Lets a part skip the min cuts of boundaries
-/// that cannot win.
+/// only for a neck whose smaller side's volume^(2/3) is over 1,024 times its area (on the
+/// cuts of the 95 shared meshes the two terms' product reaches 1.31). Lets a part skip the
+/// min cuts of boundaries that cannot win.
 double cutScoreBound(double alpha);
 
 /// A node of a cut tree as the ranking sees it: its cut (when it was cut) and its children.
