@@ -596,10 +596,11 @@ TEST_CASE("decompose: a cut's halves built later, or with the part's shared arcs
   const std::optional<CutChoice> choice = chooseCut(*problem, root);
   REQUIRE(choice);
   const CutResult now = cutSubMesh(*problem, root, *choice, runBothInOrder);
-  const SubMeshArcs arcs = subMeshArcs(*problem, root);
-  for (const SubMeshArcs* shared : {static_cast<const SubMeshArcs*>(nullptr), &arcs}) {
-    CAPTURE(shared != nullptr);
-    CutResult later = cutSubMesh(*problem, root, *choice, runBothInOrder, Halves::Later, shared);
+  for (bool withArcs : {false, true}) {
+    CAPTURE(withArcs);
+    std::optional<SubMeshArcs> arcs;
+    if (withArcs) arcs = subMeshArcs(*problem, root);  // claims the root for the cut below
+    CutResult later = cutSubMesh(*problem, root, *choice, runBothInOrder, Halves::Later, arcs ? &*arcs : nullptr);
     CHECK(later.source.tets.empty());
     CHECK(later.record.cost == now.record.cost);
     CHECK(later.record.area == now.record.area);

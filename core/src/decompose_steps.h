@@ -167,7 +167,9 @@ struct SubMeshArcs {
 SubMeshArcs subMeshArcs(const DecompositionProblem& problem, const SubMesh& sub);
 /// The graph of the min cut of a sub-mesh between the two seeds of `choice`. Claims the
 /// sub-mesh (SubMesh::claim). The two distance fields run through `runBoth`. `shared`, when
-/// given, is subMeshArcs of this sub-mesh; otherwise they are built here.
+/// given, is subMeshArcs of this sub-mesh, whose claim must still hold: then the sub-mesh
+/// is only read, so that several cuts of it may be built concurrently. Without it the
+/// arcs are built here.
 CutGraph buildCutGraph(const DecompositionProblem& problem, const SubMesh& sub, const CutChoice& choice,
                        const RunBoth& runBoth, const SubMeshArcs* shared = nullptr);
 /// A plane through a sub-mesh, with a band on either side of it.

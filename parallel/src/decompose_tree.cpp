@@ -133,8 +133,9 @@ void decide(ForestContext& context, TreeNode& node) {
   const double floor = o.count > 0 ? 0.0 : o.minScore;
   int made = 0, tries = 0;
   std::size_t next = 0;
-  // Built once for all the candidates of a small part; a large one's cuts are made one at
-  // a time, each with its own, so that its arrays are held once.
+  // Built once for all the candidates of a small part, which then run concurrently and
+  // only read the part's claim (buildCutGraph); a large one's cuts are made one at a time,
+  // each with its own arcs, so that its arrays are held once.
   std::optional<SubMeshArcs> shared;
   while (made < wanted && tries < wanted + kRefusedCuts) {
     // The next boundaries not refused, as many as candidates are still wanted.
@@ -154,7 +155,7 @@ void decide(ForestContext& context, TreeNode& node) {
       results[i] = cutSubMesh(problem, node.sub, batch[i], parallelRunBoth, Halves::Later, shared ? &*shared : nullptr);
       recordSideVolumes(results[i], solid);
     };
-    if (small)
+    if (shared)
       tbb::parallel_for(std::size_t{0}, batch.size(), cut);
     else
       for (std::size_t i = 0; i < batch.size(); ++i) cut(i);

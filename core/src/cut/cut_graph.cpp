@@ -81,7 +81,9 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
                        const RunBoth& runBoth, const SubMeshArcs* shared) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
-  sub.claim(p);
+  // With shared arcs the sub-mesh is claimed already (subMeshArcs), and the cuts of one
+  // part that run concurrently only read the claim.
+  if (!shared) sub.claim(p);
   auto local = [&](Index t) { return p.tetLocal[t]; };
   CutGraph graph;
   graph.nodes = n;
