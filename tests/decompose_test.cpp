@@ -9,7 +9,6 @@
 #include <optional>
 #include <sstream>
 #include <thread>
-#include <tuple>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -542,10 +541,7 @@ TEST_CASE("decompose: a part's candidate is the best-scoring cut along its most 
   DecomposeStats stats;
   const auto problem = prepareProblem(shape.mesh, regions.labels, options, stats);
   const SubMesh root = rootSubMesh(*problem);
-  std::vector<CutChoice> boundaries = seedBoundaries(*problem, root);
-  std::sort(boundaries.begin(), boundaries.end(), [](const CutChoice& a, const CutChoice& b) {
-    return std::tie(a.alpha, a.pieceA, a.pieceB) < std::tie(b.alpha, b.pieceA, b.pieceB);
-  });
+  const std::vector<CutChoice> boundaries = concaveBoundaries(*problem, root);
   // Each of the most concave boundaries cut on its own, scored as the ranking scores it. A
   // cut leaving a side below the minimum part rules out the small side's region.
   struct Scored {

@@ -4,6 +4,7 @@
 /// (parallel/). They know nothing of threads: where work may run concurrently they take
 /// a RunBoth or ForEach from the caller.
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <functional>
@@ -75,6 +76,10 @@ struct SubMesh {
   Index depth = 0;
   double volume = 0;  ///< of its tets
 
+  /// Whether `region` is among refusedRegions.
+  bool refuses(Index region) const {
+    return std::find(refusedRegions.begin(), refusedRegions.end(), region) != refusedRegions.end();
+  }
   /// Makes tetLocal point into this sub-mesh; call before contains() is used.
   void claim(const DecompositionProblem& problem) const;
   /// Whether tet t belongs to this sub-mesh (valid after claim()). Inline: it is asked
@@ -131,8 +136,11 @@ SubMesh rootSubMesh(const DecompositionProblem& problem);
 /// given, is averaged over each boundary's length into CutChoice::value.
 std::vector<CutChoice> seedBoundaries(const DecompositionProblem& problem, const SubMesh& sub, double concavity = 0,
                                       const std::function<double(Index edge)>& edgeValue = {});
-/// The concave boundary with the smallest α whose two pieces may seed a cut, if any.
-/// `concavity` (in units of π) replaces CutOptions::concavity when positive.
+/// seedBoundaries most concave first: by α, ties by their pieces.
+std::vector<CutChoice> concaveBoundaries(const DecompositionProblem& problem, const SubMesh& sub, double concavity = 0);
+/// The concave boundary with the smallest α whose two pieces may seed a cut, if any
+/// (the first of concaveBoundaries). `concavity` (in units of π) replaces
+/// CutOptions::concavity when positive.
 std::optional<CutChoice> chooseCut(const DecompositionProblem& problem, const SubMesh& sub, double concavity = 0);
 
 /// The flow graph of one cut (eq. 2–4) as plain data: node u is the tet sub.tets[u] of

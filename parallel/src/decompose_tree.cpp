@@ -16,7 +16,6 @@
 #include <exception>
 #include <memory>
 #include <numeric>
-#include <tuple>
 
 #include "check/solid_components.h"
 #include "cut/convexity_cut.h"
@@ -62,7 +61,7 @@ struct SolidProblem {
 struct ForestContext {
   std::vector<SolidProblem>& solids;
   const DecomposeOptions& options;
-  /// chooseCut's concavity bound: relaxed to every concave boundary when a part count is
+  /// concaveBoundaries' concavity bound: relaxed to every concave boundary when a part count is
   /// asked for, so that a shape whose boundaries are all mild still gives its parts.
   double concavity = 0;
   std::atomic<Index> cuts{0};
@@ -118,14 +117,10 @@ void decide(ForestContext& context, TreeNode& node) {
   const SolidProblem& solid = startDecision(context, node);
   const DecompositionProblem& problem = *solid.problem;
   const PartOptions& o = context.options.parts;
-  std::vector<CutChoice> boundaries = seedBoundaries(problem, node.sub, context.concavity);
-  std::sort(boundaries.begin(), boundaries.end(), [](const CutChoice& a, const CutChoice& b) {
-    return std::tie(a.alpha, a.pieceA, a.pieceB) < std::tie(b.alpha, b.pieceA, b.pieceB);
-  });
+  const std::vector<CutChoice> boundaries = concaveBoundaries(problem, node.sub, context.concavity);
+  // Regions refused while deciding: seedBoundaries left out those refused before.
   auto refused = [&](const CutChoice& c) {
-    const std::vector<Index>& r = node.sub.refusedRegions;
-    return std::find(r.begin(), r.end(), node.sub.pieces[c.pieceA].region) != r.end() ||
-           std::find(r.begin(), r.end(), node.sub.pieces[c.pieceB].region) != r.end();
+    return node.sub.refuses(node.sub.pieces[c.pieceA].region) || node.sub.refuses(node.sub.pieces[c.pieceB].region);
   };
   const int wanted = node.sub.tets.size() > kCandidatesTets ? 1 : std::max(1, o.candidates);
   // Without an exact part count a candidate below the stopping rule is never cut, so a

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
@@ -212,9 +213,6 @@ std::vector<CutChoice> seedBoundaries(const DecompositionProblem& p, const SubMe
     const std::array<Index, 2> key{std::min(ra, rb), std::max(ra, rb)};
     return std::find(pairs.begin(), pairs.end(), key) != pairs.end();
   };
-  auto refused = [&](Index region) {
-    return std::find(sub.refusedRegions.begin(), sub.refusedRegions.end(), region) != sub.refusedRegions.end();
-  };
   std::vector<CutChoice> boundaries;
   for (std::size_t i = 0; i < samples.size();) {
     std::size_t j = i;
@@ -231,17 +229,24 @@ std::vector<CutChoice> seedBoundaries(const DecompositionProblem& p, const SubMe
     if (alpha >= limit || !mayseed(a) || !mayseed(b)) continue;
     const Index ra = sub.pieces[a].region, rb = sub.pieces[b].region;
     if (free && listed(sub.cutRegionPairs, ra, rb)) continue;
-    if (refused(ra) || refused(rb)) continue;
+    if (sub.refuses(ra) || sub.refuses(rb)) continue;
     boundaries.push_back(CutChoice{a, b, alpha, valueLength / length});
   }
   return boundaries;
 }
 
+std::vector<CutChoice> concaveBoundaries(const DecompositionProblem& p, const SubMesh& sub, double concavity) {
+  std::vector<CutChoice> boundaries = seedBoundaries(p, sub, concavity);
+  std::sort(boundaries.begin(), boundaries.end(), [](const CutChoice& a, const CutChoice& b) {
+    return std::tie(a.alpha, a.pieceA, a.pieceB) < std::tie(b.alpha, b.pieceA, b.pieceB);
+  });
+  return boundaries;
+}
+
 std::optional<CutChoice> chooseCut(const DecompositionProblem& p, const SubMesh& sub, double concavity) {
-  std::optional<CutChoice> best;
-  for (const CutChoice& boundary : seedBoundaries(p, sub, concavity))
-    if (!best || boundary.alpha < best->alpha) best = boundary;
-  return best;
+  const std::vector<CutChoice> boundaries = concaveBoundaries(p, sub, concavity);
+  if (boundaries.empty()) return std::nullopt;
+  return boundaries.front();
 }
 
 }  // namespace sealdec
