@@ -82,3 +82,25 @@ TEST_CASE("resources: byte counts read as people write them") {
   CHECK(formatBytes(512ull << 20) == "512 MiB");
   CHECK(formatBytes(12ull << 30) == "12.0 GiB");
 }
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+
+#include <cstdlib>
+
+TEST_CASE("resources: after tuneProcessAllocator a block of 12 MiB comes from the heap and stays there") {
+  // glibc's default serves it from fresh mmap'd pages (its threshold rises only as far as
+  // the mmap'd blocks freed so far), and a freed one leaves the process: the page faults
+  // each candidate cut would pay again.
+  tuneProcessAllocator();
+  constexpr std::size_t kBytes = 12u << 20;  // between glibc's default bounds and the tuned ones
+  const std::size_t mappedBefore = mallinfo2().hblkhd;
+  char* block = static_cast<char*>(std::malloc(kBytes));
+  REQUIRE(block != nullptr);
+  block[0] = block[kBytes - 1] = 1;
+  CHECK(mallinfo2().hblkhd == mappedBefore);
+  const std::size_t heapBefore = mallinfo2().arena;
+  std::free(block);
+  CHECK(mallinfo2().arena == heapBefore);  // not trimmed: the next cut reuses the pages
+}
+#endif

@@ -24,6 +24,10 @@
 #include <cmath>
 #include <cstdio>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 
@@ -104,6 +108,18 @@ std::string formatBytes(std::uint64_t bytes) {
   else
     std::snprintf(text, sizeof text, value < 10 ? "%.2f %s" : value < 100 ? "%.1f %s" : "%.0f %s", value, kUnits[unit]);
   return text;
+}
+
+void tuneProcessAllocator() {
+#if defined(__GLIBC__)
+  // Served from the heap up to 32 MiB (the most mallopt allows), where glibc mmaps fresh
+  // pages from 128 kB on and raises that bound only as far as the blocks freed so far; and
+  // trimmed only beyond 16 MiB of free space at the heap's top. Either setting alone made
+  // the cuts slower, not faster; a trim threshold of 32 MiB raised Ant 91's peak memory
+  // from 49 to 58 MB, one of 256 MiB Machine 338's from 101 to 121 MB.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 16 << 20);
+#endif
 }
 
 }  // namespace sealdec

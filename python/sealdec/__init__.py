@@ -67,7 +67,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = [
     "decompose", "decompose_file", "read_mesh", "write_mesh", "check", "segment", "evaluate",
-    "shape", "shape_names", "check_output_folder", "default_options", "hulls", "Decomposition", "Part",
+    "shape", "shape_names", "check_output_folder", "default_options", "hulls", "tune_allocator", "Decomposition", "Part",
     "Hull", "Mesh", "Shape", "Segmentation", "Stage", "Error", "InvalidArgumentError", "MissingFileError",
     "ParseError", "WriteFailedError", "MeshError", "OpenMeshError", "NonManifoldError",
     "BadOrientationError", "DegenerateFacesError", "SelfIntersectingError", "TetgenError",
@@ -533,6 +533,18 @@ def shape(name: str, *, resolution: int = 48) -> Shape:
 def shape_names() -> list:
     """The names :func:`shape` takes: sphere, box, dumbbell, table, lbracket, tpipe, ant, cup."""
     return list(_core.shape_names())
+
+
+def tune_allocator() -> None:
+    """Keep freed blocks of up to 32 MiB in the process for reuse (glibc's malloc; elsewhere nothing).
+
+    Each candidate cut allocates and frees arrays of that size; with glibc's defaults every
+    cut pays again for their pages. After this call the cut stage of a 22k-face mesh takes
+    about a fifth less time at the same peak memory. It changes the allocator of the whole
+    Python process, so the module never calls it itself: a pipeline that decomposes many
+    meshes calls it once at start. The ``sealdec`` program always does.
+    """
+    _core.tune_allocator()
 
 
 def check_output_folder(path: PathLike, kind: str = "decomposition", inputs: Iterable[PathLike] = (),

@@ -22,6 +22,7 @@
 #include "sealdec/hulls.h"
 #include "sealdec/metrics.h"
 #include "sealdec/output_folder.h"
+#include "sealdec/resources.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
 #include "sealdec/shapes.h"
@@ -430,6 +431,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("evaluate", &evaluateArrays, py::arg("labels"), py::arg("humans"), py::arg("vertices"), py::arg("faces"));
   m.def("shape", &shapeArrays, py::arg("name"), py::arg("resolution"));
   m.def("shape_names", &shapeNames);
+  m.def("tune_allocator", &tuneProcessAllocator);
   m.def("over_segment", &overSegmentArrays, py::arg("vertices"), py::arg("faces"), py::arg("labels"),
         py::arg("patches"));
   m.def(

@@ -105,3 +105,11 @@ def test_check_uses_the_repaired_surface(dumbbell):
     with pytest.warns(sealdec.SealdecWarning):
         d = sealdec.decompose(dumbbell.vertices, open_faces)
     assert sealdec.check(d, dumbbell.vertices, open_faces)["ok"]
+
+
+def test_tune_allocator_leaves_the_decomposition_as_it_was(dumbbell):
+    before = sealdec.decompose(dumbbell.vertices, dumbbell.faces)
+    assert sealdec.tune_allocator() is None and "tune_allocator" in sealdec.__all__
+    after = sealdec.decompose(dumbbell.vertices, dumbbell.faces)
+    assert [p.input_faces.tolist() for p in before.parts] == [p.input_faces.tolist() for p in after.parts]
+    assert [p.volume for p in before.parts] == [p.volume for p in after.parts]

@@ -46,6 +46,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/mesh_io.h"
+#include "sealdec/resources.h"
 #include "sealdec/metrics.h"
 #include "sealdec/seg_io.h"
 #include "sealdec/segment.h"
@@ -223,6 +224,7 @@ std::string formatNumber(double v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sealdec::tuneProcessAllocator();  // as the sealdec program does, so that the stages compare
   CLI::App app{"sealdec benchmark on Princeton Segmentation Benchmark meshes"};
   std::string psb = (fs::path(__FILE__).parent_path() / "../../../shared/psb").lexically_normal().string();
   std::string models = kPaperModels, seg = "vsa", surfaceBoundary = "free", jsonPath, proxies = "auto", label,

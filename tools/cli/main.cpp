@@ -7,6 +7,7 @@
 #include <new>
 
 #include "commands.h"
+#include "sealdec/resources.h"
 
 namespace sealdec::cli {
 namespace {
@@ -95,6 +96,8 @@ int refuseExtras(const CLI::App& app, const CLI::ExtrasError& e) {
 
 int main(int argc, char** argv) {
   using namespace sealdec::cli;
+  // Freed blocks kept for the next cut (resources.h): a setting of the whole process.
+  sealdec::tuneProcessAllocator();
   // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which the writers
   // report and clean up after like a full disk, instead of SIGXFSZ killing the process
   // with a half-written staging folder left behind.

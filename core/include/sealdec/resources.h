@@ -2,7 +2,8 @@
 /// @file resources.h
 /// @brief The memory a decomposition will need, estimated from the input's size and the
 /// options before anything is tetrahedralized, so that a run too large for the machine is
-/// refused up front instead of being killed halfway.
+/// refused up front instead of being killed halfway; and the allocator's setting that lets
+/// the cuts reuse their memory (tuneProcessAllocator).
 ///
 /// The model is fitted to measured peak resident memory of whole `sealdec decompose` runs
 /// (read, VSA, decomposition, writing; 4k to 850k faces, see resources.cpp) and scaled to
@@ -31,6 +32,16 @@ std::uint64_t estimatePeakMemory(const TriMesh& mesh, const DecomposeOptions& op
 /// Throws Error(ResourceLimit) when options.maxMemoryBytes is non-zero and
 /// estimatePeakMemory(mesh, options) is above it; the message names both.
 void checkMemoryLimit(const TriMesh& mesh, const DecomposeOptions& options);
+
+/// Sets the process's allocator (glibc's malloc; elsewhere it does nothing) to keep freed
+/// blocks of up to 32 MiB for reuse instead of returning them to the system. Each candidate
+/// cut allocates and frees arrays of that size, and with glibc's defaults every cut pays
+/// again for their pages: with this the cut stage of the paper's models takes 11–25% less
+/// time, at the same peak memory but for a few MB (docs/benchmarks.md, "The allocator").
+/// A setting of the whole process, so the library never makes it itself: the sealdec
+/// program calls it first thing, and an application (or a Python pipeline,
+/// `sealdec.tune_allocator()`) may too.
+void tuneProcessAllocator();
 
 /// A byte count for people, in binary units: "812 B", "1.5 KiB", "96.3 MiB", "12.0 GiB".
 std::string formatBytes(std::uint64_t bytes);
