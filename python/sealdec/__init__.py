@@ -201,11 +201,13 @@ def decompose(
     parts: int = 0,
     max_parts: int = 0,
     min_part: float = 0.002,
+    min_score: float = 0.023,
     candidates: int = 2,
     convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
     no_smooth: bool = False,
+    exact_cuts: bool = False,
     repair: str = "auto",
     max_memory: Union[int, str, None] = None,
     threads: int = 0,
@@ -248,6 +250,10 @@ def decompose(
     min_part
         No cut leaves a part below this fraction of its solid's volume, in [0, 0.5)
         (``--min-part``).
+    min_score
+        The default stopping rule: every candidate cut whose score reaches this is made
+        (``--min-score``, expert; docs/cli.md, "The cut hierarchy"). Lower gives more
+        parts; not used with ``parts``.
     candidates
         Each part is cut along this many of its most concave boundaries and the
         best-scoring cut is its candidate; 1 = the most concave boundary alone, about 1.4
@@ -265,6 +271,10 @@ def decompose(
         TetGen's maximum tet volume (-a); 0 = none (``--max-tet-volume``).
     no_smooth
         Leave the cut surfaces as the tets make them (``--no-smooth``).
+    exact_cuts
+        Cut every sub-mesh by the exact min cut; by default one of more than 1,000,000
+        tets gets the multilevel banded cut, near the minimum and much faster where the
+        exact max-flow is slow (``--exact-cuts``).
     repair
         What to do with a surface TetGen cannot take (open, non-manifold,
         self-intersecting): ``"never"`` (raise the check's error), ``"auto"`` (repair
@@ -320,11 +330,13 @@ def decompose_file(
     parts: int = 0,
     max_parts: int = 0,
     min_part: float = 0.002,
+    min_score: float = 0.023,
     candidates: int = 2,
     convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
     no_smooth: bool = False,
+    exact_cuts: bool = False,
     repair: str = "auto",
     max_memory: Union[int, str, None] = None,
     threads: int = 0,

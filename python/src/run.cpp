@@ -147,6 +147,9 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   if (!(minPart >= 0 && minPart < 0.5)) throw invalid("min_part must lie in [0, 0.5); got " + std::to_string(minPart));
   args.options.parts.minPart = minPart;
   args.options.parts.candidates = static_cast<int>(whole(option(options, "candidates"), "candidates", 1));
+  const double minScore = number(options, "min_score");
+  if (!std::isfinite(minScore)) throw invalid("min_score must be a finite number; got " + std::to_string(minScore));
+  args.options.parts.minScore = minScore;
   // 0 is off; MeshRunArgs::convexity's "not given" (negative) is the CLI's, for --hulls.
   const double convexity = number(options, "convexity");
   if (!(convexity >= 0 && convexity <= 1))
@@ -157,6 +160,10 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const py::object noSmooth = option(options, "no_smooth");
   if (!py::isinstance<py::bool_>(noSmooth)) throw invalid("no_smooth must be True or False; got " + reprText(noSmooth));
   args.noSmooth = noSmooth.cast<bool>();
+  const py::object exactCuts = option(options, "exact_cuts");
+  if (!py::isinstance<py::bool_>(exactCuts))
+    throw invalid("exact_cuts must be True or False; got " + reprText(exactCuts));
+  args.exactCuts = exactCuts.cast<bool>();
   args.repair =
       choice(options, "repair",
              {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel, cli::RepairChoice::Always});
@@ -189,11 +196,13 @@ py::dict defaultOptions() {
   d["parts"] = o.parts.count;
   d["max_parts"] = o.parts.maxCount;
   d["min_part"] = o.parts.minPart;
+  d["min_score"] = o.parts.minScore;
   d["candidates"] = o.parts.candidates;
   d["convexity"] = o.parts.convexity;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;
   d["no_smooth"] = args.noSmooth;
+  d["exact_cuts"] = args.exactCuts;
   d["repair"] = cli::toString(args.repair);
   d["max_memory"] = args.maxMemory.empty() ? py::object(py::none()) : py::object(py::str(args.maxMemory));
   d["threads"] = o.threads;

@@ -71,6 +71,18 @@ def test_options_reach_the_library(dumbbell):
     assert d.report["stats"]["smooth_iterations"] == 0
 
 
+def test_the_stopping_rule_and_the_exact_cuts_reach_the_library(dumbbell):
+    shipped = sealdec.decompose(dumbbell.vertices, dumbbell.faces)
+    assert len(shipped.parts) >= 2
+    # No cut scores 10 (the score's bound is about 1.3 times the boundary's concavity).
+    whole = sealdec.decompose(dumbbell.vertices, dumbbell.faces, min_score=10.0)
+    assert len(whole.parts) == 1 and whole.report["options"]["min_score"] == 10.0
+    # The dumbbell's parts are far below the banded cut's size, so the exact cuts change nothing.
+    exact = sealdec.decompose(dumbbell.vertices, dumbbell.faces, exact_cuts=True)
+    assert [p.input_faces.tolist() for p in exact.parts] == [p.input_faces.tolist() for p in shipped.parts]
+    assert not any(c["banded"] for c in exact.report["cuts"])
+
+
 @pytest.mark.parametrize("options, message", [
     ({"metric": "l3"}, "metric must be one of"),
     ({"surface_boundary": "cuts"}, "surface_boundary must be one of"),
@@ -89,6 +101,9 @@ def test_options_reach_the_library(dumbbell):
     ({"tet_quality": float("nan")}, "tet_quality must be a finite number >= 0"),
     ({"max_tet_volume": -0.5}, "max_tet_volume must be a finite number >= 0"),
     ({"no_smooth": 1}, "no_smooth must be True or False"),
+    ({"exact_cuts": "yes"}, "exact_cuts must be True or False"),
+    ({"min_score": float("inf")}, "min_score must be a finite number"),
+    ({"min_score": "low"}, "min_score must be a number"),
     ({"max_memory": "lots"}, "max_memory must be a size like"),
     ({"max_memory": -1}, "max_memory must be a whole number >= 0"),
     ({"threads": -2}, "threads must be a whole number >= 0"),

@@ -143,7 +143,8 @@ def test_the_command_takes_the_part_options(tmp_path, client, meshes):
 
     out = tmp_path / "out"
     status = main([str(meshes), "-o", str(out), "--scheduler", client.scheduler.address, "--parts", "2",
-                   "--min-part", "0.01", "--convexity", "0.5", "-q"])
+                   "--min-part", "0.01", "--convexity", "0.5", "--min-score", "0.05", "--candidates", "1",
+                   "--exact-cuts", "-q"])
     assert status == 1  # the broken mesh
     for name in ("dumbbell", "lbracket", "tpipe"):
         report = json.loads((out / name / "report.json").read_text())
@@ -151,3 +152,5 @@ def test_the_command_takes_the_part_options(tmp_path, client, meshes):
         assert report["options"]["parts"] == 2
         assert report["options"]["min_part"] == 0.01
         assert report["options"]["convexity"] == 0.5
+        assert report["options"]["min_score"] == 0.05
+        assert report["options"]["candidates"] == 1

@@ -176,7 +176,8 @@ def decompose_many(
         ``seconds`` and ``warnings``.
     options
         :func:`sealdec.decompose`'s options (proxies, metric, surface_boundary, lambda_,
-        concavity, tet_quality, max_tet_volume, no_smooth, repair, max_memory), with its
+        concavity, parts, max_parts, min_part, min_score, candidates, convexity,
+        tet_quality, max_tet_volume, no_smooth, exact_cuts, repair, max_memory), with its
         defaults, which are the CLI's.
 
     Returns the summary written to OUTDIR/batch.json (``sealdec batch``'s, with "workers":

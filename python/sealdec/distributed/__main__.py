@@ -44,6 +44,12 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--max-parts", type=int, default=defaults["max_parts"], help="at most N parts (0 = no bound)")
     p.add_argument("--min-part", type=float, default=defaults["min_part"],
                    help="no cut leaves a part below this fraction of its solid's volume (default %(default)s)")
+    p.add_argument("--min-score", type=float, default=defaults["min_score"],
+                   help="the default stopping rule: cut while a candidate's score reaches this "
+                        "(default %(default)s)")
+    p.add_argument("--candidates", type=int, default=defaults["candidates"],
+                   help="cut each part along this many of its most concave boundaries and keep the "
+                        "best-scoring cut (default %(default)s)")
     p.add_argument("--convexity", type=float, default=defaults["convexity"],
                    help="cut parts below this fraction of their convex hull's volume further; 0 = off "
                         "(default %(default)s)")
@@ -62,6 +68,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--max-tet-volume", type=float, default=defaults["max_tet_volume"],
                    help="TetGen maximum tet volume (-a); 0 = none (default %(default)s)")
     p.add_argument("--no-smooth", action="store_true", help="leave the cut surfaces as the tets make them")
+    p.add_argument("--exact-cuts", action="store_true",
+                   help="cut every sub-mesh by the exact min cut (by default one of more than a million tets "
+                        "gets the multilevel banded cut)")
     p.add_argument("--repair", choices=["never", "auto", "voxel", "always"], default=defaults["repair"],
                    help="repair a surface TetGen cannot take (default %(default)s; see `sealdec batch --help`)")
     p.add_argument("--max-memory", metavar="SIZE", default=defaults["max_memory"],
@@ -107,9 +116,10 @@ def report(summary: dict) -> None:
 
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
-    options = {k: getattr(args, k) for k in ("parts", "max_parts", "min_part", "convexity", "proxies", "metric",
-                                             "surface_boundary", "lambda_", "concavity", "tet_quality",
-                                             "max_tet_volume", "no_smooth", "repair", "max_memory")}
+    options = {k: getattr(args, k) for k in ("parts", "max_parts", "min_part", "min_score", "candidates",
+                                             "convexity", "proxies", "metric", "surface_boundary", "lambda_",
+                                             "concavity", "tet_quality", "max_tet_volume", "no_smooth",
+                                             "exact_cuts", "repair", "max_memory")}
     try:
         if args.scheduler:
             client = sd.distributed.Client(args.scheduler, set_as_default=False)
