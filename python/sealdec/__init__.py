@@ -67,12 +67,13 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = [
     "decompose", "decompose_file", "read_mesh", "write_mesh", "check", "segment", "evaluate",
-    "shape", "shape_names", "check_output_folder", "default_options", "hulls", "tune_allocator", "Decomposition", "Part",
-    "Hull", "Mesh", "Shape", "Segmentation", "Stage", "Error", "InvalidArgumentError", "MissingFileError",
-    "ParseError", "WriteFailedError", "MeshError", "OpenMeshError", "NonManifoldError",
-    "BadOrientationError", "DegenerateFacesError", "SelfIntersectingError", "TetgenError",
-    "TetgenFailedError", "BoundaryMismatchError", "CancelledError", "OutOfMemoryError",
-    "ResourceLimitError", "MissingComponentError", "InternalError", "SealdecWarning",
+    "shape", "shape_names", "check_output_folder", "default_options", "hulls", "tune_allocator",
+    "Decomposition", "Part", "Hull", "Mesh", "Shape", "Segmentation", "Stage", "Error",
+    "InvalidArgumentError", "MissingFileError", "ParseError", "WriteFailedError", "MeshError",
+    "OpenMeshError", "NonManifoldError", "BadOrientationError", "DegenerateFacesError",
+    "SelfIntersectingError", "TetgenError", "TetgenFailedError", "BoundaryMismatchError",
+    "CancelledError", "OutOfMemoryError", "ResourceLimitError", "MissingComponentError",
+    "InternalError", "SealdecWarning",
 ]
 
 
