@@ -116,7 +116,8 @@ void tuneProcessAllocator() {
   // pages from 128 kB on and raises that bound only as far as the blocks freed so far; and
   // trimmed only beyond 16 MiB of free space at the heap's top. Either setting alone made
   // the cuts slower, not faster; a trim threshold of 32 MiB raised Ant 91's peak memory
-  // from 49 to 58 MB, one of 256 MiB Machine 338's from 101 to 121 MB.
+  // from 49 to 58 MB, one of 256 MiB Machine 338's from 101 to 121 MB (TetGen run in the
+  // same process).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 16 << 20);
 #endif

@@ -553,7 +553,7 @@ def tune_allocator() -> None:
 
     Each candidate cut allocates and frees arrays of that size; with glibc's defaults every
     cut pays again for their pages. After this call the cut stage of a 22k-face mesh takes
-    about a fifth less time at the same peak memory. It changes the allocator of the whole
+    up to a third less time at the same peak memory. It changes the allocator of the whole
     Python process, so the module never calls it itself: a pipeline that decomposes many
     meshes calls it once at start. The ``sealdec`` program always does.
     """

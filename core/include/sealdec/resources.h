@@ -36,8 +36,9 @@ void checkMemoryLimit(const TriMesh& mesh, const DecomposeOptions& options);
 /// Sets the process's allocator (glibc's malloc; elsewhere it does nothing) to keep freed
 /// blocks of up to 32 MiB for reuse instead of returning them to the system. Each candidate
 /// cut allocates and frees arrays of that size, and with glibc's defaults every cut pays
-/// again for their pages: with this the cut stage of the paper's models takes 11–25% less
-/// time, at the same peak memory but for a few MB (docs/benchmarks.md, "The allocator").
+/// again for their pages: with this the cut stage of the paper's models takes up to a
+/// third less time (Octopus 131), at the same peak memory (docs/benchmarks.md, "The
+/// allocator").
 /// A setting of the whole process, so the library never makes it itself: the sealdec
 /// program calls it first thing, and an application (or a Python pipeline,
 /// `sealdec.tune_allocator()`) may too.
