@@ -281,7 +281,9 @@ def decompose(
         self-intersecting): ``"never"`` (raise the check's error), ``"auto"`` (repair
         only when needed: locally where that suffices, else as a voxel level set),
         ``"voxel"`` (as auto, always the voxel rebuild), ``"always"`` (rebuild every
-        mesh) (``--repair``).
+        mesh), ``"thicken"`` or ``"thicken=T"`` (an open or double-sided surface
+        rebuilt as a shell T thick, by default 2% of the bounding box's diagonal; a
+        closed solid is kept) (``--repair``).
     max_memory
         Refuse the mesh before any work, with :class:`ResourceLimitError` (a
         MemoryError), when its estimated peak memory is above this: bytes, or text like

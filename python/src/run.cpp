@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <initializer_list>
+#include <optional>
 
 #include "../../tools/cli/batch_run.h"
 #include "../../tools/cli/json_text.h"
@@ -164,9 +165,19 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   if (!py::isinstance<py::bool_>(exactCuts))
     throw invalid("exact_cuts must be True or False; got " + reprText(exactCuts));
   args.exactCuts = exactCuts.cast<bool>();
-  args.repair =
-      choice(options, "repair",
-             {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel, cli::RepairChoice::Always});
+  // "thicken=T" as the CLI writes it: T is the shell's thickness.
+  py::dict repairOptions = options;
+  const py::object repair = option(options, "repair");
+  if (py::isinstance<py::str>(repair) && repair.cast<std::string>().rfind("thicken=", 0) == 0) {
+    const std::optional<double> t = cli::parseThickness(repair.cast<std::string>().substr(8));
+    if (!t) throw invalid("repair='thicken=T' needs a thickness T > 0; got " + reprText(repair));
+    args.thickness = *t;
+    repairOptions = py::dict(options);
+    repairOptions["repair"] = "thicken";
+  }
+  args.repair = choice(repairOptions, "repair",
+                       {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel,
+                        cli::RepairChoice::Always, cli::RepairChoice::Thicken});
   args.maxMemory = memoryText(option(options, "max_memory"));
   whole(option(options, "threads"), "threads", 0);
   return cli::resolveMeshRun(args);

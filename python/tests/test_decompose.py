@@ -83,6 +83,20 @@ def test_the_stopping_rule_and_the_exact_cuts_reach_the_library(dumbbell):
     assert not any(c["banded"] for c in exact.report["cuts"])
 
 
+
+def test_a_double_sided_surface_is_refused_by_default_and_thickened_when_asked():
+    box = sealdec.shape("box", resolution=8)
+    both_sides = np.vstack([box.faces, box.faces[:, ::-1]])
+    with pytest.raises(sealdec.DegenerateFacesError, match="thicken"):
+        sealdec.decompose(box.vertices, both_sides)
+    with pytest.warns(sealdec.SealdecWarning, match="rebuilt as a shell 0.2 thick"):
+        d = sealdec.decompose(box.vertices, both_sides, repair="thicken=0.2")
+    assert d.report["repair"]["method"] == "thickened"
+    assert sealdec.check(d, box.vertices, both_sides)["ok"]
+    # A closed solid is kept as it is.
+    kept = sealdec.decompose(box.vertices, box.faces, repair="thicken")
+    assert kept.report["repair"]["method"] == "none"
+
 @pytest.mark.parametrize("options, message", [
     ({"metric": "l3"}, "metric must be one of"),
     ({"surface_boundary": "cuts"}, "surface_boundary must be one of"),
@@ -102,6 +116,8 @@ def test_the_stopping_rule_and_the_exact_cuts_reach_the_library(dumbbell):
     ({"max_tet_volume": -0.5}, "max_tet_volume must be a finite number >= 0"),
     ({"no_smooth": 1}, "no_smooth must be True or False"),
     ({"exact_cuts": "yes"}, "exact_cuts must be True or False"),
+    ({"repair": "thicken=-1"}, "thicken=T' needs a thickness T > 0"),
+    ({"repair": "thicken=thin"}, "thicken=T' needs a thickness T > 0"),
     ({"min_score": float("inf")}, "min_score must be a finite number"),
     ({"min_score": "low"}, "min_score must be a number"),
     ({"max_memory": "lots"}, "max_memory must be a size like"),

@@ -144,7 +144,7 @@ def test_the_command_takes_the_part_options(tmp_path, client, meshes):
     out = tmp_path / "out"
     status = main([str(meshes), "-o", str(out), "--scheduler", client.scheduler.address, "--parts", "2",
                    "--min-part", "0.01", "--convexity", "0.5", "--min-score", "0.05", "--candidates", "1",
-                   "--exact-cuts", "-q"])
+                   "--exact-cuts", "--repair", "thicken=0.05", "-q"])
     assert status == 1  # the broken mesh
     for name in ("dumbbell", "lbracket", "tpipe"):
         report = json.loads((out / name / "report.json").read_text())

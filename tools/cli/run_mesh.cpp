@@ -32,18 +32,6 @@ std::optional<int> parseProxies(const std::string& text) {
   }
 }
 
-/// The thickness of thicken=T, or nothing when T is not a positive number.
-std::optional<double> parseThickness(const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double t = std::stod(text, &used);
-    if (used != text.size() || !(t > 0) || !std::isfinite(t)) return std::nullopt;
-    return t;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 RepairMode repairModeOf(RepairChoice choice) {
   switch (choice) {
     case RepairChoice::Never:
@@ -60,6 +48,17 @@ RepairMode repairModeOf(RepairChoice choice) {
 }
 
 }  // namespace
+
+std::optional<double> parseThickness(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double t = std::stod(text, &used);
+    if (used != text.size() || !(t > 0) || !std::isfinite(t)) return std::nullopt;
+    return t;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
 
 const char* toString(RepairChoice choice) {
   switch (choice) {

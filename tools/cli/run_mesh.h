@@ -25,6 +25,10 @@ namespace sealdec::cli {
 enum class RepairChoice { Never, Auto, Voxel, Always, Thicken };
 const char* toString(RepairChoice choice);  ///< "never", "auto", "voxel", "always", "thicken"
 
+/// The thickness T of --repair thicken=T (the text after "thicken="), or nothing when T is
+/// not a finite number > 0.
+std::optional<double> parseThickness(const std::string& text);
+
 /// The shared options as the command line gives them.
 struct MeshRunArgs {
   std::string proxies = "auto";

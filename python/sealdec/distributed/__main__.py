@@ -71,8 +71,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--exact-cuts", action="store_true",
                    help="cut every sub-mesh by the exact min cut (by default one of more than a million tets "
                         "gets the multilevel banded cut)")
-    p.add_argument("--repair", choices=["never", "auto", "voxel", "always"], default=defaults["repair"],
-                   help="repair a surface TetGen cannot take (default %(default)s; see `sealdec batch --help`)")
+    p.add_argument("--repair", default=defaults["repair"], metavar="MODE",
+                   help="repair a surface TetGen cannot take: never, auto, voxel, always, thicken or thicken=T "
+                        "(default %(default)s; see `sealdec batch --help`)")
     p.add_argument("--max-memory", metavar="SIZE", default=defaults["max_memory"],
                    help="refuse a mesh whose estimated peak memory is above this: bytes or 512M, 8G; 0 or 'none' "
                         "= no limit; default: the worker machine's memory")
