@@ -207,6 +207,8 @@ struct CutResult {
   /// How many of the sub-mesh's refused regions there were when it was cut: the halves
   /// inherit those, not the ones its other candidates refuse after.
   std::size_t refusedBefore = 0;
+  /// Whether `source` and `sink` hold their tets, faces and pieces (buildHalves).
+  bool halvesBuilt = false;
 };
 /// Whether cutSubMesh builds the halves' arrays at once or leaves them to buildHalves, for a
 /// candidate that may never be cut.

@@ -107,7 +107,7 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
 }
 
 void buildHalves(const DecompositionProblem& p, const SubMesh& sub, CutResult& result, const RunBoth& runBoth) {
-  if (result.sourceSide.empty() && !sub.tets.empty()) return;  // built already
+  if (result.halvesBuilt) return;
   sub.claim(p);
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
@@ -123,6 +123,7 @@ void buildHalves(const DecompositionProblem& p, const SubMesh& sub, CutResult& r
   for (Index f : sub.faces) (sourceSide(p.tetLocal[T.faceTet[f]]) ? result.source : result.sink).faces.push_back(f);
   runBoth([&] { buildPieces(p, result.source); }, [&] { buildPieces(p, result.sink); });
   result.sourceSide = {};
+  result.halvesBuilt = true;
 }
 
 CutResult cutSubMeshAlongPlane(const DecompositionProblem& p, const SubMesh& sub, const CutPlane& plane,
