@@ -154,3 +154,8 @@ def test_the_command_takes_the_part_options(tmp_path, client, meshes):
         assert report["options"]["convexity"] == 0.5
         assert report["options"]["min_score"] == 0.05
         assert report["options"]["candidates"] == 1
+
+
+def test_the_local_clusters_workers_keep_freed_memory_for_the_next_cut(client):
+    plugins = client.run(lambda dask_worker: sorted(dask_worker.plugins))
+    assert len(plugins) == 2 and all("sealdec-tune-allocator" in names for names in plugins.values())

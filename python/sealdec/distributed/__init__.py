@@ -56,19 +56,34 @@ CANCEL_POLL_SECONDS = 0.5
 _OPTION_NAMES = tuple(_core.default_options())
 
 
+class _TunedAllocator(distributed.WorkerPlugin):
+    """Calls :func:`sealdec.tune_allocator` in each worker process, as it starts (restarted
+    ones too)."""
+
+    name = "sealdec-tune-allocator"
+
+    def setup(self, worker: Any) -> None:
+        _core.tune_allocator()
+
+
 def local_client(workers: int) -> distributed.Client:
     """A client of a new LocalCluster of ``workers`` single-threaded worker processes.
 
     The scheduler runs a task whose worker died once more, then reports it
-    (``allowed-failures`` 1). Close the client (and its cluster) when done:
-    ``client.close(); client.cluster.close()``, or use it as a context manager.
+    (``allowed-failures`` 1). The worker processes exist for sealdec's work alone, so each
+    keeps freed memory for the next cut (:func:`sealdec.tune_allocator`), as the workers of
+    ``sealdec batch`` do; the workers of a cluster of your own are left as they are. Close
+    the client (and its cluster) when done: ``client.close(); client.cluster.close()``, or
+    use it as a context manager.
     """
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise InvalidArgumentError(f"workers must be a whole number >= 1; got {workers!r}")
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                            dashboard_address=None)
-    return distributed.Client(cluster, set_as_default=False)
+    client = distributed.Client(cluster, set_as_default=False)
+    client.register_worker_plugin(_TunedAllocator(), name=_TunedAllocator.name)
+    return client
 
 
 class _BatchCancel:
