@@ -132,6 +132,7 @@ void decide(ForestContext& context, TreeNode& node) {
   // only read the part's claim (buildCutGraph); a large one's cuts are made one at a time,
   // each with its own arcs, so that its arrays are held once.
   std::optional<SubMeshArcs> shared;
+  const bool small = node.sub.tets.size() < kConcurrentCandidateTets;
   while (made < wanted && tries < wanted + kRefusedCuts) {
     // The next boundaries not refused, as many as candidates are still wanted.
     std::vector<CutChoice> batch;
@@ -143,7 +144,6 @@ void decide(ForestContext& context, TreeNode& node) {
     }
     if (batch.empty()) return;
     tries += static_cast<int>(batch.size());
-    const bool small = node.sub.tets.size() < kConcurrentCandidateTets;
     if (small && !shared && batch.size() + made > 1) shared = subMeshArcs(problem, node.sub);
     std::vector<CutResult> results(batch.size());
     auto cut = [&](std::size_t i) {

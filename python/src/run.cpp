@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <initializer_list>
-#include <optional>
 
 #include "../../tools/cli/batch_run.h"
 #include "../../tools/cli/json_text.h"
@@ -50,8 +49,7 @@ double nonNegative(const py::dict& options, const char* name) {
 
 /// The enum value whose toString the option names, among `allowed`.
 template <class Enum>
-Enum choice(const py::dict& options, const char* name, std::initializer_list<Enum> allowed) {
-  const py::object value = option(options, name);
+Enum choice(const py::object& value, const char* name, std::initializer_list<Enum> allowed) {
   std::string list;
   for (Enum a : allowed) list += (list.empty() ? "'" : ", '") + std::string(toString(a)) + "'";
   if (py::isinstance<py::str>(value)) {
@@ -135,8 +133,9 @@ std::shared_ptr<Result> finish(std::shared_ptr<Result> result) {
 cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   cli::MeshRunArgs args;
   args.proxies = proxiesText(option(options, "proxies"));
-  args.metric = choice(options, "metric", {VsaMetric::L21, VsaMetric::L2});
-  args.surfaceBoundary = choice(options, "surface_boundary", {SurfaceBoundary::Free, SurfaceBoundary::Regions});
+  args.metric = choice(option(options, "metric"), "metric", {VsaMetric::L21, VsaMetric::L2});
+  args.surfaceBoundary = choice(option(options, "surface_boundary"), "surface_boundary",
+                                {SurfaceBoundary::Free, SurfaceBoundary::Regions});
   args.options.cut.lambda = nonNegative(options, "lambda_");
   const double concavity = number(options, "concavity");
   if (!(concavity > 0 && concavity < 2))
@@ -166,16 +165,14 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
     throw invalid("exact_cuts must be True or False; got " + reprText(exactCuts));
   args.exactCuts = exactCuts.cast<bool>();
   // "thicken=T" as the CLI writes it: T is the shell's thickness.
-  py::dict repairOptions = options;
-  const py::object repair = option(options, "repair");
-  if (py::isinstance<py::str>(repair) && repair.cast<std::string>().rfind("thicken=", 0) == 0) {
-    const std::optional<double> t = cli::parseThickness(repair.cast<std::string>().substr(8));
-    if (!t) throw invalid("repair='thicken=T' needs a thickness T > 0; got " + reprText(repair));
-    args.thickness = *t;
-    repairOptions = py::dict(options);
-    repairOptions["repair"] = "thicken";
+  py::object repair = option(options, "repair");
+  if (py::isinstance<py::str>(repair)) {
+    std::string word = repair.cast<std::string>();
+    if (!cli::takeThickness(word, args.thickness))
+      throw invalid("repair='thicken=T' needs a thickness T > 0; got " + reprText(repair));
+    repair = py::str(word);
   }
-  args.repair = choice(repairOptions, "repair",
+  args.repair = choice(repair, "repair",
                        {cli::RepairChoice::Never, cli::RepairChoice::Auto, cli::RepairChoice::Voxel,
                         cli::RepairChoice::Always, cli::RepairChoice::Thicken});
   args.maxMemory = memoryText(option(options, "max_memory"));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string_view>
 
 #include "enum_option.h"
 #include "memory_limit.h"
@@ -49,14 +50,19 @@ RepairMode repairModeOf(RepairChoice choice) {
 
 }  // namespace
 
-std::optional<double> parseThickness(const std::string& text) {
+bool takeThickness(std::string& word, double& thickness) {
+  constexpr std::string_view prefix = "thicken=";
+  if (word.rfind(prefix, 0) != 0) return true;
   try {
     std::size_t used = 0;
-    const double t = std::stod(text, &used);
-    if (used != text.size() || !(t > 0) || !std::isfinite(t)) return std::nullopt;
-    return t;
+    const std::string number = word.substr(prefix.size());
+    const double t = std::stod(number, &used);
+    if (used != number.size() || !(t > 0) || !std::isfinite(t)) return false;
+    thickness = t;
+    word = "thicken";
+    return true;
   } catch (const std::exception&) {
-    return std::nullopt;
+    return false;
   }
 }
 
@@ -134,12 +140,7 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
                    "meshes) and much faster where the exact max-flow is slow");
   // thicken=T: T goes to args.thickness before the word is checked and converted.
   auto thickness = [&args](std::string& text) {
-    if (text.rfind("thicken=", 0) != 0) return std::string();
-    const std::optional<double> t = parseThickness(text.substr(8));
-    if (!t) return std::string("thicken=T needs a thickness T > 0");
-    args.thickness = *t;
-    text = "thicken";
-    return std::string();
+    return takeThickness(text, args.thickness) ? std::string() : std::string("thicken=T needs a thickness T > 0");
   };
   addEnumOption(
       cmd, "--repair", args.repair,

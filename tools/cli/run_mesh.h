@@ -25,9 +25,9 @@ namespace sealdec::cli {
 enum class RepairChoice { Never, Auto, Voxel, Always, Thicken };
 const char* toString(RepairChoice choice);  ///< "never", "auto", "voxel", "always", "thicken"
 
-/// The thickness T of --repair thicken=T (the text after "thicken="), or nothing when T is
-/// not a finite number > 0.
-std::optional<double> parseThickness(const std::string& text);
+/// --repair's word "thicken=T": T (a finite number > 0) goes to `thickness` and the word
+/// becomes "thicken"; false when T is not such a number. Any other word is left as it is.
+bool takeThickness(std::string& word, double& thickness);
 
 /// The shared options as the command line gives them.
 struct MeshRunArgs {
