@@ -75,6 +75,8 @@ struct SubMesh {
   std::vector<Index> refusedRegions;
   Index depth = 0;
   double volume = 0;  ///< of its tets
+  /// A limb (neck_cut.h): no neck cut is searched in it or its halves.
+  bool limb = false;
 
   /// Whether `region` is among refusedRegions.
   bool refuses(Index region) const {
@@ -191,6 +193,12 @@ struct CutPlane {
 /// as in buildCutGraph, no distance terms, the tets beyond the band tied to their side.
 /// Claims the sub-mesh.
 CutGraph buildPlaneCutGraph(const DecompositionProblem& problem, const SubMesh& sub, const CutPlane& plane);
+/// The graph of the least costly cut between the tets of `side` 1 (source) and 2 (sink), those
+/// of side 0 free: eq. 2's E1 arcs and the free rule's priced surface edges, no distance
+/// terms. With `shared` (subMeshArcs of the sub-mesh, its claim still held) the sub-mesh is
+/// only read; without it, it is claimed.
+CutGraph buildSideCutGraph(const DecompositionProblem& problem, const SubMesh& sub, std::span<const std::uint8_t> side,
+                           const SubMeshArcs* shared = nullptr);
 /// A solver for a cut graph, hints included when the graph has them; takes the graph's
 /// arrays over.
 MaxFlow toMaxFlow(CutGraph graph);
@@ -225,6 +233,10 @@ void buildHalves(const DecompositionProblem& problem, const SubMesh& sub, CutRes
 /// record names no regions (-1) and has α = 1 (no boundary), so its score is 0.
 CutResult cutSubMeshAlongPlane(const DecompositionProblem& problem, const SubMesh& sub, const CutPlane& plane,
                                const RunBoth& runBoth);
+
+/// The exact min cut of a graph of `sub` (claimed), measured as cutSubMesh's are; its halves
+/// left to buildHalves, its record naming no regions (-1).
+CutResult cutSubMeshByGraph(const DecompositionProblem& problem, const SubMesh& sub, CutGraph graph);
 
 /// Numbers the connected components of a claimed sub-mesh's tets (joined across shared
 /// faces; with `side` given, one value per local tet, only between tets of equal value) in

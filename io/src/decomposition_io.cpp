@@ -85,6 +85,7 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                        {"min_part", o.parts.minPart},
                        {"min_score", o.parts.minScore},
                        {"candidates", o.parts.candidates},
+                       {"neck_saliency", o.parts.neckSaliency},
                        {"convexity", o.parts.convexity},
                        {"surface_boundary", toString(o.cut.surfaceBoundary)},
                        {"surface_edge_weight", o.cut.surfaceEdgeWeight},
@@ -136,7 +137,8 @@ std::string decompositionReport(const Decomposition& d, const RunInfo& info, dou
                     {"tets", c.tets},
                     {"depth", c.depth},
                     {"banded", c.banded},
-                    {"convexity", c.convexity}});
+                    {"convexity", c.convexity},
+                    {"neck", c.neck}});
   report["cuts"] = cuts;
   report["hierarchy"] = {{"solids", d.solids}, {"parts_short", d.partsShort}};
   const DecomposeStats& s = d.stats;

@@ -20,6 +20,7 @@
 #include "check/solid_components.h"
 #include "cut/convexity_cut.h"
 #include "cut/hierarchy.h"
+#include "cut/neck_cut.h"
 #include "decompose_steps.h"
 #include "sealdec/decompose.h"
 #include "sealdec/error.h"
@@ -142,7 +143,7 @@ void decide(ForestContext& context, TreeNode& node) {
       if (cutScoreBound(boundaries[next].alpha) < needed) break;
       if (!refused(boundaries[next])) batch.push_back(boundaries[next]);
     }
-    if (batch.empty()) return;
+    if (batch.empty()) break;
     tries += static_cast<int>(batch.size());
     if (small && !shared && batch.size() + made > 1) shared = subMeshArcs(problem, node.sub);
     std::vector<CutResult> results(batch.size());
@@ -167,16 +168,39 @@ void decide(ForestContext& context, TreeNode& node) {
       if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(results[i]);
     }
   }
+  // Necks (neck_cut.h): the part's cuts where it narrows, which may lie where no region
+  // boundary does; they compete with the boundaries' cuts by the same score.
+  if (o.neckSaliency > 0 && !node.sub.limb && node.sub.tets.size() <= kCandidatesTets) {
+    if (!shared) shared = subMeshArcs(problem, node.sub);
+    const std::vector<Neck> necks =
+        findNecks(problem, node.sub, *shared, NeckOptions{.saliency = o.neckSaliency}, o.minPart * solid.volume);
+    std::vector<CutResult> results(necks.size());
+    tbb::parallel_for(std::size_t{0}, necks.size(), [&](std::size_t i) {
+      results[i] = cutAtNeck(problem, node.sub, *shared, necks[i]);
+      recordSideVolumes(results[i], solid);
+    });
+    for (CutResult& result : results) {
+      CutRecord& r = result.record;
+      if (std::min(r.volume[0], r.volume[1]) < o.minPart) continue;
+      r.score = cutScore(r, solid.volume);
+      if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(result);
+    }
+  }
 }
 
 /// Makes the leaf's candidate cut: its two halves become leaves.
 void accept(ForestContext& context, TreeNode& node) {
   buildHalves(*context.solids[node.solid].problem, node.sub, *node.candidate, parallelRunBoth);
   node.cut = node.candidate->record;
+  // The limbs (neck_cut.h): a neck cut's far side, and a small side of any cut.
+  const CutRecord& r = *node.cut;
+  const int smaller = r.volume[0] < r.volume[1] ? 0 : 1;
   for (int side = 0; side < 2; ++side) {
     node.children[side] = std::make_unique<TreeNode>();
     node.children[side]->solid = node.solid;
     node.children[side]->sub = std::move(side == 0 ? node.candidate->source : node.candidate->sink);
+    node.children[side]->sub.limb =
+        node.sub.limb || (r.neck && side == 0) || (side == smaller && r.volume[side] < kLimbFraction);
   }
   node.candidate.reset();
   node.sub = SubMesh{};  // free the parent's arrays before the halves grow

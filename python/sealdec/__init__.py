@@ -204,6 +204,7 @@ def decompose(
     min_part: float = 0.002,
     min_score: float = 0.023,
     candidates: int = 2,
+    neck_saliency: float = 0.3,
     convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,
@@ -260,6 +261,11 @@ def decompose(
         best-scoring cut is its candidate; 1 = the most concave boundary alone, about 1.4
         times faster; parts of more than 1,000,000 tets try one (``--candidates``,
         expert).
+    neck_saliency
+        Also cut parts at necks, where they narrow between two wider portions whether
+        or not a region boundary runs there: a neck's cross-section is at most
+        ``1 - neck_saliency`` of the widest on its narrower side. In [0, 1); 0 = cut
+        along region boundaries only (``--neck-saliency``, expert).
     convexity
         Cut parts whose volume over their convex hull's is below this further, until each
         reaches it or ``max_parts`` stops it: for collision hulls (:func:`hulls`). In
@@ -335,6 +341,7 @@ def decompose_file(
     min_part: float = 0.002,
     min_score: float = 0.023,
     candidates: int = 2,
+    neck_saliency: float = 0.3,
     convexity: float = 0.0,
     tet_quality: float = 2.0,
     max_tet_volume: float = 0.0,

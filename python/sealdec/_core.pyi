@@ -47,7 +47,8 @@ class Decomposition:
         """The surface decomposed (vertices, faces), when the repair changed the input."""
     @property
     def cuts(self) -> list[dict[str, Any]]:
-        """One dict per cut; its ``convexity`` is True for a cut made for the convexity option."""
+        """One dict per cut; its ``convexity`` is True for a cut made for the convexity option,
+        its ``neck`` for a cut at a neck (the neck_saliency option)."""
     @property
     def below_convexity(self) -> tuple[int, ...]:
         """The indices of the parts still below the convexity option (empty when it is 0)."""

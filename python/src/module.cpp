@@ -364,7 +364,7 @@ void bindResult(py::module_& m) {
                                    py::arg("depth") = c.depth, py::arg("banded") = c.banded, py::arg("rank") = c.rank,
                                    py::arg("score") = c.score, py::arg("node") = c.node,
                                    py::arg("children") = py::make_tuple(c.children[0], c.children[1]),
-                                   py::arg("convexity") = c.convexity));
+                                   py::arg("convexity") = c.convexity, py::arg("neck") = c.neck));
             return cuts;
           })
       .def_property_readonly("below_convexity",

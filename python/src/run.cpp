@@ -150,6 +150,10 @@ cli::MeshRunSettings settingsFromOptions(const py::dict& options) {
   const double minScore = number(options, "min_score");
   if (!std::isfinite(minScore)) throw invalid("min_score must be a finite number; got " + std::to_string(minScore));
   args.options.parts.minScore = minScore;
+  const double neckSaliency = number(options, "neck_saliency");
+  if (!(neckSaliency >= 0 && neckSaliency < 1))
+    throw invalid("neck_saliency must lie in [0, 1) (0 = off); got " + std::to_string(neckSaliency));
+  args.options.parts.neckSaliency = neckSaliency;
   // 0 is off; MeshRunArgs::convexity's "not given" (negative) is the CLI's, for --hulls.
   const double convexity = number(options, "convexity");
   if (!(convexity >= 0 && convexity <= 1))
@@ -206,6 +210,7 @@ py::dict defaultOptions() {
   d["min_part"] = o.parts.minPart;
   d["min_score"] = o.parts.minScore;
   d["candidates"] = o.parts.candidates;
+  d["neck_saliency"] = o.parts.neckSaliency;
   d["convexity"] = o.parts.convexity;
   d["tet_quality"] = o.tet.quality;
   d["max_tet_volume"] = o.tet.maxVolume;

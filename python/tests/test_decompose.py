@@ -83,6 +83,16 @@ def test_the_stopping_rule_and_the_exact_cuts_reach_the_library(dumbbell):
     assert not any(c["banded"] for c in exact.report["cuts"])
 
 
+def test_the_neck_cuts_reach_the_library(dumbbell):
+    # One region: no boundary to cut along, so the two parts asked for come from a neck.
+    one_region = np.zeros(len(dumbbell.faces), dtype=np.int32)
+    d = sealdec.decompose(dumbbell.vertices, dumbbell.faces, labels=one_region, parts=2)
+    assert len(d.parts) == 2 and [c["neck"] for c in d.cuts] == [True]
+    assert d.report["options"]["neck_saliency"] == sealdec.default_options()["neck_saliency"] == 0.3
+    off = sealdec.decompose(dumbbell.vertices, dumbbell.faces, labels=one_region, parts=2, neck_saliency=0)
+    assert len(off.parts) == 1 and off.report["options"]["neck_saliency"] == 0
+
+
 
 def test_a_double_sided_surface_is_refused_by_default_and_thickened_when_asked():
     box = sealdec.shape("box", resolution=8)
@@ -120,6 +130,9 @@ def test_a_double_sided_surface_is_refused_by_default_and_thickened_when_asked()
     ({"repair": "thicken=thin"}, "thicken=T' needs a thickness T > 0"),
     ({"min_score": float("inf")}, "min_score must be a finite number"),
     ({"min_score": "low"}, "min_score must be a number"),
+    ({"neck_saliency": 1.0}, "^neck_saliency must lie in \\[0, 1\\) \\(0 = off\\); got 1"),
+    ({"neck_saliency": -0.2}, "^neck_saliency must lie in \\[0, 1\\) \\(0 = off\\); got -0.2"),
+    ({"neck_saliency": "some"}, "neck_saliency must be a number"),
     ({"max_memory": "lots"}, "max_memory must be a size like"),
     ({"max_memory": -1}, "max_memory must be a whole number >= 0"),
     ({"threads": -2}, "threads must be a whole number >= 0"),

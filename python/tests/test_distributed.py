@@ -144,6 +144,7 @@ def test_the_command_takes_the_part_options(tmp_path, client, meshes):
     out = tmp_path / "out"
     status = main([str(meshes), "-o", str(out), "--scheduler", client.scheduler.address, "--parts", "2",
                    "--min-part", "0.01", "--convexity", "0.5", "--min-score", "0.05", "--candidates", "1",
+                   "--neck-saliency", "0.4",
                    "--exact-cuts", "--repair", "thicken=0.05", "-q"])
     assert status == 1  # the broken mesh
     for name in ("dumbbell", "lbracket", "tpipe"):
@@ -154,6 +155,7 @@ def test_the_command_takes_the_part_options(tmp_path, client, meshes):
         assert report["options"]["convexity"] == 0.5
         assert report["options"]["min_score"] == 0.05
         assert report["options"]["candidates"] == 1
+        assert report["options"]["neck_saliency"] == 0.4
 
 
 def test_the_local_clusters_workers_keep_freed_memory_for_the_next_cut(client):

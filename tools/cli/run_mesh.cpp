@@ -112,6 +112,12 @@ void addMeshRunOptions(CLI::App& cmd, MeshRunArgs& args) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str()
       ->group("Expert");
+  cmd.add_option("--neck-saliency", o.parts.neckSaliency,
+                 "Also cut parts at necks whose cross-section is at most 1 - S of the widest on their narrower "
+                 "side, in [0, 1); 0 = cut along region boundaries only")
+      ->check(CLI::Range(0.0, 0.9999999))
+      ->capture_default_str()
+      ->group("Expert");
   cmd.add_option("--proxies", args.proxies, "VSA proxies for the regions of a mesh without --seg: a count or 'auto'")
       ->capture_default_str()
       ->group("Expert");

@@ -112,6 +112,15 @@ struct PartOptions {
   /// alone, as in the paper. Each is a whole min cut, so parts of more than 1,000,000
   /// tets try one only. Chosen by measurement (docs/benchmarks.md, "Candidates per part").
   int candidates = 2;
+  /// Cuts at necks: besides the cuts along its concave boundaries, a part is cut where it
+  /// narrows between two wider portions, whether or not a region boundary runs there (a
+  /// leg's root, a fish's tail, where VSA's regions run across the narrowing). A neck
+  /// counts when its cross-section is at most 1 − neckSaliency of the widest section on
+  /// its narrower side; its cut is scored like any other, by the concavity where it meets
+  /// the surface. 0 = no neck cuts; otherwise in (0, 1). Parts of more than 1,000,000 tets
+  /// are not searched. Chosen by measurement (docs/method.md and docs/benchmarks.md, "Cuts
+  /// at necks").
+  double neckSaliency = 0.3;
 };
 
 struct SmoothOptions {
@@ -209,6 +218,9 @@ struct CutRecord {
   /// Made for PartOptions::convexity near a plane, not along a region boundary (regionA and
   /// regionB are then -1, α is 1 and the score 0).
   bool convexity = false;
+  /// Made at a neck (PartOptions::neckSaliency), not along a region boundary: regionA and
+  /// regionB are -1, and α is the concavity where the cut meets the surface.
+  bool neck = false;
 };
 
 struct StageSeconds {

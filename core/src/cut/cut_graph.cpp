@@ -165,30 +165,31 @@ CutGraph buildCutGraph(const DecompositionProblem& p, const SubMesh& sub, const 
   return graph;
 }
 
-CutGraph buildPlaneCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutPlane& plane) {
+CutGraph buildSideCutGraph(const DecompositionProblem& p, const SubMesh& sub, std::span<const std::uint8_t> side,
+                           const SubMeshArcs* shared) {
   const TetMesh& T = p.tets;
   const Index n = static_cast<Index>(sub.tets.size());
-  sub.claim(p);
+  if (!shared) sub.claim(p);
   auto local = [&](Index t) { return p.tetLocal[t]; };
   CutGraph graph;
   graph.nodes = n;
-  // Tets beyond the band are tied to their side; those inside it are free, so the cut is
-  // the least costly surface (eq. 2's E1 terms and the priced surface edges) in the band.
-  std::vector<std::uint8_t> side(n, 0);  // 1 = source, 2 = sink, 0 = in the band
-  double meanShared = 0;
-  Index shared = 0;
-  for (Index u = 0; u < n; ++u) {
-    const double s = dot(plane.normal, T.centroid(sub.tets[u])) - plane.offset;
-    side[u] = s < -plane.band ? 1 : s > plane.band ? 2 : 0;
-    for (int k = 0; k < 4; ++k) {
-      const Index t = T.neighbour(sub.tets[u], k);
-      if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
-      meanShared += T.faceArea(sub.tets[u], k);
-      ++shared;
-    }
+  double finiteSum = 0;
+  if (shared) {
+    graph.arcs = shared->sharedFaceArcs;
+    finiteSum = shared->sharedFaceSum;
+  } else {
+    double meanShared = 0;
+    Index count = 0;
+    for (Index u = 0; u < n; ++u)
+      for (int k = 0; k < 4; ++k) {
+        const Index t = T.neighbour(sub.tets[u], k);
+        if (t == kInvalid || !sub.contains(p, t) || local(t) < u) continue;
+        meanShared += T.faceArea(sub.tets[u], k);
+        ++count;
+      }
+    if (count) meanShared /= count;
+    finiteSum = appendSharedFaceArcs(p, sub, meanShared, graph.arcs);
   }
-  if (shared) meanShared /= shared;
-  double finiteSum = appendSharedFaceArcs(p, sub, meanShared, graph.arcs);
   if (p.cut.surfaceBoundary == SurfaceBoundary::Free && p.cut.surfaceEdgeWeight > 0)
     forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
       const Index u = local(T.faceTet[sub.faces[s]]), v = local(T.faceTet[sub.faces[gs]]);
@@ -203,6 +204,18 @@ CutGraph buildPlaneCutGraph(const DecompositionProblem& p, const SubMesh& sub, c
                          : side[u] == 2 ? std::array<double, 2>{0, inf}
                                         : std::array<double, 2>{0, 0};
   return graph;
+}
+
+CutGraph buildPlaneCutGraph(const DecompositionProblem& p, const SubMesh& sub, const CutPlane& plane) {
+  sub.claim(p);
+  // Tets beyond the band are tied to their side; those inside it are free, so the cut is
+  // the least costly surface (eq. 2's E1 terms and the priced surface edges) in the band.
+  std::vector<std::uint8_t> side(sub.tets.size(), 0);  // 1 = source, 2 = sink, 0 = in the band
+  for (Index u = 0; u < sub.tets.size(); ++u) {
+    const double s = dot(plane.normal, p.tets.centroid(sub.tets[u])) - plane.offset;
+    side[u] = s < -plane.band ? 1 : s > plane.band ? 2 : 0;
+  }
+  return buildSideCutGraph(p, sub, side);
 }
 
 MaxFlow toMaxFlow(CutGraph graph) {

@@ -106,6 +106,12 @@ CutResult cutSubMesh(const DecompositionProblem& p, const SubMesh& sub, const Cu
   return result;
 }
 
+CutResult cutSubMeshByGraph(const DecompositionProblem& p, const SubMesh& sub, CutGraph graph) {
+  CutResult result = measureCut(p, sub, solveExactCut(std::move(graph)));
+  result.record.regionA = result.record.regionB = -1;
+  return result;
+}
+
 void buildHalves(const DecompositionProblem& p, const SubMesh& sub, CutResult& result, const RunBoth& runBoth) {
   if (result.halvesBuilt) return;
   sub.claim(p);

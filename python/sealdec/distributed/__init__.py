@@ -191,7 +191,7 @@ def decompose_many(
         ``seconds`` and ``warnings``.
     options
         :func:`sealdec.decompose`'s options (proxies, metric, surface_boundary, lambda_,
-        concavity, parts, max_parts, min_part, min_score, candidates, convexity,
+        concavity, parts, max_parts, min_part, min_score, candidates, neck_saliency, convexity,
         tet_quality, max_tet_volume, no_smooth, exact_cuts, repair, max_memory), with its
         defaults, which are the CLI's.
 

@@ -50,6 +50,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--candidates", type=int, default=defaults["candidates"],
                    help="cut each part along this many of its most concave boundaries and keep the "
                         "best-scoring cut (default %(default)s)")
+    p.add_argument("--neck-saliency", type=float, default=defaults["neck_saliency"],
+                   help="also cut parts at necks whose cross-section is at most 1 - S of the widest on their "
+                        "narrower side; 0 = region boundaries only (default %(default)s)")
     p.add_argument("--convexity", type=float, default=defaults["convexity"],
                    help="cut parts below this fraction of their convex hull's volume further; 0 = off "
                         "(default %(default)s)")
@@ -118,7 +121,7 @@ def report(summary: dict) -> None:
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
     options = {k: getattr(args, k) for k in ("parts", "max_parts", "min_part", "min_score", "candidates",
-                                             "convexity", "proxies", "metric", "surface_boundary", "lambda_",
+                                             "neck_saliency", "convexity", "proxies", "metric", "surface_boundary", "lambda_",
                                              "concavity", "tet_quality", "max_tet_volume", "no_smooth",
                                              "exact_cuts", "repair", "max_memory")}
     try:
