@@ -112,79 +112,106 @@ void recordSideVolumes(CutResult& result, const SolidProblem& solid) {
 
 /// The leaf's candidate cut: of the cuts along its PartOptions::candidates most concave
 /// boundaries that leave no side below PartOptions::minPart, the best-scoring one (ties to
-/// the more concave boundary). A mild boundary around a narrow neck can thus win over a
-/// sharp crease across a wide section, which, most concave first, would be cut alone.
+/// the more concave boundary), or of its cuts at necks if one of those scores better. A
+/// mild boundary around a narrow neck can thus win over a sharp crease across a wide
+/// section, which, most concave first, would be cut alone.
 void decide(ForestContext& context, TreeNode& node) {
   const SolidProblem& solid = startDecision(context, node);
   const DecompositionProblem& problem = *solid.problem;
   const PartOptions& o = context.options.parts;
   const std::vector<CutChoice> boundaries = concaveBoundaries(problem, node.sub, context.concavity);
-  // Regions refused while deciding: seedBoundaries left out those refused before.
-  auto refused = [&](const CutChoice& c) {
-    return node.sub.refuses(node.sub.pieces[c.pieceA].region) || node.sub.refuses(node.sub.pieces[c.pieceB].region);
-  };
   const int wanted = node.sub.tets.size() > kCandidatesTets ? 1 : std::max(1, o.candidates);
   // Without an exact part count a candidate below the stopping rule is never cut, so a
   // boundary whose cut cannot reach it is not worth its min cut.
   const double floor = o.count > 0 ? 0.0 : o.minScore;
-  int made = 0, tries = 0;
-  std::size_t next = 0;
   // Built once for all the candidates of a small part, which then run concurrently and
   // only read the part's claim (buildCutGraph); a large one's cuts are made one at a time,
   // each with its own arcs, so that its arrays are held once.
   std::optional<SubMeshArcs> shared;
   const bool small = node.sub.tets.size() < kConcurrentCandidateTets;
-  while (made < wanted && tries < wanted + kRefusedCuts) {
-    // The next boundaries not refused, as many as candidates are still wanted.
-    std::vector<CutChoice> batch;
-    for (; next < boundaries.size() && static_cast<int>(batch.size()) < wanted - made; ++next) {
-      // Boundaries come most concave first, so once one cannot score enough, none can.
-      const double needed = std::max(floor, node.candidate ? node.candidate->record.score : 0.0);
-      if (cutScoreBound(boundaries[next].alpha) < needed) break;
-      if (!refused(boundaries[next])) batch.push_back(boundaries[next]);
-    }
-    if (batch.empty()) break;
-    tries += static_cast<int>(batch.size());
-    if (small && !shared && batch.size() + made > 1) shared = subMeshArcs(problem, node.sub);
-    std::vector<CutResult> results(batch.size());
-    auto cut = [&](std::size_t i) {
-      results[i] = cutSubMesh(problem, node.sub, batch[i], parallelRunBoth, Halves::Later, shared ? &*shared : nullptr);
-      recordSideVolumes(results[i], solid);
-    };
-    if (shared)
-      tbb::parallel_for(std::size_t{0}, batch.size(), cut);
-    else
-      for (std::size_t i = 0; i < batch.size(); ++i) cut(i);
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      CutRecord& r = results[i].record;
-      if (std::min(r.volume[0], r.volume[1]) < o.minPart) {
-        // The seed on the small side is the sliver's region.
-        const Index seed = r.volume[0] < r.volume[1] ? batch[i].pieceA : batch[i].pieceB;
-        node.sub.refusedRegions.push_back(node.sub.pieces[seed].region);
-        continue;
-      }
-      ++made;
-      r.score = cutScore(r, solid.volume);
-      if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(results[i]);
-    }
-  }
   // Necks (neck_cut.h): the part's cuts where it narrows, which may lie where no region
-  // boundary does; they compete with the boundaries' cuts by the same score.
-  if (o.neckSaliency > 0 && !node.sub.limb && node.sub.tets.size() <= kCandidatesTets) {
-    if (!shared) shared = subMeshArcs(problem, node.sub);
+  // boundary does; they compete with the boundaries' cuts by the same score. A small
+  // part's necks are found and cut while its boundaries are, both only reading the part.
+  const bool searchNecks = o.neckSaliency > 0 && !node.sub.limb && node.sub.tets.size() <= kCandidatesTets;
+  std::vector<CutResult> neckCuts;
+  auto cutNecks = [&] {
     const std::vector<Neck> necks =
         findNecks(problem, node.sub, *shared, NeckOptions{.saliency = o.neckSaliency}, o.minPart * solid.volume);
-    std::vector<CutResult> results(necks.size());
+    neckCuts.resize(necks.size());
     tbb::parallel_for(std::size_t{0}, necks.size(), [&](std::size_t i) {
-      results[i] = cutAtNeck(problem, node.sub, *shared, necks[i]);
-      recordSideVolumes(results[i], solid);
+      neckCuts[i] = cutAtNeck(problem, node.sub, *shared, necks[i]);
+      recordSideVolumes(neckCuts[i], solid);
     });
-    for (CutResult& result : results) {
-      CutRecord& r = result.record;
-      if (std::min(r.volume[0], r.volume[1]) < o.minPart) continue;
-      r.score = cutScore(r, solid.volume);
-      if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(result);
+  };
+  tbb::task_group beside;
+  if (searchNecks && small) {
+    shared = subMeshArcs(problem, node.sub);
+    beside.run(cutNecks);
+  }
+  // Regions refused while deciding (seedBoundaries left out those refused before); they
+  // join the part's list once the necks' cuts, which read the part, are done.
+  std::vector<Index> refusedHere;
+  auto refused = [&](const CutChoice& c) {
+    const Index ra = node.sub.pieces[c.pieceA].region, rb = node.sub.pieces[c.pieceB].region;
+    auto listed = [&](Index r) { return std::find(refusedHere.begin(), refusedHere.end(), r) != refusedHere.end(); };
+    return node.sub.refuses(ra) || node.sub.refuses(rb) || listed(ra) || listed(rb);
+  };
+  try {
+    int made = 0, tries = 0;
+    std::size_t next = 0;
+    while (made < wanted && tries < wanted + kRefusedCuts) {
+      // The next boundaries not refused, as many as candidates are still wanted.
+      std::vector<CutChoice> batch;
+      for (; next < boundaries.size() && static_cast<int>(batch.size()) < wanted - made; ++next) {
+        // Boundaries come most concave first, so once one cannot score enough, none can.
+        const double needed = std::max(floor, node.candidate ? node.candidate->record.score : 0.0);
+        if (cutScoreBound(boundaries[next].alpha) < needed) break;
+        if (!refused(boundaries[next])) batch.push_back(boundaries[next]);
+      }
+      if (batch.empty()) break;
+      tries += static_cast<int>(batch.size());
+      if (small && !shared && batch.size() + made > 1) shared = subMeshArcs(problem, node.sub);
+      std::vector<CutResult> results(batch.size());
+      auto cut = [&](std::size_t i) {
+        results[i] =
+            cutSubMesh(problem, node.sub, batch[i], parallelRunBoth, Halves::Later, shared ? &*shared : nullptr);
+        results[i].refusedBefore = node.sub.refusedRegions.size() + refusedHere.size();
+        recordSideVolumes(results[i], solid);
+      };
+      if (shared)
+        tbb::parallel_for(std::size_t{0}, batch.size(), cut);
+      else
+        for (std::size_t i = 0; i < batch.size(); ++i) cut(i);
+      for (std::size_t i = 0; i < batch.size(); ++i) {
+        CutRecord& r = results[i].record;
+        if (std::min(r.volume[0], r.volume[1]) < o.minPart) {
+          // The seed on the small side is the sliver's region.
+          const Index seed = r.volume[0] < r.volume[1] ? batch[i].pieceA : batch[i].pieceB;
+          refusedHere.push_back(node.sub.pieces[seed].region);
+          continue;
+        }
+        ++made;
+        r.score = cutScore(r, solid.volume);
+        if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(results[i]);
+      }
     }
+  } catch (...) {
+    beside.cancel();
+    beside.wait();
+    throw;
+  }
+  beside.wait();
+  node.sub.refusedRegions.insert(node.sub.refusedRegions.end(), refusedHere.begin(), refusedHere.end());
+  if (searchNecks && !small) {
+    if (!shared) shared = subMeshArcs(problem, node.sub);
+    cutNecks();
+  }
+  for (CutResult& result : neckCuts) {
+    CutRecord& r = result.record;
+    result.refusedBefore = node.sub.refusedRegions.size();
+    if (std::min(r.volume[0], r.volume[1]) < o.minPart) continue;
+    r.score = cutScore(r, solid.volume);
+    if (!node.candidate || r.score > node.candidate->record.score) node.candidate = std::move(result);
   }
 }
 
