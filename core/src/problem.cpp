@@ -118,6 +118,7 @@ std::unique_ptr<DecompositionProblem> prepareSolid(const TriMesh& surface, const
   p.tets = tets.finish(options.cancel);
   stats.tetgenTets = p.tets.numTets();
   stats.splitTets = splitMultiSurfaceTets(p.tets);
+  sortTetsAlongMortonCurve(p.tets);
   stats.tets = p.tets.numTets();
   p.tetLocal = std::make_unique<Index[]>(p.tets.numTets());
   stats.seconds.tetrahedralize = secondsSince(tetStart);

@@ -1,8 +1,9 @@
 // The tet mesh beside TetGen: the map Tri(T) = M of its surface faces to the input faces,
-// the removal of the tets TetGen leaves in a cavity's void, and the 1-to-4 split of the
-// tets that hold several input faces.
+// the removal of the tets TetGen leaves in a cavity's void, the 1-to-4 split of the
+// tets that hold several input faces, and their renumbering along a Morton curve.
 
 #include <algorithm>
+#include <cstdint>
 #include <sstream>
 
 #include "sealdec/error.h"
@@ -195,6 +196,55 @@ Index splitMultiSurfaceTets(TetMesh& mesh) {
     }
   }
   return split;
+}
+
+void sortTetsAlongMortonCurve(TetMesh& mesh) {
+  const Index n = mesh.numTets();
+  if (n < 2) return;
+  Vec3 lo = mesh.centroid(0), hi = lo;
+  for (Index t = 1; t < n; ++t) {
+    const Vec3 c = mesh.centroid(t);
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+  }
+  // 21 bits per axis, interleaved into 63.
+  auto spread = [](std::uint64_t v) {
+    v &= 0x1FFFFFull;
+    v = (v | v << 32) & 0x1F00000000FFFFull;
+    v = (v | v << 16) & 0x1F0000FF0000FFull;
+    v = (v | v << 8) & 0x100F00F00F00F00Full;
+    v = (v | v << 4) & 0x10C30C30C30C30C3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
+  };
+  double extent = 0;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, hi[a] - lo[a]);
+  const double scale = extent > 0 ? ((1 << 21) - 1) / extent : 0;
+  std::vector<std::pair<std::uint64_t, Index>> keys(n);
+  for (Index t = 0; t < n; ++t) {
+    const Vec3 c = mesh.centroid(t);
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) key |= spread(static_cast<std::uint64_t>((c[a] - lo[a]) * scale)) << a;
+    keys[t] = {key, t};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<Index> newIndex(n);
+  for (Index i = 0; i < n; ++i) newIndex[keys[i].second] = i;
+  std::vector<Tet> tets(n);
+  std::vector<Index> neighbours(4 * std::size_t{n}), surfaceFace(4 * std::size_t{n});
+  for (Index i = 0; i < n; ++i) {
+    const Index t = keys[i].second;
+    tets[i] = mesh.tets[t];
+    for (int k = 0; k < 4; ++k) {
+      const Index nb = mesh.neighbour(t, k);
+      neighbours[4 * std::size_t{i} + k] = nb == kInvalid ? kInvalid : newIndex[nb];
+      surfaceFace[4 * std::size_t{i} + k] = mesh.surface(t, k);
+    }
+  }
+  for (Index& t : mesh.faceTet)
+    if (t != kInvalid) t = newIndex[t];
+  mesh.tets = std::move(tets);
+  mesh.neighbours = std::move(neighbours);
+  mesh.surfaceFace = std::move(surfaceFace);
 }
 
 }  // namespace sealdec

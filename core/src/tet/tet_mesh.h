@@ -101,4 +101,9 @@ void removeCavityTets(const TriMesh& surface, TetMesh& mesh);
 /// tet holds at most one input face. Returns the number of tets split.
 Index splitMultiSurfaceTets(TetMesh& mesh);
 
+/// Renumbers the tets along a Morton curve of their centroids, so that tets near each
+/// other in space are near each other in memory: the cuts' walks over the tets (distance
+/// fields, flow graphs, max-flow) then read memory in runs.
+void sortTetsAlongMortonCurve(TetMesh& mesh);
+
 }  // namespace sealdec
