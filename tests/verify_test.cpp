@@ -87,18 +87,25 @@ Vec3 centroid(const TriMesh& m) {
   return c / static_cast<double>(m.points.size());
 }
 
-/// A face of `part` that is a cut face (no corner on the input) or an input face (all
-/// three corners on it; for the built-in shapes, whose cut faces meet the surface at one
-/// or two corners, that is an input face).
-Index someFace(const TriMesh& input, const TriMesh& part, bool cut) {
+/// A cut face of `part` (no corner on the input), the largest, or an input face (all three
+/// corners on it; for the built-in shapes, whose cut faces meet the surface at one or two
+/// corners, that is an input face), the one whose area is nearest `inputArea`. Chosen by
+/// area, not by position in the part's list, which follows the tets' numbering.
+Index someFace(const TriMesh& input, const TriMesh& part, bool cut, double inputArea) {
   std::set<std::tuple<double, double, double>> in;
   for (Vec3 p : input.points) in.insert({p.x, p.y, p.z});
+  Index chosen = kInvalid;
+  auto better = [&](Index f) {
+    if (chosen == kInvalid) return true;
+    return cut ? faceArea(part, f) > faceArea(part, chosen)
+               : std::abs(faceArea(part, f) - inputArea) < std::abs(faceArea(part, chosen) - inputArea);
+  };
   for (Index f = 0; f < part.numFaces(); ++f) {
     int onInput = 0;
     for (Index v : part.faces[f]) onInput += in.count({part.points[v].x, part.points[v].y, part.points[v].z});
-    if (onInput == (cut ? 0 : 3)) return f;
+    if (onInput == (cut ? 0 : 3) && better(f)) chosen = f;
   }
-  return kInvalid;
+  return chosen;
 }
 
 }  // namespace
@@ -146,7 +153,9 @@ TEST_CASE("verify: a face deleted from a part fails, with the topology test on o
   for (bool cutFace : {true, false}) {
     CAPTURE(cutFace);
     std::vector<TriMesh> parts = f.parts;
-    const Index face = someFace(f.shape.mesh, parts[0], cutFace);
+    // The input face's hole, of about four voxels, is below the level set's resolution
+    // and above the exact-distance fill's.
+    const Index face = someFace(f.shape.mesh, parts[0], cutFace, 4 * h * h);
     REQUIRE(face != kInvalid);
     const double deletedArea = faceArea(parts[0], face);
     parts[0].faces.erase(parts[0].faces.begin() + face);
