@@ -131,17 +131,22 @@ void decide(ForestContext& context, TreeNode& node) {
   const bool small = node.sub.tets.size() < kConcurrentCandidateTets;
   // Necks (neck_cut.h): the part's cuts where it narrows, which may lie where no region
   // boundary does; they compete with the boundaries' cuts by the same score. A small
-  // part's necks are found and cut while its boundaries are, both only reading the part.
+  // part's necks are found and cut while its boundaries are, both only reading the part;
+  // a large one's after them, one at a time.
   const bool searchNecks = o.neckSaliency > 0 && !node.sub.limb && node.sub.tets.size() <= kCandidatesTets;
   std::vector<CutResult> neckCuts;
   auto cutNecks = [&] {
     const std::vector<Neck> necks =
         findNecks(problem, node.sub, *shared, NeckOptions{.saliency = o.neckSaliency}, o.minPart * solid.volume);
     neckCuts.resize(necks.size());
-    tbb::parallel_for(std::size_t{0}, necks.size(), [&](std::size_t i) {
+    auto cut = [&](std::size_t i) {
       neckCuts[i] = cutAtNeck(problem, node.sub, *shared, necks[i]);
       recordSideVolumes(neckCuts[i], solid);
-    });
+    };
+    if (small)
+      tbb::parallel_for(std::size_t{0}, necks.size(), cut);
+    else
+      for (std::size_t i = 0; i < necks.size(); ++i) cut(i);
   };
   tbb::task_group beside;
   if (searchNecks && small) {
