@@ -18,6 +18,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "sealdec/topology.h"
+#include "util/morton.h"
 
 namespace sealdec {
 
@@ -109,17 +110,6 @@ class CandidateHeap {
  private:
   std::vector<Candidate> items_;
 };
-
-/// Spreads the low 21 bits of x to every third bit.
-std::uint64_t spreadBits(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
 
 /// Lexicographic order of points.
 bool pointLess(const Vec3& a, const Vec3& b) {

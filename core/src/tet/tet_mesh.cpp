@@ -9,6 +9,7 @@
 #include "sealdec/error.h"
 #include "sealdec/geometry.h"
 #include "tet/tet_mesh.h"
+#include "util/morton.h"
 
 namespace sealdec {
 
@@ -206,25 +207,14 @@ void sortTetsAlongMortonCurve(TetMesh& mesh) {
     const Vec3 c = mesh.centroid(t);
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
   }
-  // 21 bits per axis, interleaved into 63.
-  auto spread = [](std::uint64_t v) {
-    v &= 0x1FFFFFull;
-    v = (v | v << 32) & 0x1F00000000FFFFull;
-    v = (v | v << 16) & 0x1F0000FF0000FFull;
-    v = (v | v << 8) & 0x100F00F00F00F00Full;
-    v = (v | v << 4) & 0x10C30C30C30C30C3ull;
-    v = (v | v << 2) & 0x1249249249249249ull;
-    return v;
-  };
   double extent = 0;
   for (int a = 0; a < 3; ++a) extent = std::max(extent, hi[a] - lo[a]);
   const double scale = extent > 0 ? ((1 << 21) - 1) / extent : 0;
   std::vector<std::pair<std::uint64_t, Index>> keys(n);
   for (Index t = 0; t < n; ++t) {
     const Vec3 c = mesh.centroid(t);
-    std::uint64_t key = 0;
-    for (int a = 0; a < 3; ++a) key |= spread(static_cast<std::uint64_t>((c[a] - lo[a]) * scale)) << a;
-    keys[t] = {key, t};
+    auto cell = [&](int a) { return static_cast<std::uint64_t>((c[a] - lo[a]) * scale); };
+    keys[t] = {mortonCode(cell(0), cell(1), cell(2)), t};
   }
   std::sort(keys.begin(), keys.end());
   std::vector<Index> newIndex(n);
