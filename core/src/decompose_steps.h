@@ -217,6 +217,10 @@ struct CutResult {
   std::size_t refusedBefore = 0;
   /// Whether `source` and `sink` hold their tets, faces and pieces (buildHalves).
   bool halvesBuilt = false;
+  /// The concavity where the cut meets the surface: the length-weighted mean exterior
+  /// dihedral angle of the surface edges between its sides, in units of π (as
+  /// seedBoundaries measures a boundary's); 1 where it meets none.
+  double perimeterAlpha = 1;
 };
 /// Whether cutSubMesh builds the halves' arrays at once or leaves them to buildHalves, for a
 /// candidate that may never be cut.

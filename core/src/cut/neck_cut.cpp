@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <optional>
 
 #include "cut/distance_field.h"
-#include "cut/regions.h"
 
 namespace sealdec {
 namespace {
@@ -113,16 +111,7 @@ CutResult cutAtNeck(const DecompositionProblem& p, const SubMesh& sub, const Sub
     side[u] = neck.level[u] < neck.low ? 1 : neck.level[u] > neck.high ? 2 : 0;
   CutResult result = cutSubMeshByGraph(p, sub, buildSideCutGraph(p, sub, side, &adj));
   result.record.neck = true;
-  const TetMesh& T = p.tets;
-  double angleLength = 0, length = 0;
-  auto sourceFace = [&](Index f) { return result.sourceSide[p.tetLocal[T.faceTet[f]]] != 0; };
-  forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
-    if (sourceFace(sub.faces[s]) == sourceFace(sub.faces[gs])) return;
-    const Index e = p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k];
-    angleLength += p.edgeAngle[e] * p.edgeLength[e];
-    length += p.edgeLength[e];
-  });
-  result.record.alpha = length > 0 ? angleLength / length / std::numbers::pi : 1.0;
+  result.record.alpha = result.perimeterAlpha;
   return result;
 }
 

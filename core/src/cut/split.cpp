@@ -3,6 +3,7 @@
 // input faces on either side of the cut made the two halves.
 
 #include <algorithm>
+#include <numbers>
 
 #include "cut/banded_cut.h"
 #include "cut/regions.h"
@@ -35,13 +36,16 @@ CutResult measureCut(const DecompositionProblem& p, const SubMesh& sub, CutSolut
   }
   result.record.area = area;
   // Where the cut meets the surface: the edges between input faces on either side.
-  double perimeter = 0;
+  double perimeter = 0, angleLength = 0;
   auto sourceFace = [&](Index f) { return sourceSide(local(T.faceTet[f])); };
   forEachSurfaceEdge(p, sub, [&](Index s, Index gs, int k) {
-    if (sourceFace(sub.faces[s]) != sourceFace(sub.faces[gs]))
-      perimeter += p.edgeLength[p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k]];
+    if (sourceFace(sub.faces[s]) == sourceFace(sub.faces[gs])) return;
+    const Index e = p.edges.faceEdges[3 * std::size_t{sub.faces[s]} + k];
+    perimeter += p.edgeLength[e];
+    angleLength += p.edgeAngle[e] * p.edgeLength[e];
   });
   result.record.perimeter = perimeter;
+  result.perimeterAlpha = perimeter > 0 ? angleLength / perimeter / std::numbers::pi : 1.0;
   result.record.cost = cut.cost;
   result.record.banded = cut.banded;
   result.record.tets = n;

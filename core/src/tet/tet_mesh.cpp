@@ -202,17 +202,17 @@ Index splitMultiSurfaceTets(TetMesh& mesh) {
 void sortTetsAlongMortonCurve(TetMesh& mesh) {
   const Index n = mesh.numTets();
   if (n < 2) return;
-  Vec3 lo = mesh.centroid(0), hi = lo;
-  for (Index t = 1; t < n; ++t) {
-    const Vec3 c = mesh.centroid(t);
+  std::vector<Vec3> centroid(n);
+  for (Index t = 0; t < n; ++t) centroid[t] = mesh.centroid(t);
+  Vec3 lo = centroid[0], hi = lo;
+  for (const Vec3& c : centroid)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
-  }
   double extent = 0;
   for (int a = 0; a < 3; ++a) extent = std::max(extent, hi[a] - lo[a]);
   const double scale = extent > 0 ? ((1 << 21) - 1) / extent : 0;
   std::vector<std::pair<std::uint64_t, Index>> keys(n);
   for (Index t = 0; t < n; ++t) {
-    const Vec3 c = mesh.centroid(t);
+    const Vec3 c = centroid[t];
     auto cell = [&](int a) { return static_cast<std::uint64_t>((c[a] - lo[a]) * scale); };
     keys[t] = {mortonCode(cell(0), cell(1), cell(2)), t};
   }
